@@ -1,0 +1,14 @@
+"""sptoc: the SPTOC heading-control paper, derived, simulated and verified.
+
+Layers (see README.md and ../shared/DESIGN.md):
+
+- ``derivations/`` (SymPy) re-derives every equation of Sections II-III and writes the
+  generated, ops-generic laws in :mod:`sptoc.laws`.
+- ``sptoc`` (NumPy/SciPy) holds the vehicle data, plants, controllers, simulator and metrics.
+- ``verify/`` (CasADi) solves the true minimum-time problem and certifies it.
+
+Internally every angle is in radians and every speed in m/s; the CLI and the reports speak
+degrees and knots, converted in :mod:`sptoc.units` only.
+"""
+
+__version__ = "0.1.0"

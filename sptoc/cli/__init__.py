@@ -1,0 +1,76 @@
+"""The ``sptoc`` command: a thin layer over the Python API.
+
+Each subcommand lives in its own module here (``sptoc/cli/<name>.py``) with ``add_arguments``
+and ``run``; this package is the one place that reaches ``derivations`` and ``verify``, and it
+imports them lazily inside the subcommand. Exit codes: 0 ok, 1 a check failed, 2 bad usage or
+bad input (including an optimisation that did not converge: its status is printed).
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+#: subcommand -> one-line help. Each has a module sptoc/cli/<name>.py.
+COMMANDS = {
+    "derive": "re-derive the paper's equations, write the generated laws and docs/derivations.md",
+    "nomoto": "Nomoto K and T of a vehicle at a speed, from (38) and from the sway-yaw linearisation",
+    "simulate": "simulate one closed-loop run (a named paper scenario or plant/controller options)",
+    "optimum": "solve the true minimum-time heading change (CasADi/IPOPT) with its PMP certificate",
+    "verify": "optimality gap of every controller against the optimum, with pass/fail checks",
+    "reproduce": "regenerate the paper's figures and tables beside the paper's numbers",
+    "bench": "steps per second of the reference and the compiled closed-loop paths",
+}
+
+
+def _parser(available: dict) -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="sptoc",
+        description="Derive, simulate and verify the SPTOC heading controller of the WL-3 AUV paper.",
+        epilog="Angles on the command line are in degrees, speeds in knots or m/s as named. "
+        "Run 'sptoc COMMAND --help' for a command's options.",
+    )
+    parser.add_argument("--version", action="version", version=f"sptoc {__import__('sptoc').__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name, mod in available.items():
+        p = sub.add_parser(name, help=COMMANDS[name], description=(mod.__doc__ or COMMANDS[name]).strip(),
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
+        mod.add_arguments(p)
+        p.set_defaults(_run=mod.run)
+    return parser
+
+
+def _available() -> dict:
+    out = {}
+    for name in COMMANDS:
+        try:
+            out[name] = importlib.import_module(f"sptoc.cli.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"sptoc.cli.{name}":
+                raise
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    from sptoc.errors import CheckFailed, InputError, SolverFailed
+
+    args = _parser(_available()).parse_args(argv)
+    try:
+        code = args._run(args)
+    except InputError as exc:
+        print(f"sptoc {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except SolverFailed as exc:
+        print(f"sptoc {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except CheckFailed as exc:
+        print(f"sptoc {args.command}: check failed: {exc}", file=sys.stderr)
+        return 1
+    except BrokenPipeError:
+        return 0
+    return int(code or 0)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,17 @@
+"""Errors that mean "the input was wrong": the CLI turns them into one line and exit code 2."""
+
+
+class InputError(ValueError):
+    """Bad user input (vehicle file, scenario, option value). The message says what and how to fix."""
+
+
+class CheckFailed(RuntimeError):
+    """A verification check failed (CLI exit code 1)."""
+
+
+class SolverFailed(RuntimeError):
+    """An optimisation did not converge; carries the solver's status, never a number."""
+
+    def __init__(self, status: str, message: str = ""):
+        self.status = status
+        super().__init__(message or f"the solver did not converge (status: {status})")
