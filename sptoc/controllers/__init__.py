@@ -1,0 +1,31 @@
+"""The paper's heading controllers, one module per family (see :mod:`sptoc.controllers.base`).
+
+- ``toc``: TOC (17) with the relaxed stop (39), on the true state;
+- ``rtoc``: RTOC (30), (31), (33) on MC-RESO (22) estimates;
+- ``mc-adrc``: MC-ADRC (23)-(25) with self-tuning (29);
+- ``sptoc``: the soft-switching PTOC (34)-(37).
+"""
+
+from __future__ import annotations
+
+from sptoc.controllers.base import Controller, Design, wrap
+from sptoc.controllers.mcadrc import MCADRC
+from sptoc.controllers.rtoc import RTOC
+from sptoc.controllers.sptoc import SPTOC
+from sptoc.controllers.toc import TOC
+from sptoc.errors import InputError
+
+CONTROLLERS = {c.name: c for c in (TOC, RTOC, MCADRC, SPTOC)}
+
+
+def make_controller(name: str, design: Design) -> Controller:
+    """A controller by its CLI name (``toc``, ``rtoc``, ``mc-adrc``, ``sptoc``)."""
+    try:
+        cls = CONTROLLERS[name]
+    except KeyError:
+        raise InputError(f"unknown controller {name!r}; choose one of: {', '.join(CONTROLLERS)}") from None
+    return cls(design)
+
+
+__all__ = ["CONTROLLERS", "Controller", "Design", "MCADRC", "RTOC", "SPTOC", "TOC", "make_controller",
+           "wrap"]

@@ -1,0 +1,98 @@
+"""What every heading controller shares: its design data, the heading error, the units.
+
+A controller is discrete-time: :meth:`Controller.step` is called once per sample ``Ts`` with the
+measurements and returns the rudder command, held by the simulator over the sample (ZOH). It is
+PURE and ops-generic: its state is an explicit tuple, its parameters are plain floats fixed at
+construction, and it never branches in Python on a signal value (``ops.if_else`` does), so the
+same ``step`` runs on floats (the reference simulation) and on CasADi symbols (the compiled path).
+
+Units (``Readings.controller_units``): every signal crosses the controller's boundary in SI
+(radians). With "rad" the controller computes in radians; with "deg" it converts its angular
+inputs (heading error, rates) to degrees, computes in degrees (fal, sat, gamma, the tolerances of
+(39) and r_max0 then act on degree values) and converts its rudder output back. Its state (the
+observer's estimates) is kept in its own unit; the signals it reports are SI.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from sptoc import ops as O
+from sptoc.laws import nomoto as nomoto_laws
+from sptoc.readings import PAPER, Readings, validate
+
+DEG_PER_RAD = 180.0 / math.pi
+
+
+def wrap(ops, x):
+    """Angle wrapped to (-pi, pi] (ops-generic): a 350 deg command from 0 deg is a -10 deg error."""
+    return ops.atan2(ops.sin(x), ops.cos(x))
+
+
+@dataclass(frozen=True)
+class Design:
+    """What a controller is built from: its model of the plant and its sampling.
+
+    ``K0``, ``T0`` are the controller's Nomoto parameters at speed ``u0`` (38), already perturbed
+    when the scenario asks for it (``b~ = b_scale b0``, ``T~ = T_scale T0``: the controller is built
+    on a wrong model, the plant is not touched). ``self_tuning`` schedules b~, T~, kp, kd (29),
+    r_max (36) and TOC's K, T (6) on the measured surge speed; without it they stay at u0.
+    """
+
+    K0: float
+    T0: float
+    u0: float
+    delta_max: float
+    ts: float
+    self_tuning: bool = False
+    readings: Readings = PAPER
+
+    def __post_init__(self):
+        validate(self.readings)
+
+    @property
+    def b0(self) -> float:
+        """b0 = K0/T0 (19) at u0 (the paper's 0.28 for WL-3, unrounded here)."""
+        return nomoto_laws.control_gain(O.FLOAT, self.K0, self.T0, self.u0, self.u0)
+
+    @property
+    def scale(self) -> float:
+        """Controller units per radian: 1 ("rad") or 180/pi ("deg")."""
+        return DEG_PER_RAD if self.readings.controller_units == "deg" else 1.0
+
+    @classmethod
+    def perturbed(cls, K0: float, T0: float, b_scale: float = 1.0, T_scale: float = 1.0, **kw):
+        """The design with b~ = b_scale K0/T0 and T~ = T_scale T0 (so K~ = b~ T~)."""
+        return cls(K0=K0 * b_scale * T_scale, T0=T0 * T_scale, **kw)
+
+
+class Controller:
+    """Base of the heading controllers (see the module doc for the contract of :meth:`step`)."""
+
+    name: str = ""
+    #: names of the internal signals :meth:`step` returns (SI units), e.g. ("r_hat", "f_hat").
+    signal_names: tuple[str, ...] = ()
+
+    def __init__(self, design: Design):
+        self.design = design
+        self.scale = design.scale
+        #: delta_max in controller units
+        self.delta_max_c = design.delta_max * self.scale
+
+    def speed(self, u_meas):
+        """The speed the parameters are scheduled on: measured u with self-tuning, else u0."""
+        return u_meas if self.design.self_tuning else self.design.u0
+
+    def initial_state(self, psi0: float) -> tuple[float, ...]:
+        return ()
+
+    def step(self, ops, state, t, psi_meas, u_meas, psi_d, psi_s0, r_meas):
+        """One sample: ``(new_state, delta_cmd, signals)``.
+
+        ``psi_meas`` heading (rad, continuous), ``u_meas`` surge speed (m/s, the DVL of Remark 3),
+        ``psi_d`` target heading, ``psi_s0`` the heading when psi_d last changed (35), ``r_meas``
+        the yaw rate (rad/s; used by TOC, which acts on the true state, and by the observer when
+        Readings.rate_measurement is "gyro"). ``delta_cmd`` in rad.
+        """
+        raise NotImplementedError  # pragma: no cover

@@ -1,0 +1,27 @@
+"""RTOC (30), (31), (33): time-optimal control with an unsaturated slab, on MC-RESO estimates.
+
+    u_RT = delta_max sat[gamma (f_s(r^) + psi_e)]  (30)/(33),   delta = sat(u_RT - f^/b~)  (33)
+
+f_s (31) uses the controller's b~ and T~ (scheduled by (29) with self-tuning). gamma = 20
+(Table 7), in 1/(controller angle unit): Readings.controller_units decides what it means.
+"""
+
+from __future__ import annotations
+
+from sptoc.controllers.base import Design
+from sptoc.controllers.observer import ObserverController
+from sptoc.laws import rtoc as rtoc_laws
+
+#: Table 7: the slab parameter of RTOC (SPTOC's RTOC part).
+GAMMA = 20.0
+
+
+class RTOC(ObserverController):
+    name = "rtoc"
+
+    def __init__(self, design: Design, gamma: float = GAMMA, **observer_gains):
+        super().__init__(design, **observer_gains)
+        self.gamma = float(gamma)
+
+    def command(self, ops, psi_e, r_hat, b, T, kp, kd, u, psi_e0):
+        return rtoc_laws.rtoc_u(ops, psi_e, r_hat, b, T, self.delta_max_c, self.gamma), ()

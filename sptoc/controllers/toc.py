@@ -1,0 +1,40 @@
+"""TOC (17) with the relaxed stop (39), on the true state (Section IV-A).
+
+    delta = 0                                    if |psi_e| <= 5e-3 deg and |r| <= 5e-9 deg/s
+    delta = delta_max sgn(psi_e + f_T(r))        otherwise
+
+(generated ``toc.toc_rudder``). K and T are the controller's Nomoto model, scheduled on the
+measured speed by (6) with self-tuning. TOC uses the measured heading and yaw rate directly (no
+observer): Section IV-A runs it on the Nomoto model with its true state.
+"""
+
+from __future__ import annotations
+
+from sptoc.controllers.base import Controller, Design, wrap
+from sptoc.laws import nomoto as nomoto_laws
+from sptoc.laws import toc as toc_laws
+from sptoc.units import rad
+
+#: The relaxed stop of (39), as printed (degrees, degrees per second).
+PSI_TOL_DEG = 5e-3
+R_TOL_DEG_S = 5e-9
+
+
+class TOC(Controller):
+    name = "toc"
+
+    def __init__(self, design: Design, psi_tol_deg: float = PSI_TOL_DEG,
+                 r_tol_deg_s: float = R_TOL_DEG_S):
+        super().__init__(design)
+        self.psi_tol = rad(psi_tol_deg) * self.scale
+        self.r_tol = rad(r_tol_deg_s) * self.scale
+        self._fixed = None if design.self_tuning else (design.K0, design.T0)
+
+    def step(self, ops, state, t, psi_meas, u_meas, psi_d, psi_s0, r_meas):
+        d, s = self.design, self.scale
+        K, T = self._fixed if self._fixed is not None else nomoto_laws.nomoto_scaled(
+            ops, d.K0, d.T0, d.u0, u_meas)
+        psi_e = wrap(ops, psi_d - psi_meas) * s
+        delta = toc_laws.toc_rudder(ops, psi_e, r_meas * s, K, T, self.delta_max_c, self.psi_tol,
+                                    self.r_tol)
+        return state, delta * (1.0 / s), ()

@@ -1,0 +1,270 @@
+"""The paper's figures that show data (Figs. 4, 7-17), redrawn from this suite's own numbers.
+
+Every function takes results computed elsewhere (simulation results, optimum trajectories,
+controller parameters) and returns a matplotlib Figure; :func:`save` writes PNG (150 dpi) and
+SVG. Curves come from the generated laws (switching curves, memberships), never from formulas
+typed here. Panels are labelled (a), (b), ... as in the paper's captions, with units on every
+axis; angles are shown in degrees.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from sptoc import ops as O  # noqa: E402
+from sptoc.units import deg  # noqa: E402
+
+DPI = 150
+COLORS = {"sptoc": "#c0392b", "mc-adrc": "#2471a3", "toc": "#117a65", "rtoc": "#7d3c98",
+          "optimum": "#000000", "reference": "#7f8c8d"}
+plt.rcParams.update({
+    "figure.dpi": DPI, "axes.grid": True, "grid.alpha": 0.3, "axes.spines.top": False,
+    "axes.spines.right": False, "font.size": 9, "axes.titlesize": 9, "legend.fontsize": 8,
+    "svg.hashsalt": "sptoc", "svg.fonttype": "none",
+})
+
+
+def save(fig, out_dir: Path, stem: str) -> list[Path]:
+    """Write ``stem.png`` (150 dpi) and ``stem.svg``; returns the paths."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = [out_dir / f"{stem}.png", out_dir / f"{stem}.svg"]
+    fig.savefig(paths[0], dpi=DPI, bbox_inches="tight", metadata={"Software": None})
+    fig.savefig(paths[1], bbox_inches="tight", metadata={"Date": None, "Creator": None})
+    plt.close(fig)
+    return paths
+
+
+def _grid(n: int, title: str, ncols: int = 2, size=(9.0, 2.6)):
+    nrows = (n + ncols - 1) // ncols
+    fig, axes = plt.subplots(nrows, ncols, figsize=(size[0], size[1] * nrows), squeeze=False)
+    fig.suptitle(title, fontsize=10)
+    flat = list(axes.ravel())
+    for ax in flat[n:]:
+        ax.set_visible(False)
+    return fig, flat[:n]
+
+
+def _label(ax, i: int, text: str):
+    ax.set_title(f"({'abcdefgh'[i]}) {text}", loc="left")
+
+
+def _window(result, before=5.0, after=None):
+    """Time window around the setpoint change (the paper's plots centre on it)."""
+    sc = result.scenario
+    t0 = max(0.0, sc.t_step - before)
+    t1 = sc.duration if after is None else min(sc.duration, sc.t_step + after)
+    return t0, t1
+
+
+def _plot_runs(ax, runs, key, label_fmt, scale=deg, window=None):
+    for name, res in runs.items():
+        y = scale(getattr(res, key)) if key in ("psi", "r", "delta", "psi_d") else scale(res.signals[key])
+        ax.plot(res.t, y, label=label_fmt(name), color=COLORS.get(name), lw=1.2)
+    if window:
+        ax.set_xlim(*window)
+    ax.set_xlabel("time t (s)")
+
+
+def _heading_panel(ax, runs, window, i=0):
+    first = next(iter(runs.values()))
+    ax.plot(first.t, deg(first.psi_d), "k--", lw=0.9, label="desired $\\psi_d$")
+    _plot_runs(ax, runs, "psi", str, window=window)
+    ax.set_ylabel("heading $\\psi$ (deg)")
+    _label(ax, i, "Heading angle response")
+    ax.legend()
+
+
+def _rudder_panel(ax, runs, window, i=1):
+    _plot_runs(ax, runs, "delta", str, window=window)
+    ax.set_ylabel("rudder $\\delta$ (deg)")
+    _label(ax, i, "Output of control signal")
+    ax.legend()
+
+
+# --- Figures from the laws ---------------------------------------------------------------
+
+def fig04_switching_curve(K, T, delta_max, trajectories=()):
+    """Fig. 4: the time-optimal switching curve l_T = l1 + l2 (15) and the regions S+ / S-."""
+    from sptoc.laws import toc
+
+    a = K * delta_max
+    r = np.linspace(-0.98 * a, 0.98 * a, 801)
+    psi = toc.switching_curve(O.NUMPY, r, K, T, delta_max)
+    fig, (ax,) = _grid(1, "Fig. 4  Switching curve of time-optimal control", ncols=1, size=(6.0, 4.2))
+    ax.plot(deg(psi[r <= 0]), deg(r[r <= 0]), color=COLORS["toc"], lw=2, label="$l_1$ ($\\delta=+\\delta_{max}$)")
+    ax.plot(deg(psi[r >= 0]), deg(r[r >= 0]), color=COLORS["rtoc"], lw=2, label="$l_2$ ($\\delta=-\\delta_{max}$)")
+    span = max(abs(deg(psi)).max(), 1.0)
+    ax.fill_betweenx(deg(r), deg(psi), span * 1.2, color="#f5b7b1", alpha=0.35, label="$S^+$: $\\delta=+\\delta_{max}$")
+    ax.fill_betweenx(deg(r), -span * 1.2, deg(psi), color="#aed6f1", alpha=0.35, label="$S^-$: $\\delta=-\\delta_{max}$")
+    for name, (pe, rr) in dict(trajectories).items():
+        ax.plot(deg(pe), deg(rr), color=COLORS.get(name, "k"), lw=1, ls="--", label=name)
+    ax.set_xlim(-span * 1.2, span * 1.2)
+    ax.set_xlabel("heading error $\\psi_e = x_1$ (deg)")
+    ax.set_ylabel("yaw rate $r = x_2$ (deg/s)")
+    ax.legend(loc="upper left")
+    return fig
+
+
+def fig07_rtoc_regions(b, T, delta_max, gamma, unit_scale=1.0):
+    """Fig. 7: RTOC regions S+, S-, U of (32) around the shifted switching curve f_s (31).
+
+    ``unit_scale`` converts radians to the controller's unit (1 for rad, 180/pi for deg): the
+    slab is |gamma (f_s(r) + psi_e)| <= 1 in that unit.
+    """
+    from sptoc.laws import rtoc
+
+    a = b * T * delta_max
+    r = np.linspace(-0.98 * a, 0.98 * a, 801)
+    r = r[np.abs(r) > 1e-6 * a]
+    fs = rtoc.f_s(O.NUMPY, r * unit_scale, b, T, delta_max * unit_scale, gamma) / unit_scale
+    width = 1.0 / (gamma * unit_scale)
+    fig, (ax,) = _grid(1, "Fig. 7  Operating regions of RTOC", ncols=1, size=(6.0, 4.2))
+    for side in (r < 0, r > 0):
+        ax.plot(deg(-fs[side]), deg(r[side]), color="k", lw=1.5)
+        ax.fill_betweenx(deg(r[side]), deg(-fs[side] - width), deg(-fs[side] + width), color="#f9e79f", alpha=0.8)
+    ax.plot([], [], color="k", label="$\\psi_e = -f_s(r)$")
+    ax.fill_between([], [], color="#f9e79f", label="unsaturated region $U$")
+    ax.text(0.75, 0.2, "$S^+$", transform=ax.transAxes, fontsize=12)
+    ax.text(0.2, 0.8, "$S^-$", transform=ax.transAxes, fontsize=12)
+    ax.set_xlabel("heading error $\\psi_e$ (deg)")
+    ax.set_ylabel("yaw rate $r$ (deg/s)")
+    ax.legend(loc="upper left")
+    return fig
+
+
+def fig09_10_memberships(peaks_psi, peaks_r, shoulder: bool):
+    """Figs. 9-10: input membership functions of psi_e and r^, and the output singletons."""
+    from sptoc.laws import fuzzy
+
+    x = np.linspace(-1, 1, 801)
+    fig, axes = _grid(3, "Figs. 9-10  Fuzzy membership functions", ncols=3, size=(11.0, 3.0))
+    names = ("NB", "NS", "Z", "PS", "PB")
+    for i, (ax, (p1, p2), var) in enumerate(zip(axes, (peaks_psi, peaks_r), ("\\psi_e/\\psi_{e0}", "\\hat r/r_{max}"))):
+        mus = fuzzy.memberships(O.NUMPY, x, p1, p2, 1.0 if shoulder else 0.0)
+        for name, mu in zip(names, mus):
+            ax.plot(x, np.broadcast_to(mu, x.shape), lw=1.4, label=name)
+        ax.set_xlabel(f"${var}$ (normalised)")
+        ax.set_ylabel("membership")
+        _label(ax, i, f"Input ${var.split('/')[0]}$")
+        ax.legend(ncol=5, loc="lower center", bbox_to_anchor=(0.5, 1.08), frameon=False)
+    ax = axes[2]
+    for name, c in (("Z", 0.0), ("S", 0.5), ("B", 1.0)):
+        ax.stem([c], [1.0], basefmt=" ", label=name)
+        ax.annotate(name, (c, 1.03), ha="center")
+    ax.set_xlim(-0.1, 1.1)
+    ax.set_ylim(0, 1.15)
+    ax.set_xlabel("$\\omega_{PD}$, $\\omega_{RT}$")
+    ax.set_ylabel("membership")
+    _label(ax, 2, "Output singletons (Fig. 10)")
+    return fig
+
+
+# --- Figures from simulations -----------------------------------------------------------
+
+def fig08_phase_loci(runs, psi_pd=None):
+    """Fig. 8: phase loci (psi_e, r) of ADRC and PTOC with the PD region |psi_e| <= psi_PD."""
+    fig, (ax,) = _grid(1, "Fig. 8  Phase loci of MC-ADRC and SPTOC", ncols=1, size=(6.0, 4.2))
+    for name, res in runs.items():
+        m = res.t >= res.scenario.t_step
+        ax.plot(deg(res.psi_d[m] - res.psi[m]), deg(res.r[m]), color=COLORS.get(name), lw=1.3, label=name)
+    if psi_pd:
+        ax.axvspan(-deg(psi_pd), deg(psi_pd), color="#d5f5e3", alpha=0.6, label="PD control region")
+    ax.set_xlabel("heading error $\\psi_e$ (deg)")
+    ax.set_ylabel("yaw rate $r$ (deg/s)")
+    ax.legend()
+    return fig
+
+
+def fig11_toc(result, optimum=None, K=None, T=None, delta_max=None):
+    """Fig. 11: TOC on the Nomoto model: heading, yaw rate, rudder, phase locus (+ the optimum)."""
+    fig, axes = _grid(4, "Fig. 11  TOC on the first-order Nomoto model")
+    window = _window(result, before=2.0, after=10.0)
+    runs = {"toc": result}
+    _heading_panel(axes[0], runs, window)
+    _plot_runs(axes[1], runs, "r", str, window=window)
+    axes[1].set_ylabel("yaw rate $r$ (deg/s)")
+    _label(axes[1], 1, "Angular velocity response")
+    _plot_runs(axes[2], runs, "delta", str, window=window)
+    axes[2].set_ylabel("rudder $\\delta$ (deg)")
+    _label(axes[2], 2, "Output of control signal")
+    ax = axes[3]
+    m = result.t >= result.scenario.t_step
+    ax.plot(deg(result.psi_d[m] - result.psi[m]), deg(result.r[m]), color=COLORS["toc"], lw=1.4, label="TOC")
+    if K is not None:
+        from sptoc.laws import toc
+
+        a = K * delta_max
+        r = np.linspace(-0.99 * a, 0.99 * a, 401)
+        ax.plot(deg(toc.switching_curve(O.NUMPY, r, K, T, delta_max)), deg(r), "k:", lw=1, label="switching curve $l_T$")
+    if optimum is not None:
+        t0 = result.scenario.t_step
+        for i, key in ((0, "psi"), (1, "r"), (2, "delta")):
+            axes[i].plot(t0 + optimum["t"], deg(optimum[key]) + (deg(result.psi[0]) if key == "psi" else 0.0),
+                         color=COLORS["optimum"], lw=0.9, ls="--", label="optimum (OCP)")
+            axes[i].legend()
+        ax.plot(deg(optimum["psi_e"]), deg(optimum["r"]), color=COLORS["optimum"], lw=0.9, ls="--", label="optimum (OCP)")
+    ax.set_xlabel("heading error $\\psi_e$ (deg)")
+    ax.set_ylabel("yaw rate $r$ (deg/s)")
+    _label(ax, 3, "Phase locus")
+    ax.legend()
+    return fig
+
+
+def fig12_mcadrc_perturbed(runs):
+    """Fig. 12: MC-ADRC with +-30 % perturbation: heading, rudder, r vs r^, disturbance estimate."""
+    fig, axes = _grid(4, "Fig. 12  MC-ADRC with parameter perturbation (3 V)")
+    nominal = runs.get("nominal", next(iter(runs.values())))
+    window = (nominal.scenario.t_step - 5.0, nominal.scenario.duration)
+    colors = ("#2471a3", "#e67e22", "#27ae60")
+    first = next(iter(runs.values()))
+    axes[0].plot(first.t, deg(first.psi_d), "k--", lw=0.9, label="desired")
+    for (name, res), c in zip(runs.items(), colors):
+        axes[0].plot(res.t, deg(res.psi), color=c, lw=1.2, label=name)
+        axes[1].plot(res.t, deg(res.delta), color=c, lw=1.0, label=name)
+        axes[3].plot(res.t, res.signals["f_hat"], color=c, lw=1.0, label=name)
+    axes[2].plot(nominal.t, deg(nominal.r), color="k", lw=1.4, label="actual $r$")
+    axes[2].plot(nominal.t, deg(nominal.signals["r_hat"]), color="#e74c3c", lw=1.0, ls="--", label="estimated $\\hat r$")
+    ylabels = ("heading $\\psi$ (deg)", "rudder $\\delta$ (deg)", "yaw rate (deg/s)", "$\\hat f$ (controller units/s$^2$)")
+    titles = ("Heading angle response", "Output of control signal",
+              "Actual and estimated angular velocity ($\\tilde b=b_0$, $\\tilde T=T_0$)", "Estimate of total disturbances")
+    for i, ax in enumerate(axes):
+        ax.set_xlim(*window)
+        ax.set_xlabel("time t (s)")
+        ax.set_ylabel(ylabels[i])
+        _label(ax, i, titles[i])
+        ax.legend()
+    return fig
+
+
+def fig_heading_rudder(runs, title, weights=False, rate=False):
+    """Figs. 13-17: heading and rudder of several runs; optionally yaw rate and fuzzy weights."""
+    n = 2 + int(rate) + int(weights)
+    fig, axes = _grid(n, title)
+    first = next(iter(runs.values()))
+    window = _window(first)
+    _heading_panel(axes[0], runs, window)
+    _rudder_panel(axes[1], runs, window)
+    i = 2
+    if rate:
+        _plot_runs(axes[i], runs, "r", str, window=window)
+        axes[i].set_ylabel("yaw rate $r$ (deg/s)")
+        _label(axes[i], i, "Angular velocity response")
+        axes[i].legend()
+        i += 1
+    if weights:
+        for name, res in runs.items():
+            if "w_pd" in res.signals:
+                axes[i].plot(res.t, res.signals["w_pd"], lw=1.2, label=f"$\\omega_{{PD}}$ ({name})")
+                axes[i].plot(res.t, res.signals["w_rt"], lw=1.2, ls="--", label=f"$\\omega_{{RT}}$ ({name})")
+        axes[i].set_xlim(first.scenario.t_step - 2.0, first.scenario.t_step + 25.0)
+        axes[i].set_xlabel("time t (s)")
+        axes[i].set_ylabel("strength coefficient (-)")
+        _label(axes[i], i, "Strength coefficients of controllers")
+        axes[i].legend()
+    return fig

@@ -1,0 +1,103 @@
+"""Metrics of a closed-loop run: plain functions of the sampled arrays (SI units, radians).
+
+The step metrics are measured on the response to the setpoint change: from the sample at which
+psi_d changes (``t_step``) up to the end of the run or, when the run has a sea disturbance, up to
+its onset (the paper's Table 8 times are step responses; the disturbance at 150 s is a separate
+event, summarised by :func:`disturbance_peak`). Every time is measured FROM the setpoint change.
+
+- :func:`adjusting_time`: the paper's 2 % adjusting time: the time after which
+  |psi - psi_d| <= 2 % of |step| for the rest of the window. The last exit from the band is
+  located by linear interpolation of |psi - psi_d| between the two samples around it (the
+  heading is smooth over a sample, so the error is O(Ts^2)); ``None`` if the heading is outside
+  the band at the end of the window (it never settles in the run).
+- :func:`overshoot`: the largest excursion beyond psi_d in the direction of the step (>= 0).
+- :func:`first_reversal`: the first sample at which the rudder's sign is opposite to the sign it
+  first took after the step (the rudder is held over each sample, so a reversal happens at a
+  sample instant; no interpolation). Also returns that sample's index.
+- :func:`rudder_reversals`: the number of sign changes of the rudder (zeros skipped).
+- :func:`rudder_effort`: the integral of |delta| dt (rad s): exact for the held rudder.
+- :func:`settle_to_rest`: the first sample from which the heading stays in the 2 % band AND
+  |r| stays <= 2 % of the window's peak |r| (the rate band scales with the manoeuvre).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sptoc.units import wrap_pi
+
+BAND = 0.02
+
+
+def heading_error(psi, psi_d) -> np.ndarray:
+    """psi - psi_d wrapped to (-pi, pi] (rad)."""
+    return np.asarray(wrap_pi(np.asarray(psi) - np.asarray(psi_d)), dtype=float)
+
+
+def _last_out(inside: np.ndarray) -> int | None:
+    """Index of the last False of ``inside``, or None when all are True."""
+    out = np.flatnonzero(~inside)
+    return int(out[-1]) if out.size else None
+
+
+def adjusting_time(t, err, band: float, t_step: float) -> float | None:
+    """2 % adjusting time (s from t_step) of |err| over a window starting at the step sample."""
+    a = np.abs(np.asarray(err, dtype=float))
+    k = _last_out(a <= band)
+    if k is None:
+        return 0.0
+    if k == a.size - 1:
+        return None
+    frac = (a[k] - band) / (a[k] - a[k + 1])
+    return float(t[k] + frac * (t[k + 1] - t[k]) - t_step)
+
+
+def overshoot(err, step_sign: float) -> float:
+    """max(0, max(sign(step) (psi - psi_d))) (rad) over the window."""
+    return float(max(0.0, np.max(step_sign * np.asarray(err, dtype=float))))
+
+
+def _signs(delta) -> np.ndarray:
+    return np.sign(np.asarray(delta, dtype=float))
+
+
+def first_reversal(t, delta, t_step: float) -> tuple[float | None, int | None]:
+    """(time from t_step, index) of the first rudder sign reversal in the window, or (None, None)."""
+    s = _signs(delta)
+    nz = np.flatnonzero(s)
+    if nz.size == 0:
+        return None, None
+    first = s[nz[0]]
+    opp = nz[s[nz] == -first]
+    if opp.size == 0:
+        return None, None
+    k = int(opp[0])
+    return float(t[k] - t_step), k
+
+
+def rudder_reversals(delta) -> int:
+    s = _signs(delta)
+    s = s[s != 0]
+    return int(np.count_nonzero(s[1:] != s[:-1]))
+
+
+def rudder_effort(delta, ts: float) -> float:
+    """Integral of |delta| dt (rad s) of the held rudder."""
+    return float(np.sum(np.abs(np.asarray(delta, dtype=float))) * ts)
+
+
+def settle_to_rest(t, err, r, band: float, t_step: float) -> float | None:
+    """First time (s from t_step) after which |err| <= band and |r| <= 2 % of the peak |r|."""
+    r = np.abs(np.asarray(r, dtype=float))
+    inside = (np.abs(np.asarray(err, dtype=float)) <= band) & (r <= BAND * float(np.max(r)))
+    k = _last_out(inside)
+    if k is None:
+        return 0.0
+    if k == inside.size - 1:
+        return None
+    return float(t[k + 1] - t_step)
+
+
+def disturbance_peak(err) -> float:
+    """Largest |psi - psi_d| (rad) after the disturbance's onset."""
+    return float(np.max(np.abs(np.asarray(err, dtype=float))))

@@ -1,0 +1,180 @@
+"""Plants: the continuous dynamics the controllers are simulated on.
+
+- :class:`NomotoPlant`: the first-order Nomoto model (4), ``T r_dot + r = K delta``, state
+  ``(psi, r)``, with K and T from the simplified form (38) at the plant's speed (the speed
+  scaling (6) is exact for (38), which is linear in u and 1/u).
+- :class:`WL3Plant`: the WL-3 3-DOF nonlinear model (3) with the corrected kinematics (1)-(2),
+  state ``(x, y, psi, u, v, r)``, driven by a constant propeller thrust: the thrust that holds the
+  propeller's steady speed at the run's voltage (``vehicle.propeller``, replaceable in the vehicle
+  file) in straight running.
+
+Both clip the rudder to +-delta_max (saturation in the plant) and take the sea disturbance
+``dist_r`` as a Nomoto-form yaw acceleration (rad/s^2; Section IV: ``tau_rd = b~ (-5 deg)``).
+How it enters is ``Readings.disturbance``: "yaw-acceleration" passes it to the dynamics,
+"rudder-offset" turns it back into the rudder offset ``dist_r / b`` (b = K/T of the plant at its
+speed, :attr:`Plant.b_nominal`) added to the clipped rudder. The dynamics themselves are the
+generated laws (:mod:`sptoc.laws.toc`, :mod:`sptoc.laws.wl3_model`); this module only composes.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+
+from sptoc import ops as O
+from sptoc.errors import InputError
+from sptoc.laws import nomoto as nomoto_laws
+from sptoc.laws import scaling
+from sptoc.laws import toc as toc_laws
+from sptoc.laws import wl3_model
+from sptoc.readings import PAPER, Readings, validate
+
+PLANTS = ("nomoto", "wl3")
+
+
+def nominal_nomoto(vehicle, u: float | None = None) -> tuple[float, float]:
+    """(K, T) of the simplified Nomoto form (38) at speed ``u`` (default: the vehicle's u0)."""
+    c = vehicle.coeffs
+    u = vehicle.u0 if u is None else u
+    return nomoto_laws.nomoto_simplified(O.FLOAT, u, c["L"], c["Iz"], c["rho"], c["N_rdot"],
+                                         c["N_r"], c["N_delta"])
+
+
+class Plant:
+    """Continuous dynamics ``x_dot = rhs(ops, x, delta, dist_r)`` of one plant (see module doc)."""
+
+    name: str = ""
+    state_names: tuple[str, ...] = ()
+    HEADING: int = 0
+    RATE: int = 1
+    #: rudder limit (rad); rhs clips the rudder to +-delta_max.
+    delta_max: float
+    #: Nomoto K (1/s) and T (s) at the plant's speed (the Ts check and the disturbance use them).
+    K: float
+    T: float
+    #: b = K/T (19) at the plant's speed: the b~ of the disturbance tau_rd = b~ (-5 deg).
+    b_nominal: float
+    #: the plant's speed (m/s): the Nomoto plant's constant speed, the WL-3 propeller's steady speed.
+    speed: float
+
+    def __init__(self, readings: Readings):
+        self.readings = validate(readings)
+        self._rudder_offset = readings.disturbance == "rudder-offset"
+
+    def _rudder(self, ops, delta, dist_r):
+        """Clipped rudder and the disturbance passed to the dynamics (Readings.disturbance)."""
+        d = scaling.sat(ops, delta, self.delta_max)
+        if self._rudder_offset:
+            return d + dist_r * (1.0 / self.b_nominal), 0.0
+        return d, dist_r
+
+    def rhs(self, ops, x: tuple, delta, dist_r) -> tuple:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def initial_state(self, psi0: float) -> tuple:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def surge(self, x):
+        """Surge speed u (m/s) in state ``x``."""
+        return self.speed
+
+    def describe(self) -> dict:
+        """The plant's parameters, SI units (for a result's inputs)."""
+        return {"plant": self.name, "speed_m_s": self.speed, "K_1_s": self.K, "T_s": self.T,
+                "b_1_s2": self.b_nominal, "delta_max_rad": self.delta_max}
+
+
+class NomotoPlant(Plant):
+    """First-order Nomoto model (4): state (psi, r), ``psi_dot = r``, ``T r_dot = K delta - r + T dist_r``.
+
+    ``speed`` (m/s) is the constant surge speed the plant reports (:meth:`surge`); only the
+    controllers' self-tuning (29) reads it.
+    """
+
+    name = "nomoto"
+    state_names = ("psi", "r")
+    HEADING, RATE = 0, 1
+
+    def __init__(self, K: float, T: float, delta_max: float, speed: float = 1.0,
+                 readings: Readings = PAPER):
+        super().__init__(readings)
+        for what, val in (("K", K), ("T", T), ("delta_max", delta_max), ("speed", speed)):
+            if not (math.isfinite(val) and val > 0):
+                raise InputError(f"Nomoto plant: {what} must be positive and finite, got {val!r}")
+        self.K, self.T, self.delta_max, self.speed = float(K), float(T), float(delta_max), float(speed)
+        self.b_nominal = nomoto_laws.control_gain(O.FLOAT, self.K, self.T, self.speed, self.speed)
+
+    def rhs(self, ops, x, delta, dist_r):
+        d, dist = self._rudder(ops, delta, dist_r)
+        dpsi, dr = toc_laws.nomoto_rhs(ops, x[1], d, self.K, self.T)
+        return (dpsi, dr + dist)
+
+    def initial_state(self, psi0: float) -> tuple:
+        return (float(psi0), 0.0)
+
+
+class WL3Plant(Plant):
+    """WL-3 3-DOF model (3): state (x, y, psi, u, v, r) with a constant propeller thrust.
+
+    ``speed`` overrides the propeller: the thrust is then the one that holds that steady speed.
+    """
+
+    name = "wl3"
+    state_names = ("x", "y", "psi", "u", "v", "r")
+    HEADING, RATE = 2, 5
+
+    def __init__(self, vehicle, volt: float, readings: Readings = PAPER,
+                 speed: float | None = None):
+        super().__init__(readings)
+        if speed is None:
+            speed = vehicle.propeller.speed(volt)  # InputError outside the propeller's range
+        elif not (math.isfinite(speed) and speed > 0):
+            raise InputError(f"WL-3 plant: the speed must be positive, got {speed!r} m/s")
+        c = vehicle.coeffs
+        self.vehicle, self.volt, self.speed = vehicle, float(volt), float(speed)
+        self.delta_max = vehicle.delta_max
+        self.tau_u = wl3_model.straight_thrust(O.FLOAT, self.speed, c["L"], c["rho"], c["X_uu"])
+        K0, T0 = nominal_nomoto(vehicle)
+        self.K, self.T = nomoto_laws.nomoto_scaled(O.FLOAT, K0, T0, vehicle.u0, self.speed)
+        self.b_nominal = nomoto_laws.control_gain(O.FLOAT, K0, T0, vehicle.u0, self.speed)
+        # The coefficients are passed positionally after the state arguments, in the law's order.
+        params = list(inspect.signature(wl3_model.wl3_rhs).parameters)[1:]
+        state_args = ("psi", "u", "v", "r", "delta", "delta_surge", "tau_u", "dist_r")
+        if tuple(params[:len(state_args)]) != state_args:
+            raise RuntimeError(f"wl3_rhs arguments changed: {params[:len(state_args)]}")
+        self._coeffs = tuple(c[name] for name in params[len(state_args):])
+        self._squared = readings.rudder_surge == "delta-squared"
+
+    def rhs(self, ops, x, delta, dist_r):
+        d, dist = self._rudder(ops, delta, dist_r)
+        ds = d * d if self._squared else d
+        return wl3_model.wl3_rhs(ops, x[2], x[3], x[4], x[5], d, ds, self.tau_u, dist, *self._coeffs)
+
+    def initial_state(self, psi0: float) -> tuple:
+        """At rest in yaw and sway, surging at the propeller's steady speed."""
+        return (0.0, 0.0, float(psi0), self.speed, 0.0, 0.0)
+
+    def surge(self, x):
+        return x[3]
+
+    def describe(self) -> dict:
+        return dict(super().describe(), volt=self.volt, tau_u_N=self.tau_u, vehicle=self.vehicle.name)
+
+
+def make_plant(name: str, vehicle, volt: float, readings: Readings = PAPER, K: float | None = None,
+               T: float | None = None, speed: float | None = None) -> Plant:
+    """A plant by name. Nomoto: K, T from (38) at ``speed`` (default: the propeller's speed at
+    ``volt``) unless given. WL-3: the propeller at ``volt`` (or the steady ``speed``)."""
+    if name == "nomoto":
+        if speed is None:
+            speed = vehicle.propeller.speed(volt)
+        elif not (math.isfinite(speed) and speed > 0):
+            raise InputError(f"Nomoto plant: the speed must be positive, got {speed!r} m/s")
+        K_v, T_v = nominal_nomoto(vehicle, speed)
+        return NomotoPlant(K_v if K is None else K, T_v if T is None else T, vehicle.delta_max,
+                           speed, readings)
+    if name == "wl3":
+        if K is not None or T is not None:
+            raise InputError("the WL-3 plant takes its dynamics from the vehicle file; K and T are for 'nomoto'")
+        return WL3Plant(vehicle, volt, readings, speed)
+    raise InputError(f"unknown plant {name!r}; choose one of: {', '.join(PLANTS)}")

@@ -1,0 +1,169 @@
+"""The sampled-data closed loop (the reference path): controller every Ts, rudder held, plant by RK4.
+
+At each sample t_k = k Ts (k = 0..n, n = round(duration / Ts)):
+
+1. the setpoint: psi_d = psi0 before the step sample k_step = round(t_step / Ts), psi0 + step
+   from it; psi_s0 (35) is the measured heading at the sample where psi_d changes;
+2. the controller's ``step`` with the measured heading, surge speed and yaw rate (exact
+   measurements: the paper has no sensor model);
+3. the optional rudder rate limit: the held rudder moves at most ``rate Ts`` per sample;
+4. the plant integrated over [t_k, t_k+1) by ``substeps`` classical RK4 steps with the rudder
+   and the disturbance held (tau_rd = b (dist_deg) from the sample round(dist_t / Ts) on, b = K/T
+   of the plant at its speed, :attr:`sptoc.plants.Plant.b_nominal`).
+
+:func:`build` turns a :class:`~sptoc.scenarios.Scenario` into a :class:`Setup` (plant, controller,
+sample indices) and checks everything that needs the plant: the propeller's voltage range and
+Ts against the plant's time constant. ``simulate(..., path="fast")`` hands the same Setup to the
+compiled path in :mod:`sptoc.fastpath`.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from sptoc import ops as O
+from sptoc.controllers import Controller, Design, make_controller
+from sptoc.errors import InputError
+from sptoc.laws import scaling
+from sptoc.plants import Plant, make_plant, nominal_nomoto
+from sptoc.results import Result
+from sptoc.scenarios import Scenario
+from sptoc.units import rad
+from sptoc.vehicle import load_vehicle
+
+PATHS = ("reference", "fast")
+
+
+@dataclass(frozen=True)
+class Setup:
+    """A scenario made concrete: everything the loop needs, in SI units and sample indices."""
+
+    scenario: Scenario
+    vehicle: object
+    plant: Plant
+    controller: Controller
+    n: int                   # samples t_0..t_n
+    ts: float
+    substeps: int
+    psi0: float              # initial heading (rad)
+    psi_target: float        # psi_d after the step (rad, psi0 + step as given)
+    step: float              # the step wrapped to (-pi, pi] (rad)
+    k_step: int
+    k_dist: int | None       # first sample with the disturbance on (None: none in the run)
+    dist_r: float            # the disturbance when on (rad/s^2)
+    rate_step: float | None  # largest rudder change per sample (rad), None: no rate limit
+    k_end: int               # end (exclusive) of the step-response window
+
+    def setpoint(self, k: int) -> float:
+        return self.psi_target if k >= self.k_step else self.psi0
+
+
+def build(scenario: Scenario) -> Setup:
+    """Check a scenario and build its plant and controller (InputError on bad input)."""
+    sc = scenario.check()
+    vehicle = load_vehicle(sc.vehicle)
+    plant = make_plant(sc.plant, vehicle, sc.volt, sc.readings, speed=sc.speed_m_s)
+    if sc.ts > plant.T:
+        raise InputError(f"Ts = {sc.ts:g} s is larger than the plant's time constant T = {plant.T:.4g} s "
+                         "at this speed; choose a smaller --ts")
+    K0, T0 = nominal_nomoto(vehicle)
+    design = Design.perturbed(K0, T0, sc.b_scale, sc.T_scale, u0=vehicle.u0,
+                              delta_max=vehicle.delta_max, ts=sc.ts, self_tuning=sc.self_tuning,
+                              readings=sc.readings)
+    controller = make_controller(sc.controller, design)
+    n = int(round(sc.duration / sc.ts))
+    k_step = int(round(sc.t_step / sc.ts))
+    k_dist = int(round(sc.dist_t / sc.ts)) if sc.disturbance else None
+    if k_dist is not None and k_dist > n:
+        k_dist = None
+    k_end = k_dist if k_dist is not None and k_dist > k_step + 1 else n + 1
+    psi0 = rad(sc.psi0_deg)
+    rate = None if sc.rudder_rate_max_deg_s is None else rad(sc.rudder_rate_max_deg_s) * sc.ts
+    return Setup(sc, vehicle, plant, controller, n, sc.ts, sc.substeps, psi0,
+                 psi0 + rad(sc.step_deg), rad(math.remainder(sc.step_deg, 360.0)), k_step, k_dist,
+                 plant.b_nominal * rad(sc.dist_deg), rate, k_end)
+
+
+def _rk4(f, x, d, dist, h):
+    """One classical RK4 step of x' = f(FLOAT, x, d, dist) with d, dist held."""
+    F = O.FLOAT
+    hh = 0.5 * h
+    k1 = f(F, x, d, dist)
+    k2 = f(F, tuple([a + hh * b for a, b in zip(x, k1)]), d, dist)
+    k3 = f(F, tuple([a + hh * b for a, b in zip(x, k2)]), d, dist)
+    k4 = f(F, tuple([a + h * b for a, b in zip(x, k3)]), d, dist)
+    h6 = h / 6.0
+    return tuple([a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
+                  for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)])
+
+
+def run_reference(su: Setup, progress=None) -> Result:
+    """The readable per-sample loop on floats (sptoc.ops.FLOAT)."""
+    start = time.perf_counter()
+    F = O.FLOAT
+    plant, ctrl = su.plant, su.controller
+    f, cstep, surge, sat = plant.rhs, ctrl.step, plant.surge, scaling.sat
+    H, R, dmax = plant.HEADING, plant.RATE, plant.delta_max
+    n, ts, h, subs = su.n, su.ts, su.ts / su.substeps, su.substeps
+    k_step, k_dist = su.k_step, (su.n + 1 if su.k_dist is None else su.k_dist)
+    rate, dist_on = su.rate_step, su.dist_r
+    x = plant.initial_state(su.psi0)
+    cs = ctrl.initial_state(su.psi0)
+    psi_d = psi_s0 = su.psi0
+    held = 0.0
+    X, D, PD, S = [], [], [], []
+    every = max(1, n // 100)
+    for k in range(n + 1):
+        if k == k_step:
+            psi_d, psi_s0 = su.psi_target, x[H]
+        cs, d, sig = cstep(F, cs, k * ts, x[H], surge(x), psi_d, psi_s0, x[R])
+        if rate is not None:
+            d = held + sat(F, d - held, rate)
+        held = d = sat(F, d, dmax)
+        X.append(x)
+        D.append(d)
+        PD.append(psi_d)
+        S.append(sig)
+        if k < n:
+            dist = dist_on if k >= k_dist else 0.0
+            for _ in range(subs):
+                x = _rk4(f, x, d, dist, h)
+        if progress is not None and k % every == 0:
+            progress(k / n)
+    Xa = np.asarray(X, dtype=float)
+    Sa = np.asarray(S, dtype=float).reshape(len(S), len(ctrl.signal_names))
+    return Result(
+        scenario=su.scenario, t=np.arange(n + 1) * ts, psi=Xa[:, H], r=Xa[:, R],
+        delta=np.asarray(D), u=np.asarray([surge(xk) for xk in X], dtype=float),
+        psi_d=np.asarray(PD), signals={name: Sa[:, i] for i, name in enumerate(ctrl.signal_names)},
+        plant=dict(plant.describe(), controller=ctrl.name), step=su.step, k_step=su.k_step,
+        k_end=su.k_end, k_dist=su.k_dist, path="reference",
+        elapsed_s=time.perf_counter() - start)
+
+
+def simulate(scenario: Scenario, path: str = "reference", progress=None) -> Result:
+    """Run one scenario (its sweep is ignored: see :func:`simulate_runs`).
+
+    ``progress``: optional callable taking the fraction done (0..1).
+    """
+    if path not in PATHS:
+        raise InputError(f"unknown simulation path {path!r}; choose one of: {', '.join(PATHS)}")
+    if path == "fast":
+        from sptoc.fastpath import simulate_fast
+
+        return simulate_fast(scenario, progress=progress)
+    return run_reference(build(scenario), progress)
+
+
+def simulate_runs(scenario: Scenario, path: str = "reference", progress=None) -> list[Result]:
+    """Every run of a scenario's sweep (or the scenario alone), in order."""
+    runs = scenario.runs()
+    out = []
+    for i, sc in enumerate(runs):
+        sub = None if progress is None else (lambda f, i=i: progress((i + f) / len(runs)))
+        out.append(simulate(sc, path, sub))
+    return out

@@ -1,0 +1,215 @@
+"""A plant posed for the minimum-time heading OCP.
+
+A :class:`HeadingModel` holds the dynamics as a CasADi function ``f(x, delta)`` built by
+evaluating a generated law (or ``Plant.rhs``) on CasADi symbols with :func:`sptoc.ops.casadi_ops`,
+so that no equation is typed here. It also holds the initial state, how the heading error
+``psi_e`` reads off the state, which states must vanish at the end ("at rest") and the rudder
+bound.
+
+- :func:`nomoto_model`: problem (8) on the first-order Nomoto model (4), state
+  ``x = (psi_e, r)`` from ``(step, 0)`` to the origin, with :func:`sptoc.laws.toc.nomoto_rhs`.
+- :func:`plant_model`: any :class:`sptoc.plants.Plant` (the WL-3 model (3) in particular), with
+  exactly the right-hand side the controllers are simulated on. States that no derivative
+  depends on and that carry no end condition (the position x, y) are dropped.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from sptoc.errors import InputError
+from sptoc.ops import FLOAT, casadi_ops
+
+#: Fraction of the step that defines the paper's adjusting time (2 % error bound).
+ADJUSTING_BAND = 0.02
+
+
+@dataclass(frozen=True)
+class HeadingModel:
+    """Dynamics ``dx/dt = f(x, delta)`` (SI units, radians) and the heading change to make."""
+
+    plant: str
+    state_names: tuple[str, ...]
+    f: ca.Function
+    x0: np.ndarray
+    #: psi_e = error_offset + error_sign * x[heading]
+    heading: int
+    error_sign: float
+    error_offset: float
+    #: indices of the states that are zero at the end (yaw rate; and sway velocity for WL-3)
+    rest: tuple[int, ...]
+    delta_max: float
+    #: Nomoto (K, T) used for the bang-bang initial guess (the plant's own for the Nomoto plant)
+    nomoto_KT: tuple[float, float]
+    #: plant parameters for the JSON output
+    params: dict = field(default_factory=dict)
+
+    @property
+    def nx(self) -> int:
+        return len(self.state_names)
+
+    @property
+    def step(self) -> float:
+        """psi_e(0), rad."""
+        return float(self.psi_e(self.x0))
+
+    @property
+    def band(self) -> float:
+        """The 2 % band of the adjusting time, rad."""
+        return ADJUSTING_BAND * abs(self.step)
+
+    def psi_e(self, x):
+        """Heading error of a state (NumPy: the last axis, or rows of a (nx, n) array)."""
+        x = np.asarray(x, dtype=float)
+        return self.error_offset + self.error_sign * x[self.heading]
+
+    def heading_bounds(self, lo: float, hi: float) -> tuple[float, float]:
+        """Bounds on x[heading] equivalent to lo <= psi_e <= hi."""
+        a = (lo - self.error_offset) / self.error_sign
+        b = (hi - self.error_offset) / self.error_sign
+        return min(a, b), max(a, b)
+
+    def rk4(self, substeps: int = 1) -> ca.Function:
+        """``F(x, delta, h)``: ``substeps`` classical RK4 steps of length h/substeps."""
+        x = ca.SX.sym("x", self.nx)
+        d = ca.SX.sym("delta")
+        h = ca.SX.sym("h")
+        dt = h / substeps
+        y = x
+        for _ in range(substeps):
+            k1 = self.f(y, d)
+            k2 = self.f(y + dt / 2 * k1, d)
+            k3 = self.f(y + dt / 2 * k2, d)
+            k4 = self.f(y + dt * k3, d)
+            y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        return ca.Function("F", [x, d, h], [y])
+
+    def simulate(self, rudder: np.ndarray, h: np.ndarray, substeps: int = 4) -> np.ndarray:
+        """States at the nodes of a piecewise-constant rudder sequence, shape (nx, len(rudder)+1)."""
+        step = self.rk4(substeps)
+        xs = [self.x0]
+        for d, hk in zip(rudder, h):
+            xs.append(np.asarray(step(xs[-1], d, hk)).ravel())
+        return np.array(xs).T
+
+
+def _vector_function(names, exprs_of) -> tuple[ca.SX, ca.SX, ca.SX]:
+    x = ca.SX.sym("x", len(names))
+    d = ca.SX.sym("delta")
+    return x, d, ca.vertcat(*exprs_of(x, d))
+
+
+def nomoto_model(K: float, T: float, delta_max: float, step: float) -> HeadingModel:
+    """Problem (8): Nomoto (4) in x = (psi_e, r), from (step, 0) to the origin.
+
+    ``nomoto_rhs`` gives (d psi/dt, dr/dt); with psi_e = psi_d - psi, d psi_e/dt = -d psi/dt.
+    """
+    from sptoc.laws.toc import nomoto_rhs
+
+    _check(K > 0 and T > 0 and math.isfinite(K) and math.isfinite(T),
+           f"Nomoto K and T must be positive and finite (got K={K!r}, T={T!r})")
+    _check_step(step)
+    ops = casadi_ops()
+
+    def rhs(x, d):
+        dpsi, dr = nomoto_rhs(ops, x[1], d, K, T)
+        return -dpsi, dr
+
+    x, d, dx = _vector_function(("psi_e", "r"), rhs)
+    return HeadingModel(
+        plant="nomoto",
+        state_names=("psi_e", "r"),
+        f=ca.Function("f", [x, d], [dx]),
+        x0=np.array([step, 0.0]),
+        heading=0, error_sign=1.0, error_offset=0.0,
+        rest=(1,),
+        delta_max=delta_max,
+        nomoto_KT=(K, T),
+        params={"K": K, "T": T, "delta_max": delta_max},
+    )
+
+
+def plant_model(plant, step: float, nomoto_KT: tuple[float, float], params: dict | None = None,
+                x0: np.ndarray | None = None) -> HeadingModel:
+    """The OCP on a :class:`sptoc.plants.Plant`: its own ``rhs`` with the disturbance off.
+
+    The heading change is ``psi: psi0 -> psi0 + step`` from ``x0`` (default the plant's
+    ``initial_state(0)``); at the end the yaw rate and, if the plant has one, the sway velocity
+    are zero. ``nomoto_KT`` is only used for the initial guess.
+    """
+    _check_step(step)
+    ops = casadi_ops()
+    names = tuple(plant.state_names)
+    full0 = np.asarray(plant.initial_state(0.0) if x0 is None else x0, dtype=float)
+    xf = ca.SX.sym("x", len(names))
+    d = ca.SX.sym("delta")
+    dxf = ca.vertcat(*_as_list(plant.rhs(ops, xf, d, 0.0)))
+    rest_names = [n for n in ("v", "r") if n in names]
+    keep = _needed_states(xf, dxf, {plant.HEADING, plant.RATE, *(names.index(n) for n in rest_names)})
+    x = xf[keep]
+    dx = ca.substitute(dxf[keep], ca.vertcat(*[xf[i] for i in range(len(names)) if i not in keep]),
+                       ca.DM.zeros(len(names) - len(keep))) if len(keep) < len(names) else dxf
+    kept = tuple(names[i] for i in keep)
+    heading = kept.index(names[plant.HEADING])
+    return HeadingModel(
+        plant=getattr(plant, "name", "plant"),
+        state_names=kept,
+        f=ca.Function("f", [x, d], [dx]),
+        x0=full0[keep],
+        heading=heading, error_sign=-1.0, error_offset=float(full0[plant.HEADING] + step),
+        rest=tuple(kept.index(n) for n in rest_names),
+        delta_max=float(plant.delta_max),
+        nomoto_KT=nomoto_KT,
+        params=dict(params or {}),
+    )
+
+
+def _needed_states(x: ca.SX, dx: ca.SX, required: set[int]) -> list[int]:
+    """Indices of the states to keep: the required ones and all they depend on (fixed point)."""
+    n = x.numel()
+    dep = [[j for j in range(n) if ca.depends_on(dx[i], x[j])] for i in range(n)]
+    keep = set(required)
+    while True:
+        grown = keep | {j for i in keep for j in dep[i]}
+        if grown == keep:
+            return sorted(keep)
+        keep = grown
+
+
+def _as_list(v):
+    if isinstance(v, (ca.SX, ca.MX)):
+        return [v[i] for i in range(v.numel())]
+    return list(v)
+
+
+def _check(ok: bool, message: str) -> None:
+    if not ok:
+        raise InputError(message)
+
+
+def _check_step(step: float) -> None:
+    _check(math.isfinite(step) and step != 0.0,
+           f"the heading step must be a finite, non-zero angle (got {step!r} rad)")
+    _check(abs(step) < math.pi, "the heading step must be smaller than 180 deg in magnitude "
+           "(a larger command is the shorter turn the other way)")
+
+
+def bang_bang_guess(model: HeadingModel, n: int) -> tuple[float, np.ndarray, np.ndarray]:
+    """Initial guess: the Nomoto closed form (``toc_times``) of the model's (K, T), simulated.
+
+    Returns ``(t_f, rudder[n], states[nx, n+1])`` on a uniform grid of n intervals; the switch
+    falls inside one interval, which takes the equal-area intermediate rudder.
+    """
+    from sptoc.laws.toc import toc_times
+
+    K, T = model.nomoto_KT
+    s = math.copysign(1.0, model.step)
+    t_s, t_f = toc_times(FLOAT, abs(model.step), K, T, model.delta_max)
+    t = np.linspace(0.0, t_f, n + 1)
+    frac = np.clip((t_s - t[:-1]) / (t[1] - t[0]), 0.0, 1.0)  # share of +delta_max in each interval
+    rudder = s * model.delta_max * (2.0 * frac - 1.0)
+    return t_f, rudder, model.simulate(rudder, np.diff(t))

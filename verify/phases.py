@@ -1,0 +1,189 @@
+"""Transcription of a minimum-time heading change into one NLP, and its IPOPT solve.
+
+The horizon is a chain of phases. Phase p has a free duration tau_p, split into M_p equal
+intervals; on each interval the rudder is constant: a decision variable in
+[-delta_max, delta_max] (a *free* phase: the direct method) or a fixed +-delta_max (a *bang*
+arc: the switch-time refinement, where the arc durations are the switch times). The state at
+every node is a decision variable (multiple shooting) and each interval is integrated with
+classical RK4. A phase may carry the band path constraint |psi_e| <= band at its nodes (phase 2
+of the adjusting-time problem); only the durations of the *counted* phases enter the cost.
+
+Scaling: each duration is tau_p = tau_ref_p * s_p with s_p of order one, the states are divided
+by their largest magnitude on the initial guess, the rudder by delta_max; the cost stays in
+seconds, so the NLP multipliers divided by the state scales are the costates lambda(t) of the
+Pontryagin Hamiltonian H = 1 + lambda . f (see :mod:`verify.certificate`).
+
+Costates: with the dynamics written g_i = F(x_i, u_i, h_i) - x_{i+1} = 0 and CasADi's
+Lagrangian f + lam_g . g, stationarity in x_{i+1} gives lam_g_i = (dF_{i+1}/dx)^T lam_g_{i+1},
+the discrete adjoint equation, and stationarity in tau_p gives mean over the phase of
+(1 + lam_g_i . f) = 0. So lam_g_i (unscaled) is lambda at the right node t_{i+1} of interval i.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from sptoc.errors import SolverFailed
+from verify.model import HeadingModel
+
+#: IPOPT statuses accepted as converged. Solved_To_Acceptable_Level is NOT accepted: an
+#: optimum that only met IPOPT's loose "acceptable" tolerances is reported as a failure.
+CONVERGED = ("Solve_Succeeded",)
+
+#: Upper bound of each scaled duration s_p = tau_p / tau_ref_p (a solution at it is rejected).
+DURATION_BOUND = 50.0
+
+
+@dataclass(frozen=True)
+class Phase:
+    intervals: int
+    #: the fixed rudder of a bang arc (rad), or None for a free rudder in [-delta_max, delta_max]
+    rudder: float | None = None
+    #: |psi_e| <= band at every node of the phase (rad), or None
+    band: float | None = None
+    #: whether the phase's duration is part of the cost
+    counted: bool = True
+    #: RK4 steps per interval
+    substeps: int = 1
+
+
+@dataclass(frozen=True)
+class Guess:
+    durations: np.ndarray  # (n_phases,)
+    x: np.ndarray          # (nx, n_nodes)
+    u: np.ndarray          # (n_intervals,), read only on free intervals
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A solved transcription: nodes, rudder per interval, costates, solver report."""
+
+    phases: tuple[Phase, ...]
+    durations: np.ndarray
+    t: np.ndarray          # node times (n_nodes,)
+    x: np.ndarray          # states at the nodes (nx, n_nodes)
+    u: np.ndarray          # rudder on each interval (n_intervals,)
+    lam: np.ndarray        # costate at the right node of each interval (nx, n_intervals)
+    phase_of: np.ndarray   # phase index of each interval (n_intervals,)
+    cost: float
+    status: str
+    iterations: int
+    build_s: float
+    solve_s: float
+
+    @property
+    def h(self) -> np.ndarray:
+        return np.diff(self.t)
+
+    def phase_start(self, p: int) -> float:
+        return float(np.sum(self.durations[:p]))
+
+    def x_at(self, t: np.ndarray) -> np.ndarray:
+        """States at times t, linear between nodes (for initial guesses)."""
+        return np.array([np.interp(t, self.t, row) for row in self.x])
+
+    def u_at(self, t: np.ndarray) -> np.ndarray:
+        """Rudder in force at times t (piecewise constant, right-continuous)."""
+        k = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.u) - 1)
+        return self.u[k]
+
+
+def solve(model: HeadingModel, phases: tuple[Phase, ...], guess: Guess, hit_target: bool,
+          tol: float = 1e-10, max_iter: int = 1000) -> Trajectory:
+    """Solve the transcription; raises :class:`SolverFailed` unless IPOPT reports success.
+
+    At the end the model's rest states are zero, and psi_e = 0 if ``hit_target`` (the
+    rest-to-rest problem); otherwise the last phase's band bounds psi_e.
+    """
+    t_build = time.perf_counter()
+    nx, dm = model.nx, model.delta_max
+    n_ph = len(phases)
+    sizes = np.array([p.intervals for p in phases])
+    n_int = int(sizes.sum())
+    first = np.concatenate([[0], np.cumsum(sizes)])       # first node of each phase
+    phase_of = np.repeat(np.arange(n_ph), sizes)
+    free = np.array([phases[p].rudder is None for p in phase_of])
+    n_free = int(free.sum())
+
+    scale = np.maximum(np.max(np.abs(guess.x), axis=1), 1e-3)
+    t_ref = np.maximum(np.asarray(guess.durations, dtype=float), 1e-3 * float(np.sum(guess.durations)))
+
+    S = ca.MX.sym("s", n_ph)
+    Z = ca.MX.sym("z", nx, n_int + 1)
+    V = ca.MX.sym("v", n_free)
+    X = ca.mtimes(ca.DM(np.diag(scale)), Z)
+    fixed = np.array([0.0 if phases[p].rudder is None else phases[p].rudder for p in phase_of])
+    pick = np.zeros((n_int, max(n_free, 1)))
+    pick[np.flatnonzero(free), np.arange(n_free)] = dm
+    U = (ca.DM(fixed) + (ca.mtimes(ca.DM(pick[:, :n_free]), V) if n_free else 0)).T
+    per_interval = np.zeros((n_int, n_ph))
+    per_interval[np.arange(n_int), phase_of] = t_ref[phase_of] / sizes[phase_of]
+    H = ca.mtimes(ca.DM(per_interval), S).T
+
+    # one integrator per distinct substep count, mapped over its intervals
+    groups = [np.flatnonzero(np.array([phases[p].substeps for p in phase_of]) == sub)
+              for sub in sorted({p.substeps for p in phases})]
+    nxt = ca.horzcat(*[model.rk4(phases[phase_of[idx[0]]].substeps).map(len(idx))(
+        X[:, idx.tolist()], U[:, idx.tolist()], H[:, idx.tolist()]) for idx in groups])
+    order = np.argsort(np.concatenate(groups)).tolist()
+    G = nxt[:, order] - X[:, 1:]
+    g = ca.vec(ca.mtimes(ca.DM(np.diag(1.0 / scale)), G))
+    cost = sum(t_ref[p] * S[p] for p in range(n_ph) if phases[p].counted)
+
+    lbz = np.full((nx, n_int + 1), -np.inf)
+    ubz = np.full((nx, n_int + 1), np.inf)
+    lbz[:, 0] = ubz[:, 0] = model.x0 / scale
+    for i in model.rest:
+        lbz[i, -1] = ubz[i, -1] = 0.0
+    hi_ = model.heading
+    for p, ph in enumerate(phases):
+        if ph.band is not None:
+            lo, hi = model.heading_bounds(-ph.band, ph.band)
+            nodes = slice(first[p], first[p + 1] + 1)
+            lbz[hi_, nodes] = np.maximum(lbz[hi_, nodes], lo / scale[hi_])
+            ubz[hi_, nodes] = np.minimum(ubz[hi_, nodes], hi / scale[hi_])
+    if hit_target:
+        lbz[hi_, -1] = ubz[hi_, -1] = model.heading_bounds(0.0, 0.0)[0] / scale[hi_]
+
+    w = ca.vertcat(S, ca.vec(Z), V)
+    lbx = np.concatenate([np.zeros(n_ph), lbz.ravel(order="F"), -np.ones(n_free)])
+    ubx = np.concatenate([np.full(n_ph, DURATION_BOUND), ubz.ravel(order="F"), np.ones(n_free)])
+    w0 = np.concatenate([guess.durations / t_ref, (guess.x / scale[:, None]).ravel(order="F"),
+                         np.clip(guess.u[free] / dm, -1.0, 1.0)])
+    w0 = np.clip(w0, lbx, ubx)
+    opts = {"expand": True, "print_time": False,
+            "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter}}
+    solver = ca.nlpsol("ocp", "ipopt", {"x": w, "f": cost, "g": g}, opts)
+    build_s = time.perf_counter() - t_build
+
+    t_solve = time.perf_counter()
+    try:
+        sol = solver(x0=w0, lbx=lbx, ubx=ubx, lbg=0.0, ubg=0.0)
+    except RuntimeError as exc:  # CasADi raises on evaluation errors inside IPOPT callbacks
+        raise SolverFailed("Error_In_Evaluation", f"IPOPT stopped with an error: {exc}") from None
+    solve_s = time.perf_counter() - t_solve
+    stats = solver.stats()
+    status = str(stats.get("return_status", "unknown"))
+    if status not in CONVERGED:
+        raise SolverFailed(status)
+
+    wopt = np.asarray(sol["x"]).ravel()
+    s = wopt[:n_ph]
+    if np.any(s >= 0.999 * DURATION_BOUND):
+        raise SolverFailed("Duration_At_Bound",
+                           "a phase duration reached its upper bound: the initial guess is too short")
+    durations = s * t_ref
+    x = wopt[n_ph:n_ph + nx * (n_int + 1)].reshape(n_int + 1, nx).T * scale[:, None]
+    u = fixed.copy()
+    u[free] = wopt[n_ph + nx * (n_int + 1):] * dm
+    h = durations[phase_of] / sizes[phase_of]
+    lam = np.asarray(sol["lam_g"]).ravel().reshape(n_int, nx).T / scale[:, None]
+    return Trajectory(
+        phases=tuple(phases), durations=durations, t=np.concatenate([[0.0], np.cumsum(h)]),
+        x=x, u=u, lam=lam, phase_of=phase_of, cost=float(sol["f"]), status=status,
+        iterations=int(stats.get("iter_count", -1)), build_s=build_s, solve_s=solve_s,
+    )
