@@ -22,7 +22,7 @@ psi = sp.Symbol("psi", real=True)
 
 
 def rotation(angle=psi) -> sp.Matrix:
-    """R(psi) of (1): components in {I} = R(psi) * components in {B} (3x3, NED, yaw about z down)."""
+    """R(psi) of (1): components in {I} = R(psi) * components in {B} (NED, yaw about z down)."""
     inertial = ReferenceFrame("I")
     body = inertial.orientnew("B", "Axis", [angle, inertial.z])
     return inertial.dcm(body)

@@ -203,16 +203,17 @@ is stable only if $C_H > 0$ (straight-line stability).
         ),
         Equation(
             number="5", title="T (first-order reduction)",
-            printed=sp.Eq(T_, pf["T5"]), derived=sp.Eq(T_, sy["T"]),
+            printed=sp.Eq(T_, pf["T5"]), derived=sp.Eq(T_, T_corr),
             verdict=verdict(pf["T5"], sy["T"]), corrected=sp.Eq(T_, T_corr),
             note=r"""
-Derived $T = T_1 + T_2 - T_3$ (corrected form above, checked equal to the derivation). The print
+Derived $T = T_1 + T_2 - T_3$ of the transfer function, shown laid out as (5) (the layout is
+checked equal to the normalised rational function of the derivation). The print
 of (5) differs from (7) and from the derivation in three places: $(I'_z - N'_r)$ where
 $(I'_z - N'_{\dot r})$ belongs, $(m' - Y'_v)$ (twice) where $(m' - Y'_{\dot v})$ belongs, and the
 factor $(N'_r - N'_\delta)$ where the derivation has $N'_r$. That factor looks like the textbook
 form's $(N'_r - m' x'_G)$ with the centre-of-gravity term mis-set (here $x_G = 0$). (5) and (7)
 also omit the cross added-mass terms $N'_v Y'_{\dot r} - N'_{\dot v}(m' - Y'_r)$ and
-$N'_{\dot v} Y'_\delta$, which are not small for the WL-3 (numbers below).
+$N'_{\dot v} Y'_\delta$ (their effect on the WL-3's $T$ is in the table below).
 """,
         ),
         Equation(
@@ -237,7 +238,7 @@ $b_0$ in (19) is examined in the scaling section.
         ),
         Equation(
             number="7", title="T0",
-            printed=sp.Eq(T0, pf["T7"]), derived=sp.Eq(T0, sy["T"].subs(at_u0)),
+            printed=sp.Eq(T0, pf["T7"]), derived=sp.Eq(T0, T_corr.subs(at_u0)),
             verdict=verdict(pf["T7"], sy["T"].subs(at_u0)),
             corrected=sp.Eq(T0, T_corr.subs(at_u0)),
             note=r"""
@@ -267,8 +268,8 @@ $K = -N'_\delta u/(N'_r l)$. $K_0$ is as printed.
             note=r"""
 The print has $N'_r$ where the yaw added mass $N'_{\dot r}$ belongs: $(N'_r - I'_z)$ instead of
 $(N'_{\dot r} - I'_z)$ in the numerator. The printed form gives $T_0 \approx 2.8$ s for the
-WL-3, the derived one 0.695 s, which is the paper's own number: the paper computed with the
-correct form and the typo is in the print only (table below).
+WL-3, the derived one 0.695 s, which is the paper's own number: the paper evidently computed
+with the correct form, and the typo is in the print only (table below).
 """,
         ),
     ]
@@ -288,7 +289,7 @@ correct form and the typo is in the print only (table below).
         Law(
             name="nomoto_simplified", args=(u, L, Iz, rho, Nrd, Nr, Nd),
             outputs=(yo["K"], yo["T"]), equation="(38)",
-            doc="""Yaw-only Nomoto K (1/s) and T (s) at surge speed u: (38) with N'_rdot (corrected).
+            doc="""Yaw-only Nomoto K (1/s) and T (s) at surge speed u: (38), corrected (N'_rdot).
 
 K = -N'_delta u/(N'_r l), T = (I'z - N'_rdot) l/(-N'_r u), I'z = Iz/(rho/2 l^5).""",
             domain=lawdom + W.wl3_domain("L", "Iz", "rho", "N_rdot", "N_r", "N_delta"),
@@ -298,7 +299,7 @@ K = -N'_delta u/(N'_r l), T = (I'z - N'_rdot) l/(-N'_r u), I'z = Iz/(rho/2 l^5).
             args=(u, L, m, Iz, rho, Yvd, Yrd, Yr, Yv, Yd, Nrd, Nvd, Nr, Nv, Nd),
             outputs=tuple(dimensional(sy[k]) for k in ("K", "T1", "T2", "T3", "T")),
             equation="(4)-(5)",
-            doc="""Second-order Nomoto parameters of the linearised sway-yaw part of (3) at surge speed u.
+            doc="""Second-order Nomoto parameters of the linearised sway-yaw part of (3) at speed u.
 
 Returns (K, T1, T2, T3, T): r/delta = K (1 + T3 s)/((1 + T1 s)(1 + T2 s)), T1 >= T2, and the
 first-order reduction T = T1 + T2 - T3. K in 1/s, times in s. Real only when the poles are real
@@ -375,7 +376,8 @@ def _tables(sy, yo, pf, T7_fixed) -> str:
 
     at = values(base[rho], veh.u0)
     n = _numbers({k: sy[k] for k in ("K", "T1", "T2", "T3", "T", "b_hf")}, at)
-    n.update(_numbers({"K38": K38, "T38": T38, "T5": pf["T5"], "T7": pf["T7"], "T7f": T7_fixed}, at))
+    n.update(_numbers({"K38": K38, "T38": T38, "T5": pf["T5"], "T7": pf["T7"], "T7f": T7_fixed},
+                      at))
     b0 = n["K38"] / n["T38"]
     cmp_rows = [
         "| T at u0 | value (s) |", "|---|---|",

@@ -107,21 +107,19 @@ def residuals(eqs=MODEL) -> sp.Matrix:
     return sp.Matrix([e.lhs - e.rhs for e in eqs])
 
 
+def added_mass_matrix(eqs=MODEL) -> sp.Matrix:
+    """The constant 2x2 matrix multiplying (vdot, rdot) in the sway and yaw equations of (3)."""
+    return residuals(eqs)[1:, :].jacobian(sp.Matrix([vdot, rdot]))
+
+
 def solve_accelerations(eqs=MODEL) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """(udot, vdot, rdot) from (3): surge alone, sway-yaw by inverting the added-mass matrix."""
     res = residuals(eqs)
-    a_u = sp.diff(res[0], udot)
-    du = -res[0].subs(udot, 0) / a_u
-    acc = sp.Matrix([vdot, rdot])
-    M = res[1:, :].jacobian(acc)                 # added-mass matrix (constant)
+    du = -res[0].subs(udot, 0) / sp.diff(res[0], udot)
+    M = added_mass_matrix(eqs)
     f = -res[1:, :].subs({vdot: 0, rdot: 0})     # forces and moment without the accelerations
     dv, dr = M.adjugate() * f / M.det()
     return du, dv, dr
-
-
-def added_mass_matrix(eqs=MODEL) -> sp.Matrix:
-    res = residuals(eqs)
-    return res[1:, :].jacobian(sp.Matrix([vdot, rdot]))
 
 
 def _check_by_substitution(eqs, acc, n=3, seed=3) -> bool:
@@ -146,7 +144,7 @@ def straight_thrust_expr() -> sp.Expr:
 
 
 def _dimension_check(eqs) -> bool:
-    """Every additive term of each equation has the dimension of its left-hand side's first term."""
+    """Every additive term of each equation of (3) has the dimension of the first one."""
     M_, L_, T_ = sp.symbols("M_ L_ T_", positive=True)
     base = {M_, L_, T_}
     dims = {L: L_, m: M_, Iz: M_ * L_**2, rho: M_ / L_**3, u: L_ / T_, v: L_ / T_, r: 1 / T_,
@@ -283,11 +281,13 @@ offset to $\delta$ and passes $d_r = 0$.
         "Solved form. Surge is decoupled:\n\n"
         f"$$ \\dot u = {latex(acc[0])} $$\n\n"
         "Sway and yaw are coupled through the added-mass matrix\n\n"
-        f"$$ M = {latex(M)}, \\qquad M \\begin{{pmatrix}} \\dot v \\\\ \\dot r \\end{{pmatrix}} = f, $$\n\n"
+        f"$$ M = {latex(M)}, \\qquad "
+        "M \\begin{pmatrix} \\dot v \\\\ \\dot r \\end{pmatrix} = f, $$\n\n"
         "inverted symbolically ($M^{-1} = \\operatorname{adj} M / \\det M$, not simplified; the "
         "generated code shares subexpressions by CSE). The solution is checked by substituting it "
         "back into (3) at exact rational points, independently of the solve.\n\n"
-        "Straight running ($v = r = \\delta = 0$, $\\dot u = 0$) at surge speed $u$ needs the thrust\n\n"
+        "Straight running ($v = r = \\delta = 0$, $\\dot u = 0$) at surge speed $u$ needs the "
+        "thrust\n\n"
         f"$$ \\tau_u = {latex(thrust)} $$\n\n"
         "which is how the propeller's speed table becomes a thrust (`straight_thrust`). Rudder "
         "saturation is not part of the law: the plant clips the rudder before calling it."
@@ -306,7 +306,9 @@ is not clipped here (the plant clips it). SI units, radians; coefficients are th
         ),
         Law(
             name="straight_thrust", args=(u, L, rho, C["X_uu"]), outputs=thrust, equation="(3)",
-            doc="""Thrust tau_u (N) that holds surge speed u (m/s) in straight running (v = r = delta = 0).""",
+            doc="""Thrust tau_u (N) that holds surge speed u (m/s) in straight running.
+
+The surge equation of (3) at v = r = delta = 0, udot = 0: the hull drag -rho/2 L^2 X'_uu u|u|.""",
             domain=(("u", -3.0, 3.0),) + wl3_domain("L", "rho", "X_uu"),
         ),
     ]

@@ -21,6 +21,8 @@ field of the phase plane), which is RTOC's domain ("RTOC far from the origin", S
 
 from __future__ import annotations
 
+from operator import itemgetter
+
 from sptoc.laws import fuzzy as fuzzy_laws
 from sptoc.laws import scaling
 from sptoc.readings import PAPER, Readings, validate
@@ -81,8 +83,14 @@ class SoftSwitch:
         #: the cells that hold a rule in either table, (row, column) indices into TERMS
         self.cells = sorted({(i, j) for i, j, _ in self.pd_cells + self.rt_cells})
         index = {c: k for k, c in enumerate(self.cells)}
-        self._rules = [[(index[i, j], v) for i, j, v in cells]
-                       for cells in (self.pd_cells, self.rt_cells)]
+        # Each table's rules grouped by output value: wtaver = sum_v v S_v / sum_v S_v, where S_v
+        # is the summed strength of the rules with output v (fewer operations per sample).
+        self._groups = []
+        for cells in (self.pd_cells, self.rt_cells):
+            by_value: dict[float, list[int]] = {}
+            for i, j, v in cells:
+                by_value.setdefault(v, []).append(index[i, j])
+            self._groups.append([(v, _picker(ks)) for v, ks in sorted(by_value.items())])
 
     def memberships(self, ops, x_psi, x_r):
         """(mu_psi, mu_r): the five term memberships of each input (NB..PB)."""
@@ -108,12 +116,24 @@ class SoftSwitch:
         """(omega_PD, omega_RT) by wtaver over Tables 4-5 (guarded, see the module doc)."""
         s = self.strengths(ops, x_psi, x_r)
         out = []
-        for rules in self._rules:
-            den = sum(s[k] for k, _ in rules)
-            num = sum(s[k] if v == 1.0 else s[k] * v for k, v in rules if v != 0.0)
+        for groups in self._groups:
+            num = den = 0.0
+            for v, pick in groups:
+                g = sum(pick(s))
+                den = den + g
+                if v != 0.0:
+                    num = num + (g if v == 1.0 else v * g)
             out.append(ops.if_else(den > 0, num / ops.fmax(den, _TINY), 0.0))
         w_pd, w_rt = out
         return w_pd, ops.if_else(w_pd + w_rt > 0, w_rt, 1.0)
+
+
+def _picker(indices: list[int]):
+    """A function returning the tuple of a list's items at ``indices``."""
+    if len(indices) == 1:
+        (k,) = indices
+        return lambda s: (s[k],)
+    return itemgetter(*indices)
 
 
 def normalised(ops, x, x0):

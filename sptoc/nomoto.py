@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import inspect
 import math
+import numbers
 
 from sptoc.errors import InputError
 from sptoc.laws import nomoto as laws
@@ -34,8 +35,23 @@ def _coefficients(vehicle, law) -> dict[str, float]:
     return out
 
 
+def _evaluate(law, vehicle, u, degenerate: str):
+    """Call a generated law with the vehicle's coefficients; bad numbers become InputError."""
+    coeffs = _coefficients(vehicle, law)   # outside the try: InputError is a ValueError
+    try:
+        return law(FLOAT, u, **coeffs)
+    except ZeroDivisionError:
+        raise InputError(f"vehicle {vehicle.name!r}: {law.__name__} at u = {u:g} m/s is degenerate "
+                         f"({degenerate}); check the vehicle's coefficients") from None
+    except ValueError:  # math.sqrt of a negative discriminant (nomoto_sway_yaw)
+        raise InputError(
+            f"vehicle {vehicle.name!r}: the sway-yaw linearisation at u = {u:g} m/s has complex "
+            "poles (oscillatory yaw), so T1 and T2 are not real; check the sway-yaw coefficients"
+        ) from None
+
+
 def check_speed(u) -> float:
-    if isinstance(u, bool) or not isinstance(u, (int, float)) or not math.isfinite(u) or u <= 0:
+    if isinstance(u, bool) or not isinstance(u, numbers.Real) or not math.isfinite(u) or u <= 0:
         raise InputError(f"surge speed must be a positive finite number of m/s, got {u!r} "
                          "(the Nomoto time constants are infinite at u <= 0)")
     return float(u)
@@ -48,19 +64,9 @@ def nomoto_params(vehicle, u: float) -> dict[str, float]:
     T_sway_yaw = T1 + T2 - T3 (sway-yaw linearisation of (3)).
     """
     u = check_speed(u)
-    K_s, T_s = laws.nomoto_simplified(FLOAT, u, **_coefficients(vehicle, laws.nomoto_simplified))
-    try:
-        K, T1, T2, T3, T = laws.nomoto_sway_yaw(FLOAT, u, **_coefficients(vehicle, laws.nomoto_sway_yaw))
-    except ValueError:  # math.sqrt of a negative discriminant
-        raise InputError(
-            f"vehicle {vehicle.name!r}: the sway-yaw linearisation at u = {u:g} m/s has complex "
-            "poles (oscillatory yaw), so T1 and T2 are not real; check the sway-yaw coefficients"
-        ) from None
-    except ZeroDivisionError:
-        raise InputError(
-            f"vehicle {vehicle.name!r}: the sway-yaw linearisation at u = {u:g} m/s is degenerate "
-            "(C_H = 0 or C_N = 0 in (5): no static yaw-rate gain); check the sway-yaw coefficients"
-        ) from None
+    K_s, T_s = _evaluate(laws.nomoto_simplified, vehicle, u, "N'_r = 0: the yaw has no damping")
+    K, T1, T2, T3, T = _evaluate(laws.nomoto_sway_yaw, vehicle, u,
+                                 "C_H = 0 or C_N = 0 in (5): no static yaw-rate gain")
     out = {"u_m_s": u, "K_simplified": K_s, "T_simplified": T_s, "K_sway_yaw": K,
            "T_sway_yaw": T, "T1": T1, "T2": T2, "T3": T3}
     bad = [k for k, x in out.items() if not math.isfinite(x)]

@@ -107,10 +107,19 @@ REGISTER = {
     "disturbance": {
         "paper": "tau_rd = b~ (-5 deg) for t >= 150 s, in the units of the Nomoto-form yaw acceleration; "
         "how it enters (3) is not stated.",
-        "evidence": "",
+        "evidence": "Section IV states tau_rd as b~ * (-5 deg), i.e. as the yaw acceleration "
+        "of the Nomoto form r_dot = -r/T + b delta + tau_rd. 'yaw-acceleration' enters (3) as "
+        "the yaw moment (Iz - rho/2 l^5 N'_rdot) dist_r, exactly the acceleration dist_r in the "
+        "yaw-only model (38) the paper's K0, T0 come from (derivations/wl3_model.py, '(3) sea "
+        "disturbance'). 'rudder-offset' reads b~ * (-5 deg) as a -5 deg rudder offset, which in "
+        "(3) also drives sway and surge.",
     },
     "rudder_surge": {
         "paper": "The surge equation of (3) prints X'_delta u^2 delta, odd in delta.",
-        "evidence": "",
+        "evidence": "X'_delta = -5.962e-3 < 0 (Table 3): as printed, a rudder angle to one "
+        "side brakes and to the other pushes the vehicle forward (+-9.0 N at delta_max, "
+        "u0 = 1.04 m/s: half the 18.0 N hull drag), which a passive rudder cannot do; its induced "
+        "drag is even in delta. 'delta-squared' gives -3.8 N at either delta_max "
+        "(derivations/wl3_model.py, '(3) surge rudder term'). It acts on the surge speed in turns.",
     },
 }

@@ -14,7 +14,6 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
-from sptoc import units
 from sptoc.errors import InputError
 
 #: Every coefficient a vehicle file must give, by table section. These names are the argument
@@ -32,7 +31,14 @@ REQUIRED = {
 }
 OPTIONAL = {"main": ("D",)}
 POSITIVE = ("L", "m", "Iz", "delta_max", "rho", "u0", "D")
-_UNIT_FACTORS = {"deg": math.pi / 180.0, "deg/s": math.pi / 180.0}
+#: The units a dimensional entry may be given in (factor to SI); a missing unit means SI. All
+#: other entries are dimensionless (the primed coefficients) and take no unit.
+UNITS = {
+    "L": {"m": 1.0}, "D": {"m": 1.0}, "m": {"kg": 1.0}, "Iz": {"kg m^2": 1.0},
+    "rho": {"kg/m^3": 1.0}, "u0": {"m/s": 1.0},
+    "delta_max": {"rad": 1.0, "deg": math.pi / 180.0},
+}
+SECTIONS = ("vehicle", *REQUIRED, "propeller")
 
 
 @dataclass(frozen=True)
@@ -100,7 +106,11 @@ def _entry_value(section: str, key: str, raw) -> tuple[float, str]:
     value = float(value)
     if not math.isfinite(value):
         raise InputError(f"vehicle file: {where} is not finite ({value!r})")
-    value *= _UNIT_FACTORS.get(unit, 1.0)
+    allowed = UNITS.get(key, {})
+    if unit and unit not in allowed:
+        known = ", ".join(repr(u) for u in allowed) if allowed else "none (it is dimensionless)"
+        raise InputError(f"vehicle file: {where} has unit {unit!r}; allowed: {known}")
+    value *= allowed.get(unit, 1.0)
     if key in POSITIVE and value <= 0.0:
         raise InputError(f"vehicle file: {where} must be positive, got {value!r}")
     return value, note
@@ -117,22 +127,30 @@ def _parse_propeller(raw) -> SpeedTable:
     volts, speeds = raw.get("volts"), raw.get("speed_m_s")
     if not (isinstance(volts, list) and isinstance(speeds, list) and len(volts) == len(speeds)
             and len(volts) >= 1):
-        raise InputError("vehicle file: [propeller] needs lists 'volts' and 'speed_m_s' of equal length")
+        raise InputError(
+            "vehicle file: [propeller] needs lists 'volts' and 'speed_m_s' of equal length")
     for name, seq in (("volts", volts), ("speed_m_s", speeds)):
         for x in seq:
             if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
-                raise InputError(f"vehicle file: [propeller] {name} has a non-finite or non-number entry {x!r}")
-    if any(b <= a for a, b in zip(volts, volts[1:])):
+                raise InputError(
+                    f"vehicle file: [propeller] {name} has a non-finite or non-number entry {x!r}")
+    if any(b <= a for a, b in zip(volts, volts[1:], strict=False)):
         raise InputError("vehicle file: [propeller] volts must be strictly increasing")
     if any(s <= 0 for s in speeds):
-        raise InputError("vehicle file: [propeller] speed_m_s must be positive (Nomoto T is infinite at u = 0)")
-    return SpeedTable(tuple(map(float, volts)), tuple(map(float, speeds)), str(raw.get("evidence", "")))
+        raise InputError(
+            "vehicle file: [propeller] speed_m_s must be positive (Nomoto T is infinite at u = 0)")
+    return SpeedTable(tuple(map(float, volts)), tuple(map(float, speeds)),
+                      str(raw.get("evidence", "")))
 
 
 def parse_vehicle(data: dict, name: str = "", path: str = "") -> Vehicle:
     """Validate a parsed vehicle TOML document and convert it to a :class:`Vehicle`."""
     coeffs: dict[str, float] = {}
     sources: dict[str, str] = {}
+    unknown = sorted(set(data) - set(SECTIONS))
+    if unknown:
+        raise InputError(
+            f"vehicle file: unknown section [{unknown[0]}]; known: {', '.join(SECTIONS)}")
     for section, keys in REQUIRED.items():
         table = data.get(section)
         if not isinstance(table, dict):
@@ -140,7 +158,8 @@ def parse_vehicle(data: dict, name: str = "", path: str = "") -> Vehicle:
         allowed = set(keys) | set(OPTIONAL.get(section, ()))
         unknown = sorted(set(table) - allowed)
         if unknown:
-            raise InputError(f"vehicle file: unknown key [{section}] {unknown[0]}; known: {', '.join(sorted(allowed))}")
+            raise InputError(f"vehicle file: unknown key [{section}] {unknown[0]}; "
+                             f"known: {', '.join(sorted(allowed))}")
         for key in keys:
             if key not in table:
                 raise InputError(f"vehicle file: missing coefficient [{section}] {key}")
@@ -149,12 +168,17 @@ def parse_vehicle(data: dict, name: str = "", path: str = "") -> Vehicle:
     delta_max = coeffs.pop("delta_max")
     u0 = coeffs.pop("u0")
     coeffs.pop("D", None)
-    vname = str(data.get("vehicle", {}).get("name", name or "vehicle"))
-    return Vehicle(vname, coeffs, delta_max, u0, _parse_propeller(data.get("propeller")), sources, path)
+    meta = data.get("vehicle", {})
+    if not isinstance(meta, dict):
+        raise InputError("vehicle file: [vehicle] must be a table (with name = \"...\")")
+    vname = str(meta.get("name", name or "vehicle"))
+    propeller = _parse_propeller(data.get("propeller"))
+    return Vehicle(vname, coeffs, delta_max, u0, propeller, sources, path)
 
 
 def bundled_vehicles() -> list[str]:
-    return sorted(p.name[:-5] for p in resources.files("sptoc.vehicles").iterdir() if p.name.endswith(".toml"))
+    files = resources.files("sptoc.vehicles").iterdir()
+    return sorted(p.name[:-5] for p in files if p.name.endswith(".toml"))
 
 
 def load_vehicle(name_or_path: str | Path = "wl3") -> Vehicle:
@@ -167,10 +191,13 @@ def load_vehicle(name_or_path: str | Path = "wl3") -> Vehicle:
         p = Path(text_name)
         if not p.is_file():
             raise InputError(
-                f"unknown vehicle {text_name!r}: not a bundled vehicle ({', '.join(bundled_vehicles())}) "
-                "and no such file"
+                f"unknown vehicle {text_name!r}: not a bundled vehicle "
+                f"({', '.join(bundled_vehicles())}) and no such file"
             )
-        text, path = p.read_text(encoding="utf-8"), str(p)
+        try:
+            text, path = p.read_text(encoding="utf-8"), str(p)
+        except (OSError, UnicodeDecodeError) as exc:
+            raise InputError(f"vehicle file {p}: cannot be read ({exc})") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -6,7 +6,7 @@ __all__ = ["nomoto_simplified", "nomoto_sway_yaw", "nomoto_scaled", "control_gai
 
 
 def nomoto_simplified(ops, u, L, Iz, rho, N_rdot, N_r, N_delta):
-    """Yaw-only Nomoto K (1/s) and T (s) at surge speed u: (38) with N'_rdot (corrected).
+    """Yaw-only Nomoto K (1/s) and T (s) at surge speed u: (38), corrected (N'_rdot).
 
 K = -N'_delta u/(N'_r l), T = (I'z - N'_rdot) l/(-N'_r u), I'z = Iz/(rho/2 l^5).
 
@@ -17,7 +17,7 @@ K = -N'_delta u/(N'_r l), T = (I'z - N'_rdot) l/(-N'_r u), I'z = Iz/(rho/2 l^5).
 
 
 def nomoto_sway_yaw(ops, u, L, m, Iz, rho, Y_vdot, Y_rdot, Y_r, Y_v, Y_delta, N_rdot, N_vdot, N_r, N_v, N_delta):
-    """Second-order Nomoto parameters of the linearised sway-yaw part of (3) at surge speed u.
+    """Second-order Nomoto parameters of the linearised sway-yaw part of (3) at speed u.
 
 Returns (K, T1, T2, T3, T): r/delta = K (1 + T3 s)/((1 + T1 s)(1 + T2 s)), T1 >= T2, and the
 first-order reduction T = T1 + T2 - T3. K in 1/s, times in s. Real only when the poles are real

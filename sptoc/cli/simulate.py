@@ -1,0 +1,219 @@
+"""Simulate one closed-loop run: a named paper scenario (--scenario NAME, see --list) or a run
+built from options. A scenario's values can be overridden by the same options. A scenario that
+compares several runs (its sweep: perturbations, voltages, MC-ADRC beside SPTOC) runs them all.
+
+Angles in degrees, times in seconds. JSON keys of one run: adjusting_time_s (2 %, from the
+setpoint change), overshoot_deg, first_reversal_s, settle_to_rest_s, rudder_effort (deg s),
+rudder_reversals, disturbance_peak_deg, the run's inputs under "inputs" and the plant's parameters
+under "plant_parameters"; a metric that is undefined in the run is null with its reason under
+"undefined". A multi-run scenario gives {"scenario": NAME, "runs": [...]}."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+from sptoc.cli.common import add_json_arg, add_speed_args, add_vehicle_arg, write_json
+from sptoc.errors import InputError
+
+#: Option -> Scenario field, for the plain overrides.
+_OVERRIDES = {
+    "plant": "plant", "controller": "controller", "step": "step_deg", "volt": "volt",
+    "ts": "ts", "duration": "duration", "t_step": "t_step", "psi0": "psi0_deg",
+    "substeps": "substeps", "disturbance": "disturbance", "dist_t": "dist_t",
+    "dist_deg": "dist_deg", "b_scale": "b_scale", "t_scale": "T_scale",
+    "self_tuning": "self_tuning", "rudder_rate_max": "rudder_rate_max_deg_s",
+}
+#: Runs with more samples than this report progress on stderr.
+PROGRESS_SAMPLES = 50_000
+
+
+def add_arguments(p):
+    p.add_argument("--scenario", metavar="NAME", help="a named paper scenario (see --list)")
+    p.add_argument("--list", action="store_true", help="list the named scenarios and exit")
+    p.add_argument("--plant", metavar="{nomoto,wl3}", help="plant model (default wl3)")
+    p.add_argument("--controller", metavar="{toc,rtoc,mc-adrc,sptoc}",
+                   help="controller (default sptoc)")
+    p.add_argument("--step", type=float, metavar="DEG", help="heading step psi_d - psi0 (deg; default 30)")
+    p.add_argument("--volt", type=float, metavar="V", help="propeller input voltage (default 3)")
+    add_speed_args(p)
+    p.add_argument("--ts", type=float, metavar="S", help="controller sample time (default 0.001 s)")
+    p.add_argument("--duration", type=float, metavar="S", help="end of the run (s)")
+    p.add_argument("--t-step", type=float, metavar="S", help="time of the setpoint change (s)")
+    p.add_argument("--psi0", type=float, metavar="DEG", help="initial heading (deg)")
+    p.add_argument("--substeps", type=int, metavar="N", help="RK4 steps of the plant per sample")
+    p.add_argument("--disturbance", action=argparse.BooleanOptionalAction,
+                   help="sea disturbance tau_rd = b (dist-deg) from --dist-t on")
+    p.add_argument("--dist-t", type=float, metavar="S", help="onset of the disturbance (default 150 s)")
+    p.add_argument("--dist-deg", type=float, metavar="DEG", help="disturbance as a rudder angle (default -5)")
+    p.add_argument("--b-scale", type=float, metavar="X", help="controller's b~ = X b0 (perturbation)")
+    p.add_argument("--T-scale", dest="t_scale", type=float, metavar="X",
+                   help="controller's T~ = X T0 (perturbation)")
+    p.add_argument("--self-tuning", action=argparse.BooleanOptionalAction,
+                   help="schedule the controller on the measured speed (29), (36)")
+    p.add_argument("--rudder-rate-max", type=float, metavar="DEG_S",
+                   help="rudder rate limit (deg/s; default none, as in the paper)")
+    p.add_argument("--reading", action="append", default=[], metavar="FIELD=VALUE",
+                   help="override a reading of sptoc/readings.py, e.g. controller_units=deg (repeatable)")
+    add_vehicle_arg(p)
+    p.add_argument("--path", default="reference", metavar="{reference,fast}",
+                   help="simulation path (default reference)")
+    add_json_arg(p)
+    p.add_argument("--csv", metavar="FILE", help="write the sampled signals as CSV (degrees); "
+                   "a multi-run scenario writes FILE-1.csv, FILE-2.csv, ...")
+    p.add_argument("--npz", metavar="FILE", help="write the sampled signals as NPZ (SI units)")
+    p.add_argument("--plot", metavar="FILE.png", help="plot heading, yaw rate, rudder and estimates")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def _readings(base, items):
+    from dataclasses import fields
+
+    from sptoc.readings import CHOICES
+
+    kw = {}
+    names = [f.name for f in fields(base)]
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or key not in names:
+            raise InputError(f"--reading {item!r}: expected FIELD=VALUE with FIELD one of {', '.join(names)}")
+        if value not in CHOICES[key]:
+            raise InputError(f"--reading {key}={value!r}: choose one of {', '.join(CHOICES[key])}")
+        kw[key] = value
+    return base.with_(**kw)
+
+
+def scenario_from_args(args):
+    """The Scenario the options describe (a named one with overrides, or a custom run)."""
+    from sptoc.scenarios import Scenario, get_scenario
+
+    sc = get_scenario(args.scenario) if args.scenario else Scenario()
+    over = {field: getattr(args, opt) for opt, field in _OVERRIDES.items()
+            if getattr(args, opt, None) is not None}
+    for name in ("step", "volt", "ts", "duration", "t_step", "psi0", "dist_t", "dist_deg",
+                 "b_scale", "t_scale", "rudder_rate_max"):
+        v = getattr(args, name, None)
+        if v is not None and not math.isfinite(v):
+            raise InputError(f"--{name.replace('_', '-')} must be a finite number, got {v!r}")
+    if args.vehicle != sc.vehicle:
+        over["vehicle"] = args.vehicle
+    if args.speed_kn is not None or args.speed_m_s is not None:
+        from sptoc.cli.common import speed_m_s
+        from sptoc.vehicle import load_vehicle
+
+        over["speed_m_s"] = speed_m_s(args, load_vehicle(over.get("vehicle", sc.vehicle)))
+    if args.reading:
+        over["readings"] = _readings(sc.readings, args.reading)
+    if over and sc.sweep:
+        over["sweep"] = _sweep_without(sc.sweep, over)
+    return sc.with_(**over)
+
+
+def _sweep_without(sweep, over) -> tuple[dict, ...]:
+    """The sweep with the overridden fields removed from each run (an option wins over the
+    sweep), runs that became equal merged; a single remaining run is no sweep."""
+    runs: list[dict] = []
+    for o in sweep:
+        kept = {k: v for k, v in o.items() if k not in over}
+        if kept not in runs:
+            runs.append(kept)
+    return tuple(runs) if len(runs) > 1 else ()
+
+
+def _progress(label: str, quiet: bool):
+    if quiet:
+        return None
+    state = {"next": 0.1}
+
+    def report(frac):
+        if frac >= state["next"]:
+            print(f"sptoc simulate: {label}: {int(round(frac * 100))} %", file=sys.stderr)
+            state["next"] += 0.1
+    return report
+
+
+def _numbered(path: str, i: int, n: int) -> str:
+    if n == 1:
+        return path
+    p = Path(path)
+    return str(p.with_name(f"{p.stem}-{i}{p.suffix}"))
+
+
+def run(args) -> int:
+    from sptoc.scenarios import SCENARIOS
+    from sptoc.simulation import PATHS, simulate
+
+    if args.list:
+        for name, sc in SCENARIOS.items():
+            print(f"{name:20s} {sc.description}")
+        return 0
+    if args.path not in PATHS:
+        raise InputError(f"unknown --path {args.path!r}; choose one of: {', '.join(PATHS)}")
+    sc = scenario_from_args(args)
+    runs = sc.runs()
+    for r in runs:
+        r.check()
+    results = []
+    for i, r in enumerate(runs, 1):
+        label = f"{r.name} run {i}/{len(runs)} ({r.label})" if len(runs) > 1 else r.name
+        long = r.duration / r.ts > PROGRESS_SAMPLES
+        results.append(simulate(r, args.path, _progress(label, args.quiet or not long)))
+    docs = [res.to_json_dict() for res in results]
+    write_json(docs[0] if len(docs) == 1 else {"scenario": sc.name, "runs": docs}, args.json)
+    for i, res in enumerate(results, 1):
+        if args.csv:
+            res.to_csv(_numbered(args.csv, i, len(results)))
+        if args.npz:
+            res.to_npz(_numbered(args.npz, i, len(results)))
+    if args.plot:
+        plot(results, args.plot)
+    if not args.json:
+        for d in docs:
+            adj = d["adjusting_time_s"]
+            print(f"{d['scenario']} {d['label']}: adjusting time "
+                  f"{'undefined' if adj is None else f'{adj:.3f} s'}, overshoot {d['overshoot_deg']:.3f} deg",
+                  file=sys.stderr)
+    return 0
+
+
+def plot(results, path: str) -> None:
+    """Heading, yaw rate (with r^), rudder, and f^ / fuzzy weights where present (Agg, PNG)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from sptoc.units import deg
+
+    has_w = any("w_pd" in r.signals for r in results)
+    has_f = any("f_hat" in r.signals for r in results)
+    panels = ["heading", "rate", "rudder"] + (["f_hat"] if has_f else []) + (["weights"] if has_w else [])
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.2 * len(panels)), sharex=True, squeeze=False)
+    ax = dict(zip(panels, axes[:, 0]))
+    for res in results:
+        name = f"{res.scenario.controller} {res.scenario.label}".strip()
+        ax["heading"].plot(res.t, deg(res.psi), label=name)
+        ax["rate"].plot(res.t, deg(res.r), label=f"r {name}")
+        if "r_hat" in res.signals:
+            ax["rate"].plot(res.t, deg(res.signals["r_hat"]), "--", label=f"r^ {name}")
+        ax["rudder"].plot(res.t, deg(res.delta), label=name)
+        if "f_hat" in res.signals:
+            ax["f_hat"].plot(res.t, deg(res.signals["f_hat"]), label=name)
+        if "w_pd" in res.signals:
+            ax["weights"].plot(res.t, res.signals["w_pd"], label=f"w_PD {name}")
+            ax["weights"].plot(res.t, res.signals["w_rt"], label=f"w_RT {name}")
+    ax["heading"].plot(results[0].t, deg(results[0].psi_d), "k:", label="psi_d")
+    labels = {"heading": "heading psi (deg)", "rate": "yaw rate (deg/s)", "rudder": "rudder delta (deg)",
+              "f_hat": "f^ (deg/s^2)", "weights": "strength coefficient"}
+    for key, a in ax.items():
+        a.set_ylabel(labels[key])
+        a.grid(True, alpha=0.3)
+        a.legend(fontsize=7, loc="best")
+    axes[-1, 0].set_xlabel("time (s)")
+    fig.suptitle(results[0].scenario.name)
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
