@@ -11,7 +11,7 @@ from __future__ import annotations
 import sympy as sp
 
 from derivations.codegen import Law
-from derivations.record import Equation, Section, is_zero, verdict_of
+from derivations.record import Equation, Section, verdict_of
 
 x, psi_d, psi_s0 = sp.symbols("x psi_d psi_s0", real=True)
 p1, p2, shoulder = sp.symbols("p1 p2 shoulder", positive=True)
@@ -53,7 +53,7 @@ def memberships_of(v, p1_, p2_, shoulder_):
 def _sum_on_breakpoints(p1_, p2_, shoulder_):
     """Sum of the five memberships at every breakpoint of [-1, 1] (and the midpoints)."""
     pts = [-1, -p2_, -p1_, 0, p1_, p2_, 1]
-    pts = pts + [(a + b) / 2 for a, b in zip(pts, pts[1:])]
+    pts = pts + [(a + b) / 2 for a, b in zip(pts, pts[1:], strict=False)]
     return [_settle(sum(memberships_of(v, p1_, p2_, shoulder_))) for v in pts]
 
 
@@ -73,7 +73,7 @@ def _settle(e):
 def build() -> Section:
     eqs: list[Equation] = []
 
-    # --- (35) the practical domain of psi_e -------------------------------------------------------
+    # --- (35) the practical domain of psi_e ------------------------------------------------------
     psi_e0 = sp.Abs(psi_d - psi_s0)
     start = (psi_d - psi_s0) / psi_e0  # normalised error at the instant the set-point changes
     eqs.append(Equation(
@@ -89,7 +89,7 @@ def build() -> Section:
              "(a 350 deg command from 0 deg is a -10 deg turn), as for $\\psi_e$ itself.",
     ))
 
-    # --- (36) r_max scales with u -------------------------------------------------------------------
+    # --- (36) r_max scales with u ----------------------------------------------------------------
     r_ss = K0 * (u / u0) * dmax  # steady yaw rate K delta_max of (4) at full rudder, K from (6)
     rmax_36 = u / u0 * rmax0
     eqs.append(Equation(
@@ -104,7 +104,7 @@ def build() -> Section:
              "$u_0$.",
     ))
 
-    # --- (37) the blend ------------------------------------------------------------------------------
+    # --- (37) the blend --------------------------------------------------------------------------
     blend = (w_pd * u_pd + w_rt * u_rt) / (w_pd + w_rt)
     theta = w_rt / (w_pd + w_rt)
     convex = u_pd + theta * (u_rt - u_pd)
@@ -114,7 +114,8 @@ def build() -> Section:
         derived=_tex(sp.Eq(sp.Symbol("u_{sp}"), convex)) + r",\quad \theta = " + _tex(theta),
         verdict=verdict_of(blend, convex),
         note="A convex combination for non-negative weights with $\\omega_{PD} + \\omega_{RT} > "
-             "0$ ($0 \\le \\theta \\le 1$), so $|u_{sp}| \\le \\max(|u_{PD}|, |u_{RT}|)$: the blend "
+             "0$ ($0 \\le \\theta \\le 1$), so $|u_{sp}| \\le \\max(|u_{PD}|, |u_{RT}|)$: the "
+             "blend "
              "never exceeds the rudder range of its two laws. It is undefined where no rule "
              "fires ($\\omega_{PD} = \\omega_{RT} = 0$); the runtime must not reach that case.",
     ))
@@ -130,11 +131,14 @@ def build() -> Section:
             domain=(("w_pd", 0.01, 1.0), ("w_rt", 0.01, 1.0), ("u_pd", -0.5, 0.5),
                     ("u_rt", -0.5, 0.5))),
         Law("memberships", (x, p1, p2, shoulder), (nb, ns, z, ps, pb), "Sec. III-C, Fig. 9",
-            "Triangular memberships (NB, NS, Z, PS, PB) of the normalised input x in [-1, 1], peaks "
+            "Triangular memberships (NB, NS, Z, PS, PB) of the normalised input x in [-1, 1], "
+            "peaks "
             "(-p2, -p1, 0, p1, p2), 0 < p1 < p2 < 1. Inner sets are triangles between neighbouring "
-            "peaks; shoulder = 1.0 makes NB = 1 for x <= -p2 and PB = 1 for x >= p2, shoulder = 0.0 "
+            "peaks; shoulder = 1.0 makes NB = 1 for x <= -p2 and PB = 1 for x >= p2, shoulder = "
+            "0.0 "
             "makes NB, PB triangles that fall to 0 at x = -1, +1 (Readings.outer_mf).",
-            domain=(("x", -1.2, 1.2), ("p1", 0.05, 0.3), ("p2", 0.35, 0.9), ("shoulder", 0.0, 1.0))),
+            domain=(("x", -1.2, 1.2), ("p1", 0.05, 0.3), ("p2", 0.35, 0.9),
+                    ("shoulder", 0.0, 1.0))),
     ]
     return Section(
         module="fuzzy",
@@ -161,7 +165,8 @@ def _memberships_md(nb, ns, z, ps, pb) -> str:
         "Five triangular sets on the normalised domain $[-1, 1]$ (quantisation factors "
         "$1/\\psi_{e0}$ and $1/r_{\\max}$), peaks $(-p_2, -p_1, 0, p_1, p_2)$: "
         "$(p_1, p_2) = (0.15, 0.3)$ for $\\psi_e$ and $(0.25, 0.5)$ for $\\hat r$. With "
-        "$\\mathrm{tri}(x; l, m, h) = \\max(0, \\min(\\frac{x - l}{m - l}, \\frac{h - x}{h - m}))$:",
+        "$\\mathrm{tri}(x; l, m, h) = \\max(0, \\min(\\frac{x - l}{m - l}, "
+        "\\frac{h - x}{h - m}))$:",
         "",
         f"$$ Z = {_tex(z)},\\quad PS = {_tex(ps)} $$",
         "",
@@ -176,9 +181,9 @@ def _memberships_md(nb, ns, z, ps, pb) -> str:
         "a/(a+b+c)$, $p_2 = (a+b)/(a+b+c)$, $a, b, c > 0$) and for both sets of peaks of the "
         "paper, at the breakpoints and the midpoints: all sums are 1. With triangular outer sets "
         "the sum is 1 only on $[-p_2, p_2]$ and falls linearly to 0 at $\\pm 1$ (for $\\psi_e$: "
-        f"{', '.join(str(v) for v in tri_edge)} at the same points), so at $|x| = 1$ no rule of that "
-        "input fires and (37) would be 0/0: with triangles the runtime must keep inputs inside "
-        "$(-1, 1)$.",
+        f"{', '.join(str(v) for v in tri_edge)} at the same points), so at $|x| = 1$ no rule of "
+        "that input fires and (37) would be 0/0: with triangles the runtime must keep inputs "
+        "inside $(-1, 1)$.",
     ])
 
 

@@ -95,7 +95,7 @@ def build() -> Section:
     eqs.append(Equation(
         "21", "fal: power function with a linear region",
         printed=_tex(sp.Eq(sp.Function("fal")(e, alpha, sigma), fal)),
-        derived=(r"\mathrm{fal}(\pm\sigma^{\pm}) = \pm\sigma^\alpha\ \text{(both branches)},\quad "
+        derived=(r"\text{both branches at } e = \pm\sigma:\ \pm\sigma^\alpha,\quad "
                  r"\mathrm{fal}(-e) = -\mathrm{fal}(e)"),
         verdict="confirmed" if continuous and odd else "erratum",
         note="At $|e| = \\sigma$ both branches equal $\\sigma^\\alpha\\,\\mathrm{sgn}(e)$, so fal "
@@ -105,7 +105,7 @@ def build() -> Section:
              "there, with equivalent gains $l_i = \\beta_i\\sigma_i^{\\alpha_i - 1}$.",
     ))
 
-    # --- (20) RESO: error dynamics ------------------------------------------------------------------
+    # --- (20) RESO: error dynamics ---------------------------------------------------------------
     poly20, A20 = _error_charpoly(1, 0, lambda r_: 0)
     stable20 = _hurwitz2(poly20)
     eqs.append(Equation(
@@ -118,12 +118,12 @@ def build() -> Section:
         verdict="confirmed" if stable20 == sp.true else "erratum",
         note="Against the plant $\\dot r = f + \\tilde b\\delta$ ($f$ the total disturbance, "
              "$\\tilde r = r$), the errors $e_r = \\hat r - r$, $e_f = \\hat f - f$ obey "
-             f"$\\dot{{\\mathbf e}} = {_tex(A20)}\\,\\mathbf e - (0, \\dot f)^T$, independent of the "
-             "control (separation). The Hurwitz conditions $l_1 > 0$, $l_2 > 0$ hold for all "
+             f"$\\dot{{\\mathbf e}} = {_tex(A20)}\\,\\mathbf e - (0, \\dot f)^T$, independent of "
+             "the control (separation). The Hurwitz conditions $l_1 > 0$, $l_2 > 0$ hold for all "
              "positive $\\beta_i$: the printed sign convention of (20) is stable.",
     ))
 
-    # --- (22) MC-RESO: both sign conventions -----------------------------------------------------------
+    # --- (22) MC-RESO: both sign conventions -----------------------------------------------------
     def plant(r_):
         return -r_ / T  # f0 = -r/T~ of Remark 2, the known part (18)
 
@@ -205,8 +205,11 @@ def _table6_md(poly_fixed, poly_printed) -> str:
     g = TABLE6
     lv = {l1: g["beta1"] * g["sigma1"] ** (g["alpha1"] - 1),
           l2: g["beta2"] * g["sigma2"] ** (g["alpha2"] - 1), T: T0}
-    roots = sorted((complex(x) for x in sp.Poly(poly_fixed.as_expr().subs(lv), s).nroots()), key=lambda z: z.real)
-    roots_p = sorted((complex(x) for x in sp.Poly(poly_printed.as_expr().subs(lv), s).nroots()), key=lambda z: z.real)
+    def poles(poly):
+        return sorted((complex(x) for x in sp.Poly(poly.as_expr().subs(lv), s).nroots()),
+                      key=lambda z: z.real)
+
+    roots, roots_p = poles(poly_fixed), poles(poly_printed)
     p2, p1 = (-x.real for x in roots)  # fast, slow
     a1 = float(lv[l1] + 1 / T0)
     wn, zeta = math.sqrt(lv[l2]), a1 / (2 * math.sqrt(lv[l2]))
@@ -225,8 +228,8 @@ def _table6_md(poly_fixed, poly_printed) -> str:
         f"$\\beta_1 = {g['beta1']}$, $\\alpha_1 = {g['alpha1']}$, $\\sigma_1 = {g['sigma1']}$, "
         f"$\\beta_2 = {g['beta2']}$, $\\alpha_2 = {g['alpha2']}$, $\\sigma_2 = {g['sigma2']}$, "
         f"$\\tilde T = {T0}$ s: $l_1 = \\beta_1\\sigma_1^{{\\alpha_1-1}} = {lv[l1]:.3f}$ 1/s, "
-        f"$l_2 = \\beta_2\\sigma_2^{{\\alpha_2-1}} = {lv[l2]:.3f}$ 1/s$^2$ (the same numbers in rad "
-        "or deg: only the width $\\sigma$ of the linear region changes with the unit).",
+        f"$l_2 = \\beta_2\\sigma_2^{{\\alpha_2-1}} = {lv[l2]:.3f}$ 1/s$^2$ (the same numbers "
+        "in rad or deg: only the width $\\sigma$ of the linear region changes with the unit).",
         "",
         "| quantity | value |",
         "|---|---|",

@@ -45,7 +45,7 @@ def build() -> Section:
     eqs: list[Equation] = []
     fs = f_s_of(r, b, T, dmax, gamma)
 
-    # --- (31): f_s = f_T - sgn(r) y_s with K = b T --------------------------------------------
+    # --- (31): f_s = f_T - sgn(r) y_s with K = b T -----------------------------------------------
     fT_b = f_T_of(r, b * T, T, dmax)  # b = K/T  =>  K = b T, K T = b T^2
     relation = fT_b - sp.sign(r) * y_s
     eqs.append(Equation(
@@ -59,7 +59,7 @@ def build() -> Section:
              "$r$ axis ($\\psi_e = l_T(r) + \\mathrm{sgn}(r)y_s$), so braking starts earlier.",
     ))
 
-    # --- (32): the regions ---------------------------------------------------------------------
+    # --- (32): the regions -----------------------------------------------------------------------
     law = dmax * sat(x)
     ok32 = law.subs(x, 1 + p) == dmax and law.subs(x, -1 - p) == -dmax
     arg = gamma * (fs + psi_e)
@@ -75,7 +75,7 @@ def build() -> Section:
              "$x$.",
     ))
 
-    # --- (30): continuity, the jump at r = 0, the slab --------------------------------------------
+    # --- (30): continuity, the jump at r = 0, the slab -------------------------------------------
     lim_plus = sp.limit(arg.subs(r, p), p, 0, "+")
     lim_minus = sp.limit(arg.subs(r, -p), p, 0, "+")
     jump = sp.simplify(lim_plus - lim_minus)
@@ -104,8 +104,9 @@ def build() -> Section:
              "\\delta_{\\max}$ compares an angle with the dimensionless limit 1 of sat: for "
              "$r > 0$ the slab $U$ is $\\sigma = \\psi_e + f_T(r) \\in$ "
              f"$[{_tex(edges[0])}, {_tex(edges[1])}]$, whose inner edge lies on the "
-             "time-optimal curve ($\\sigma = 0$) only if $\\gamma y_s = 1$ (i.e. $y_s = 1/\\gamma$, "
-             "or a sat limited at $\\delta_{\\max}$ instead of $\\delta_{\\max}\\,\\mathrm{sat}_1$). "
+             "time-optimal curve ($\\sigma = 0$) only if $\\gamma y_s = 1$ (i.e. $y_s = "
+             "1/\\gamma$, or a sat limited at $\\delta_{\\max}$ instead of "
+             "$\\delta_{\\max}\\,\\mathrm{sat}_1$). "
              f"With $\\gamma = 20$ (Table 7) and $\\delta_{{\\max}} = {rad:.4f}$ rad the slab is "
              f"$\\sigma \\in [{(rad - 1) / GAMMA_TABLE7:.4f}, {(rad + 1) / GAMMA_TABLE7:.4f}]$ rad "
              "and straddles $l_T$; with $\\delta_{\\max} = 24$ deg it is $\\sigma \\in "
@@ -114,7 +115,7 @@ def build() -> Section:
              "factor $180/\\pi \\approx 57$ (0.1 rad = 5.7 deg against 0.1 deg).",
     ))
 
-    # --- (33): robust RTOC --------------------------------------------------------------------------
+    # --- (33): robust RTOC -----------------------------------------------------------------------
     eqs.append(Equation(
         "33", "robust RTOC with the MC-RESO estimates",
         printed=r"u_{RT} = \delta_{\max}\,\mathrm{sat}[\gamma(f_s(\hat r) + \psi_e)],\quad "
@@ -132,7 +133,8 @@ def build() -> Section:
     laws = [
         Law("f_s", (r, b, T, dmax, gamma), fs_law, "(31)",
             "RTOC switching function f_s(r) (31): sgn(r) (T^2 b delta_max ln(1 + |r|/(T b "
-            "delta_max)) - y_s) - T r, y_s = delta_max/gamma; equals f_T(r) - sgn(r) y_s with K = b T.",
+            "delta_max)) - y_s) - T r, y_s = delta_max/gamma; equals f_T(r) - sgn(r) y_s with "
+            "K = b T.",
             domain=_DOMAIN[1:]),
         Law("rtoc_u", (psi_e, r, b, T, dmax, gamma), dmax * sat(gamma * (fs_law + psi_e)),
             "(30), (33)",

@@ -8,8 +8,6 @@ law (25) is then shown to keep its damping at every speed.
 
 from __future__ import annotations
 
-import math
-
 import sympy as sp
 
 from derivations.codegen import Law
@@ -44,7 +42,7 @@ def sat_of(x_, limit_):
 def build() -> Section:
     eqs: list[Equation] = []
 
-    # --- (19): b = K/T from (6) --------------------------------------------------------------------
+    # --- (19): b = K/T from (6) ------------------------------------------------------------------
     K_u, T_u = K0 * u / u0, T0 * u0 / u  # (6), checked in derivations/nomoto.py
     b_derived = sp.simplify(K_u / T_u)
     b0_19 = K0 / (T0 * u0**2)  # the definition printed after (19)
@@ -59,7 +57,7 @@ def build() -> Section:
              "$b_0$ defined after (19). That $b_0$ is not the one Sec. IV and (29) use: see (29).",
     ))
 
-    # --- (23) -> (24): the compensated plant ------------------------------------------------------
+    # --- (23) -> (24): the compensated plant -----------------------------------------------------
     u_s = u_c - f_hat / b                            # (23)
     rdot_18 = -r / T + f1 + b * u_s                  # (18) with f0 = -r/T~ and delta = u_s
     rdot_24 = sp.expand(rdot_18.subs(f_hat, f1))     # perfect estimate f_hat = f1
@@ -75,7 +73,7 @@ def build() -> Section:
              "hold.",
     ))
 
-    # --- (26)-(27): transfer function of (24) ----------------------------------------------------------
+    # --- (26)-(27): transfer function of (24) ----------------------------------------------------
     Psi, R, U = sp.symbols("Psi R U")
     sol = sp.solve([s * Psi - R, s * R - (-R / T + b * U)], [Psi, R], dict=True)[0]
     G = sp.factor(sol[Psi] / U)
@@ -102,7 +100,7 @@ def build() -> Section:
              "quantity (a notation slip), the plant pole $1/\\tilde T$, not a natural frequency.",
     ))
 
-    # --- (28): controller scaling ------------------------------------------------------------------
+    # --- (28): controller scaling ----------------------------------------------------------------
     sb = sp.Symbol("sbar")  # normalised frequency s/omega_p
     # loop gain of (25) around (26): K_r Gbar(s/w_p) (kp + kd s); the normalised design is
     # (kp_bar + kd_bar sbar) Gbar(sbar), Gbar = 1/(sbar (sbar + 1)): equal for s = w_p sbar
@@ -123,7 +121,7 @@ def build() -> Section:
              "the closed-loop poles, as for $k_p + k_d s$.",
     ))
 
-    # --- (29): self-tuning -------------------------------------------------------------------------------
+    # --- (29): self-tuning -----------------------------------------------------------------------
     b_29, T_29 = b0 * (u / u0) ** 2, T0 * u0 / u  # (29), first line, with b0 = K0/T0
     at_speed = {K_r: (T**2 * b).subs({T: T_29, b: b_29}), w_p: (1 / T).subs(T, T_29)}
     kp_u, kd_u = (sp.simplify(g.subs(at_speed)) for g in (gains[kp], gains[kd]))
@@ -161,7 +159,8 @@ def build() -> Section:
 
     laws = [
         Law("sat", (x, limit), sat_of(x, limit), "(23), (33), (34)",
-            "Saturation sat(x) = clip(x, -limit, limit) (the rudder limit delta_max in (23), (33), (34)).",
+            "Saturation sat(x) = clip(x, -limit, limit) (the rudder limit delta_max in (23), "
+            "(33), (34)).",
             domain=(("limit", 0.1, 1.0),)),
         Law("pd_u", (psi_e, r_hat, kp, kd), kp * psi_e - kd * r_hat, "(25), (34)",
             "PD law (25)/(34): u_0 = kp psi_e - kd r_hat.",

@@ -32,14 +32,22 @@ _NAMES = {lam1: r"\lambda_1", lam2: r"\lambda_2", dmax: r"\delta_{\max}", psi_e0
 #: unrounded values that (38) gives with rho = 1025 kg/m^3 and u0 = 1.04 m/s (see
 #: sptoc/vehicles/wl3.toml and derivations/nomoto.py).
 PAPER_KT = (0.194, 0.695)
-UNROUNDED_KT = (0.19393, 0.6953)
+UNROUNDED_KT = (0.193935, 0.695285)
 #: Sec. IV-A: delta_max = 24 deg, a 30 deg step from rest; the paper's reported numbers.
 STEP_DEG, DMAX_DEG = 30.0, 24.0
-PAPER_SWITCH_S, PAPER_SWITCH_PSI_DEG, PAPER_SWITCH_R_DEG_S, PAPER_ADJUST_S = 6.927, 0.997, 4.654, 7.026
+PAPER_SWITCH_S, PAPER_SWITCH_PSI_DEG, PAPER_SWITCH_R_DEG_S = 6.927, 0.997, 4.654
+PAPER_ADJUST_S = 7.026
 
 
 def _tex(e) -> str:
     return sp.latex(e, symbol_names=_NAMES)
+
+
+def _display(e):
+    """A readable form of a locus for the docs: the log-free terms collected and cancelled."""
+    terms = sp.Add.make_args(sp.expand(e, deep=False, log=False))
+    logs = [a for a in terms if a.has(sp.log)]
+    return sp.Add(sp.cancel(sp.Add(*(a for a in terms if not a.has(sp.log)))), *logs)
 
 
 def _log_normal(e):
@@ -82,7 +90,7 @@ def _locus(u):
 def build() -> Section:
     eqs: list[Equation] = []
 
-    # --- (4) -> (8): the state equations ---------------------------------------------------
+    # --- (4) -> (8): the state equations ---------------------------------------------------------
     nomoto = sp.Eq(T * sp.Symbol("rdot") + r, K * delta)
     rdot = sp.solve(nomoto, sp.Symbol("rdot"))[0]
     # x1 = psi_d - psi (psi_d constant), x2 = r:  x1' = -psi' = -r,  x2' = r'
@@ -98,7 +106,7 @@ def build() -> Section:
              "$\\dot x_1 = -r$ and (4) solved for $\\dot r$ give exactly the printed system.",
     ))
 
-    # --- (9) Hamiltonian ---------------------------------------------------------------------
+    # --- (9) Hamiltonian -------------------------------------------------------------------------
     lam = sp.Matrix([lam1, lam2])
     H = sp.expand(1 + (lam.T * f_derived)[0])  # running cost 1 (J = t_f) plus lambda^T f
     H_printed = 1 - lam1 * x2 + lam2 * (-x2 / T + K / T * delta)
@@ -108,7 +116,7 @@ def build() -> Section:
         note="$H = L + \\lambda^T f$ with the running cost $L = 1$ of $J = t_f$.",
     ))
 
-    # --- (10) costate equations --------------------------------------------------------------
+    # --- (10) costate equations ------------------------------------------------------------------
     costate_rhs = sp.Matrix([-sp.diff(H, x1), -sp.diff(H, x2)])
     costate_printed = sp.Matrix([0, lam1 + lam2 / T])
     eqs.append(Equation(
@@ -119,7 +127,7 @@ def build() -> Section:
         note="$\\dot\\lambda = -\\partial H/\\partial x$.",
     ))
 
-    # --- (11) their solution by dsolve -------------------------------------------------------
+    # --- (11) their solution by dsolve -----------------------------------------------------------
     L1, L2 = sp.Function("lambda1"), sp.Function("lambda2")
     sol = sp.dsolve([sp.Eq(L1(t).diff(t), costate_rhs[0].subs({lam1: L1(t), lam2: L2(t)})),
                      sp.Eq(L2(t).diff(t), costate_rhs[1].subs({lam1: L1(t), lam2: L2(t)}))],
@@ -134,7 +142,8 @@ def build() -> Section:
         {lam1: lam_printed[0], lam2: lam_printed[1]})
     eqs.append(Equation(
         "11", "costates", printed=_tex(lam_printed), derived=_tex(lam_derived),
-        verdict="confirmed" if is_zero(lam_printed - lam_derived) and is_zero(residual) else "erratum",
+        verdict=("confirmed" if is_zero(lam_printed - lam_derived) and is_zero(residual)
+                 else "erratum"),
         note="`dsolve` of (10) gives the printed family once its two constants are renamed "
              "($\\lambda_1 = C_1$, $C_2$ the coefficient of $e^{t/T}$); the printed form also "
              "satisfies (10) identically. $\\dot\\lambda_2 = (C_2/T)e^{t/T}$ has the constant "
@@ -142,7 +151,7 @@ def build() -> Section:
              "one rudder reversal.",
     ))
 
-    # --- (12) the minimising control ---------------------------------------------------------
+    # --- (12) the minimising control -------------------------------------------------------------
     dH = sp.diff(H, delta)  # H is affine in delta: dH/ddelta = lambda2 K/T does not involve delta
     assert sp.diff(dH, delta) == 0
     delta_star = -dmax * sp.sign(dH)  # the minimum of an affine function over [-dmax, dmax]
@@ -152,14 +161,15 @@ def build() -> Section:
         "12", "the control that minimises H", printed=_tex(law12),
         derived=_tex(sp.Eq(sp.Symbol(r"\delta^*"), delta_star)),
         verdict="confirmed" if ok12 else "erratum",
-        note="$H$ is affine in $\\delta$ with slope $\\partial H/\\partial\\delta = \\lambda_2 K/T$, "
+        note="$H$ is affine in $\\delta$ with slope $\\partial H/\\partial\\delta = "
+             "\\lambda_2 K/T$, "
              "so its minimum over $|\\delta|\\le\\delta_{\\max}$ is at $\\delta^* = "
              "-\\delta_{\\max}\\,\\mathrm{sgn}(\\lambda_2 K/T)$; with $K/T > 0$ this is "
              "$+\\delta_{\\max}$ for $\\lambda_2 < 0$ and $-\\delta_{\\max}$ for $\\lambda_2 > 0$, "
              "as printed (checked on each sign branch).",
     ))
 
-    # --- (13) phase locus under +delta_max -----------------------------------------------------
+    # --- (13) phase locus under +delta_max -------------------------------------------------------
     x1_plus = _locus(dmax)
     x1_13 = sp.solve(x1 / T - x2 - K * dmax * sp.log((x2 - K * dmax) / C3) - C4, x1)[0]
     x1_13 = x1_13.subs({C3: x20 - K * dmax, C4: x10 / T - x20})
@@ -167,7 +177,7 @@ def build() -> Section:
         "13", "phase locus under delta = +delta_max",
         printed=r"\frac{1}{T}x_1 - x_2 - K\delta_{\max}\ln\frac{x_2 - K\delta_{\max}}{C'_3} = C'_4,"
                 r"\quad C'_3 = x_{20} - K\delta_{\max},\ C'_4 = \frac{x_{10}}{T} - x_{20}",
-        derived=_tex(sp.Eq(x1, x1_plus)),
+        derived=_tex(sp.Eq(x1, _display(x1_plus))),
         verdict="confirmed" if _same_function(x1_plus, x1_13, x2, x20) else "erratum",
         note="Solving (8) with $\\delta = \\delta_{\\max}$ from $(x_{10}, x_{20})$ by `dsolve` "
              "gives $x_2(t) = K\\delta_{\\max} + (x_{20} - K\\delta_{\\max})e^{-t/T}$; solving "
@@ -185,7 +195,7 @@ def build() -> Section:
         "14", "switching curve l1 (reaches the origin under +delta_max, x2 <= 0)",
         printed=r"x_1 - Tx_2 - KT\delta_{\max}\ln\left(1 - \frac{x_2}{K\delta_{\max}}\right) = 0,"
                 r"\quad x_2 \le 0",
-        derived=_tex(sp.Eq(x1, l1_curve)),
+        derived=_tex(sp.Eq(x1, _display(l1_curve))),
         verdict="confirmed" if _same_function(l1_curve, l1_printed, x2, 0) else "erratum",
         note="(13) with $x_{10} = x_{20} = 0$. Under $+\\delta_{\\max}$, $x_2$ rises towards "
              "$K\\delta_{\\max}$, so the arc that ends at the origin has $x_2 \\le 0$ before it.",
@@ -196,14 +206,15 @@ def build() -> Section:
                for s in (1, -1))
     eqs.append(Equation(
         "15", "complete switching curve l_T = l1 U l2",
-        printed=_tex(sp.Eq(x1, lT_printed)), derived=_tex(sp.Eq(x1, lT_derived)),
+        printed=_tex(sp.Eq(x1, lT_printed)),
+        derived=_tex(sp.Eq(x1, sp.Piecewise(*((_display(v), c) for v, c in lT_derived.args)))),
         verdict="confirmed" if ok15 else "erratum",
         note="$l_2$ is the $-\\delta_{\\max}$ locus through the origin (derived the same way, "
              "not by symmetry) for $x_2 \\ge 0$. The printed one-line form equals the derived "
              "piecewise curve on each sign branch of $x_2$.",
     ))
 
-    # --- (16)/(17) the TOC law ---------------------------------------------------------------------
+    # --- (16)/(17) the TOC law -------------------------------------------------------------------
     fT_derived = -lT_derived.subs(x2, r)  # sigma = psi_e - l_T(r) = psi_e + f_T(r)
     fT_printed = f_T_of(r, K, T, dmax)
     ok17 = all(_same_function(fT_derived.subs(r, s * p), fT_printed.subs(r, s * p), p, 0)
@@ -222,13 +233,15 @@ def build() -> Section:
         note="$l_T$ is the graph $\\psi_e = l_T(r)$ of a continuous function, so it splits the "
              "plane into two connected sets on which $\\sigma = \\psi_e - l_T(r)$ has one sign. "
              "At rest with $\\psi_e > 0$ ($\\sigma > 0$) the heading must increase, i.e. "
-             "$\\delta = +\\delta_{\\max}$ ($K > 0$): so $S^+ = \\{\\sigma > 0\\}$. The closed-form "
-             "minimum time below confirms it (first arc $+\\delta_{\\max}$ from $S^+$).",
+             "$\\delta = +\\delta_{\\max}$ ($K > 0$): so $S^+ = \\{\\sigma > 0\\}$. The "
+             "closed-form minimum time (after the equations) confirms it (first arc "
+             "$+\\delta_{\\max}$ from $S^+$).",
     ))
     eqs.append(Equation(
         "17", "TOC law delta = delta_max sgn(psi_e + f_T(r)), f_T = -l_T",
         printed=_tex(sp.Eq(sp.Function("f_T")(r), fT_printed)),
-        derived=_tex(sp.Eq(sp.Function("f_T")(r), fT_derived)),
+        derived=_tex(sp.Eq(sp.Function("f_T")(r), sp.Piecewise(
+            *((_display(-v.subs(x2, r)), c.subs(x2, r)) for v, c in lT_derived.args)))),
         verdict="confirmed" if ok17 and all(v == 0 for v in dsigma.values()) else "erratum",
         note="$f_T = -l_T$ on each sign branch, so $\\mathrm{sgn}(\\psi_e + f_T(r))$ is the "
              "sign of $\\sigma$ and (17) equals (16) everywhere except on $l_T$ itself, where "
@@ -241,7 +254,7 @@ def build() -> Section:
              "chattering the paper attributes to \"the infinite slope of $f_T$\" (Sec. III-B).",
     ))
 
-    # --- (39) relaxed stop -------------------------------------------------------------------------
+    # --- (39) relaxed stop -----------------------------------------------------------------------
     toc39 = sp.Piecewise((0, sp.And(sp.Abs(psi_e) <= psi_tol, sp.Abs(r) <= r_tol)),
                          (dmax * sp.sign(psi_e + fT_printed), True))
     eqs.append(Equation(
@@ -258,24 +271,28 @@ def build() -> Section:
              "intended box around the origin needs the absolute values. $f(r)$ is $f_T$ of (17).",
     ))
 
-    # --- closed-form minimum time (one switch) ----------------------------------------------------
+    # --- closed-form minimum time (one switch) ---------------------------------------------------
     times = _minimum_time()
 
     laws = [
         Law("nomoto_rhs", (r, delta, K, T), (r, rdot),
-            "(4)", "First-order Nomoto model (4) in state form: (dpsi/dt, dr/dt) = (r, (K delta - r)/T).",
+            "(4)", "First-order Nomoto model (4) in state form: (dpsi/dt, dr/dt) = (r, (K delta "
+            "- r)/T).",
             domain=(("K", 0.05, 1.0), ("T", 0.2, 2.0))),
         Law("hamiltonian", (x2, delta, lam1, lam2, K, T), H, "(9)",
-            "Hamiltonian (9) of the time-optimal problem (8): H = 1 - lam1 x2 + lam2 (-x2 + K delta)/T.",
+            "Hamiltonian (9) of the time-optimal problem (8): H = 1 - lam1 x2 + lam2 (-x2 + K "
+            "delta)/T.",
             domain=(("K", 0.05, 1.0), ("T", 0.2, 2.0))),
         Law("costates", (t, C1, C2, T), tuple(lam_printed), "(11)",
             "Costates (11), the solution of (10): lam1 = C1, lam2 = -C1 T + C2 exp(t/T).",
             domain=(("t", 0.0, 5.0), ("T", 0.2, 2.0))),
         Law("f_T", (r, K, T, dmax), to_log1p(fT_printed), "(17)",
-            "f_T(r) of (17) = -l_T(r) of (15): -T r + sgn(r) K T delta_max ln(1 + |r|/(K delta_max)).",
+            "f_T(r) of (17) = -l_T(r) of (15): -T r + sgn(r) K T delta_max ln(1 + |r|/(K "
+            "delta_max)).",
             domain=_KTD),
         Law("switching_curve", (r, K, T, dmax), to_log1p(lT_printed.subs(x2, r)), "(15)",
-            "Time-optimal switching curve l_T (15): the heading error psi_e = x1 on l_T at rate r = x2.",
+            "Time-optimal switching curve l_T (15): the heading error psi_e = x1 on l_T at rate "
+            "r = x2.",
             domain=_KTD),
         Law("toc_rudder", (psi_e, r, K, T, dmax, psi_tol, r_tol), to_log1p(toc39), "(17), (39)",
             "TOC rudder (17) with the relaxed stop (39) read with absolute values: 0 if |psi_e| <= "
@@ -292,7 +309,8 @@ def build() -> Section:
             "first arc is a delta_max, a = sgn(psi_e0 + f_T(r0)) (on l_T, where that is 0, a = "
             "-sgn(r0): the arc along l_T, as in (16)); with c = a (psi_e0 - T r0)/(K delta_max T), "
             "q = (1 - a r0/(K delta_max)) exp(-c) and s = sqrt(1 - q): t_switch = T c + T ln(1 + "
-            "s), t_f = t_switch + T ln(1 + s). On l_T there is no reversal (s = 0, t_switch = t_f).",
+            "s), t_f = t_switch + T ln(1 + s). On l_T there is no reversal (s = 0, t_switch = "
+            "t_f).",
             domain=(("psi_e0", -2.0, 2.0), ("r0", -0.5, 0.5)) + _KTD[1:]),
         Law("toc_switch_state", (psi_e0, r0, K, T, dmax), times["switch_state"], "(8), (15)",
             "State (psi_e_s, r_s) of the time-optimal trajectory from (psi_e0, r0) at its rudder "
@@ -303,10 +321,10 @@ def build() -> Section:
     return Section(
         module="toc",
         title="Time-optimal control of the Nomoto model (Sec. II-B)",
-        intro=_INTRO + times["md"],
+        intro=_INTRO,
         equations=eqs,
         laws=laws,
-        extra_md=_numbers_table(times),
+        extra_md=times["md"] + "\n\n" + _numbers_table(times),
     )
 
 
@@ -361,10 +379,11 @@ def _minimum_time():
     switch_state = tuple(arc * to_log1p(e).subs(s, s_state) for e in (x1s, x2s))
     rest = {a: psi_e0, b: 0}
     s_rest = sp.sqrt(1 - sp.exp(-c.subs(rest)))
-    rest_times = tuple(to_log1p(e).subs(rest).subs(s, s_rest) for e in (t1, t1 + t2))
+    rest_times_ln = tuple(e.subs(rest).subs(s, s_rest) for e in (t1, t1 + t2))
+    rest_times = tuple(to_log1p(e) for e in rest_times_ln)
     rest_switch = tuple(e.subs(s, s_rest) for e in (x1s, x2s))
     md = (
-        "\n\n### Closed-form minimum time (one switch)\n\n"
+        "#### Closed-form minimum time (one switch)\n\n"
         "From a state $(a, b)$ in $S^+$ the optimal control is $+\\delta_{\\max}$ until the "
         "state reaches $l_2$, then $-\\delta_{\\max}$ along $l_2$ to the origin ((12): at most "
         "one switch). With $t_1 = T\\ln z$, $z = w e^c$, $c = (a - Tb)/(K\\delta_{\\max}T)$ "
@@ -382,7 +401,7 @@ def _minimum_time():
         "\\ge 0$), and $t_1 = 0$ exactly on $l_2$. States in $S^-$ are mirrored, "
         "$(\\psi_e, r) \\to -(\\psi_e, r)$. From rest ($b = 0$, $q = e^{-c}$), as in "
         "Sec. IV-A:\n\n"
-        f"$$ t_{{switch}} = {_tex(rest_times[0])},\\quad t_f = {_tex(rest_times[1])} $$\n\n"
+        f"$$ t_{{switch}} = {_tex(rest_times_ln[0])},\\quad t_f = {_tex(rest_times_ln[1])} $$\n\n"
         "This is the form $t_1 = \\psi_{e0}/(K\\delta_{\\max}) + T\\ln(1 + \\sqrt{1 - "
         "e^{-c}})$, $t_f = t_1 + T\\ln(2 - 1/z)$, since $z = e^c(1 + s)$ gives $2 - 1/z = 1 + s$."
     )
@@ -393,16 +412,19 @@ def _minimum_time():
 def _numbers_table(times) -> str:
     """Sec. IV-A numbers from the closed form, beside the paper's."""
     f = sp.lambdify((psi_e0, K, T, dmax), (*times["rest"], *times["rest_switch_state"]), "math")
-    rows = []
+    a, d = math.radians(STEP_DEG), math.radians(DMAX_DEG)
+    rows, last = [], None
     for label, (k, tt) in (("closed form, K0 = 0.194, T0 = 0.695 (paper's rounded)", PAPER_KT),
-                           ("closed form, K0 = 0.19393, T0 = 0.6953 ((38), unrounded)", UNROUNDED_KT)):
-        a, d = math.radians(STEP_DEG), math.radians(DMAX_DEG)
+                           ("closed form, K0 = 0.193935, T0 = 0.695285 ((38), unrounded)",
+                            UNROUNDED_KT)):
         t1, tf, xs, rs = f(a, k, tt, d)
         band = 0.02 * a  # the 2 % band is reached on l2 (psi_e decreases monotonically there)
         y = float(sp.nsolve(sp.Symbol("y") - sp.log(1 + sp.Symbol("y")) - band / (k * d * tt), 1))
-        t_adj = tf - tt * math.log(1 + y)
-        rows.append(f"| {label} | {t1:.4f} | {math.degrees(xs):.4f} | {math.degrees(rs):.4f} | "
-                    f"{t_adj:.4f} | {tf:.4f} |")
+        last = (t1, math.degrees(xs), math.degrees(rs), tf - tt * math.log(1 + y))
+        rows.append(f"| {label} | {last[0]:.4f} | {last[1]:.4f} | {last[2]:.4f} | "
+                    f"{last[3]:.4f} | {tf:.4f} |")
+    paper = (PAPER_SWITCH_S, PAPER_SWITCH_PSI_DEG, PAPER_SWITCH_R_DEG_S, PAPER_ADJUST_S)
+    dt, dpsi, dr, dadj = (abs(x - y) for x, y in zip(last, paper, strict=True))
     return "\n".join([
         "#### Sec. IV-A numbers (30 deg step from rest, delta_max = 24 deg)",
         "",
@@ -414,10 +436,12 @@ def _numbers_table(times) -> str:
         f"{PAPER_SWITCH_R_DEG_S} | {PAPER_ADJUST_S} | - |",
         "",
         "The 2 % adjusting time is $t_f - T\\ln(1 + y)$ with $y - \\ln(1+y) = 0.02\\,\\psi_{e0}/"
-        "(K\\delta_{\\max}T)$ (the band is entered on $l_2$). The switch time and the rate agree "
-        "with the paper to the printed digits with the unrounded parameters; the heading error "
-        "at the switch differs by 0.004 deg, which is 0.9 ms of travel at 4.654 deg/s: about one "
-        "sample of the paper's $T_s = 1$ ms (within the 0.02 deg of issue 3).",
+        "(K\\delta_{\\max}T)$ (the band is entered on $l_2$). With the unrounded parameters the "
+        f"closed form differs from the paper by {dt * 1e3:.1f} ms in the switch time, "
+        f"{dr:.4f} deg/s in the rate, {dadj * 1e3:.1f} ms in the adjusting time and {dpsi:.4f} deg "
+        f"in the heading error at the switch; the last is {dpsi / last[2] * 1e3:.1f} ms of travel "
+        f"at {last[2]:.3f} deg/s, i.e. about one sample of the paper's $T_s = 1$ ms (issue 3 "
+        "allows 0.01 s and 0.02 deg).",
     ])
 
 
@@ -428,7 +452,8 @@ Hamiltonian (9), the costates (10)-(11) and the bang-bang control (12). Under a 
 $u = \pm\delta_{\max}$ the state equations are linear with solution
 $x_2(t) = Ku + (x_{20} - Ku)e^{-t/T}$, $x_1(t) = x_{10} - Kut - T(x_{20} - x_2(t))$; eliminating
 $t$ gives the phase loci (13), and the two loci through the origin are the switching curves
-$l_1$ (under $+\delta_{\max}$, $x_2 \le 0$) and $l_2$ (under $-\delta_{\max}$, $x_2 \ge 0$), joined in
-$l_T$ (15). The feedback form (17) is $\delta = \delta_{\max}\,\mathrm{sgn}(\psi_e + f_T(r))$ with
+$l_1$ (under $+\delta_{\max}$, $x_2 \le 0$) and $l_2$ (under $-\delta_{\max}$, $x_2 \ge 0$),
+joined in $l_T$ (15). The feedback form (17) is
+$\delta = \delta_{\max}\,\mathrm{sgn}(\psi_e + f_T(r))$ with
 $f_T = -l_T$.
 """

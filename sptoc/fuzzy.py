@@ -9,9 +9,9 @@ strength coefficient is the weighted average (wtaver) of the rules that are defi
     omega = sum_cells w_cell v_cell / sum_cells w_cell.
 
 Every open choice is ``Readings``: which input indexes the rows (``fuzzy_rows``), what an empty
-cell is (``empty_cells``: "absent" = no rule, "zero" = a rule with output 0), the AND (``fuzzy_and``:
-min or product) and the outer terms (``outer_mf``: "shoulder" = NB/PB stay 1 beyond the outer
-peak, "triangle" = they fall to 0 at -1/+1).
+cell is (``empty_cells``: "absent" = no rule, "zero" = a rule with output 0), the AND
+(``fuzzy_and``: min or product) and the outer terms (``outer_mf``: "shoulder" = NB/PB stay 1
+beyond the outer peak, "triangle" = they fall to 0 at -1/+1).
 
 No rule fires (the 0/0 of wtaver) where every cell with nonzero strength is empty: then that
 table's omega is 0, and if both are 0 the soft switch takes the RTOC alone (omega_RT = 1). The

@@ -62,7 +62,7 @@ def _signs(delta) -> np.ndarray:
 
 
 def first_reversal(t, delta, t_step: float) -> tuple[float | None, int | None]:
-    """(time from t_step, index) of the first rudder sign reversal in the window, or (None, None)."""
+    """(time from t_step, index) of the first rudder sign reversal, or (None, None)."""
     s = _signs(delta)
     nz = np.flatnonzero(s)
     if nz.size == 0:

@@ -21,7 +21,7 @@ import numpy as np
 
 
 def _float_sign(x):
-    return float((x > 0) - (x < 0))
+    return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
 
 
 def _float_if_else(c, a, b):

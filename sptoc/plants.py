@@ -14,6 +14,10 @@ How it enters is ``Readings.disturbance``: "yaw-acceleration" passes it to the d
 "rudder-offset" turns it back into the rudder offset ``dist_r / b`` (b = K/T of the plant at its
 speed, :attr:`Plant.b_nominal`) added to the clipped rudder. The dynamics themselves are the
 generated laws (:mod:`sptoc.laws.toc`, :mod:`sptoc.laws.wl3_model`); this module only composes.
+
+``rhs`` = ``f`` after ``hold``: ``hold(ops, delta, dist_r)`` forms the inputs the dynamics take
+(clipped rudder, surge rudder factor, disturbance), which a sampled-data loop computes once per
+sample, and ``f(ops, x, held)`` is the dynamics with them held (what RK4 evaluates four times).
 """
 
 from __future__ import annotations
@@ -24,9 +28,8 @@ import math
 from sptoc import ops as O
 from sptoc.errors import InputError
 from sptoc.laws import nomoto as nomoto_laws
-from sptoc.laws import scaling
+from sptoc.laws import scaling, wl3_model
 from sptoc.laws import toc as toc_laws
-from sptoc.laws import wl3_model
 from sptoc.readings import PAPER, Readings, validate
 
 PLANTS = ("nomoto", "wl3")
@@ -54,7 +57,8 @@ class Plant:
     T: float
     #: b = K/T (19) at the plant's speed: the b~ of the disturbance tau_rd = b~ (-5 deg).
     b_nominal: float
-    #: the plant's speed (m/s): the Nomoto plant's constant speed, the WL-3 propeller's steady speed.
+    #: the plant's speed (m/s): the Nomoto plant's constant speed, the WL-3 propeller's steady
+    #: speed.
     speed: float
 
     def __init__(self, readings: Readings):
@@ -68,10 +72,20 @@ class Plant:
             return d + dist_r * (1.0 / self.b_nominal), 0.0
         return d, dist_r
 
-    def rhs(self, ops, x: tuple, delta, dist_r) -> tuple:  # pragma: no cover - abstract
+    def rhs(self, ops, x: tuple, delta, dist_r) -> tuple:
+        """x_dot at rudder command ``delta`` (clipped here) and disturbance ``dist_r``."""
+        return self.f(ops, x, self.hold(ops, delta, dist_r))
+
+    def hold(self, ops, delta, dist_r) -> tuple:  # pragma: no cover - abstract
+        """The inputs as the dynamics take them (clipped rudder, ...), held over a sample."""
         raise NotImplementedError
 
-    def initial_state(self, psi0: float) -> tuple:  # pragma: no cover - abstract
+    def f(self, ops, x: tuple, held: tuple) -> tuple:  # pragma: no cover - abstract
+        """x_dot with the held inputs of :meth:`hold` (``rhs`` = ``f`` after ``hold``)."""
+        raise NotImplementedError
+
+    def initial_state(self, psi0: float, r0: float = 0.0) -> tuple:  # pragma: no cover - abstract
+        """The state at heading psi0 and yaw rate r0 (the paper's runs start at rest, r0 = 0)."""
         raise NotImplementedError
 
     def surge(self, x):
@@ -85,7 +99,7 @@ class Plant:
 
 
 class NomotoPlant(Plant):
-    """First-order Nomoto model (4): state (psi, r), ``psi_dot = r``, ``T r_dot = K delta - r + T dist_r``.
+    """First-order Nomoto model (4): state (psi, r), ``T r_dot = K delta - r + T dist_r``.
 
     ``speed`` (m/s) is the constant surge speed the plant reports (:meth:`surge`); only the
     controllers' self-tuning (29) reads it.
@@ -101,16 +115,20 @@ class NomotoPlant(Plant):
         for what, val in (("K", K), ("T", T), ("delta_max", delta_max), ("speed", speed)):
             if not (math.isfinite(val) and val > 0):
                 raise InputError(f"Nomoto plant: {what} must be positive and finite, got {val!r}")
-        self.K, self.T, self.delta_max, self.speed = float(K), float(T), float(delta_max), float(speed)
+        self.K, self.T = float(K), float(T)
+        self.delta_max, self.speed = float(delta_max), float(speed)
         self.b_nominal = nomoto_laws.control_gain(O.FLOAT, self.K, self.T, self.speed, self.speed)
 
-    def rhs(self, ops, x, delta, dist_r):
-        d, dist = self._rudder(ops, delta, dist_r)
+    def hold(self, ops, delta, dist_r):
+        return self._rudder(ops, delta, dist_r)
+
+    def f(self, ops, x, held):
+        d, dist = held
         dpsi, dr = toc_laws.nomoto_rhs(ops, x[1], d, self.K, self.T)
         return (dpsi, dr + dist)
 
-    def initial_state(self, psi0: float) -> tuple:
-        return (float(psi0), 0.0)
+    def initial_state(self, psi0: float, r0: float = 0.0) -> tuple:
+        return (float(psi0), float(r0))
 
 
 class WL3Plant(Plant):
@@ -145,20 +163,23 @@ class WL3Plant(Plant):
         self._coeffs = tuple(c[name] for name in params[len(state_args):])
         self._squared = readings.rudder_surge == "delta-squared"
 
-    def rhs(self, ops, x, delta, dist_r):
+    def hold(self, ops, delta, dist_r):
         d, dist = self._rudder(ops, delta, dist_r)
-        ds = d * d if self._squared else d
-        return wl3_model.wl3_rhs(ops, x[2], x[3], x[4], x[5], d, ds, self.tau_u, dist, *self._coeffs)
+        return (d, d * d if self._squared else d, self.tau_u, dist) + self._coeffs
 
-    def initial_state(self, psi0: float) -> tuple:
-        """At rest in yaw and sway, surging at the propeller's steady speed."""
-        return (0.0, 0.0, float(psi0), self.speed, 0.0, 0.0)
+    def f(self, ops, x, held):
+        return wl3_model.wl3_rhs(ops, x[2], x[3], x[4], x[5], *held)
+
+    def initial_state(self, psi0: float, r0: float = 0.0) -> tuple:
+        """At rest in sway (and in yaw unless r0), surging at the propeller's steady speed."""
+        return (0.0, 0.0, float(psi0), self.speed, 0.0, float(r0))
 
     def surge(self, x):
         return x[3]
 
     def describe(self) -> dict:
-        return dict(super().describe(), volt=self.volt, tau_u_N=self.tau_u, vehicle=self.vehicle.name)
+        return dict(super().describe(), volt=self.volt, tau_u_N=self.tau_u,
+                    vehicle=self.vehicle.name)
 
 
 def make_plant(name: str, vehicle, volt: float, readings: Readings = PAPER, K: float | None = None,
@@ -175,6 +196,7 @@ def make_plant(name: str, vehicle, volt: float, readings: Readings = PAPER, K: f
                            speed, readings)
     if name == "wl3":
         if K is not None or T is not None:
-            raise InputError("the WL-3 plant takes its dynamics from the vehicle file; K and T are for 'nomoto'")
+            raise InputError("the WL-3 plant takes its dynamics from the vehicle file; "
+                             "K and T are for 'nomoto'")
         return WL3Plant(vehicle, volt, readings, speed)
     raise InputError(f"unknown plant {name!r}; choose one of: {', '.join(PLANTS)}")

@@ -52,7 +52,8 @@ class Result:
     def metrics(self) -> dict:
         """The run's metrics, keyed as in the JSON (degrees), with ``undefined`` reasons."""
         w = slice(self.k_step, self.k_end)
-        t, err, r, d = self.t[w], M.heading_error(self.psi[w], self.psi_d[w]), self.r[w], self.delta[w]
+        t, r, d = self.t[w], self.r[w], self.delta[w]
+        err = M.heading_error(self.psi[w], self.psi_d[w])
         step = self.step
         band = M.BAND * abs(step)
         t_step = float(self.t[self.k_step])
@@ -60,15 +61,15 @@ class Result:
         why = {}
         adj = M.adjusting_time(t, err, band, t_step)
         if adj is None:
-            why["adjusting_time_s"] = (f"|psi - psi_d| is above 2 % of the step at the end of the step "
-                                       f"window (t = {t_end:g} s): no settling in the run")
+            why["adjusting_time_s"] = (f"|psi - psi_d| is above 2 % of the step at the end of "
+                                       f"the step window (t = {t_end:g} s): no settling in the run")
         rev_t, rev_k = M.first_reversal(t, d, t_step)
         if rev_t is None:
             why["first_reversal_s"] = "the rudder never changes sign after the step"
         rest = M.settle_to_rest(t, err, r, band, t_step)
         if rest is None:
-            why["settle_to_rest_s"] = (f"heading or yaw rate outside its 2 % band at the end of the "
-                                       f"step window (t = {t_end:g} s)")
+            why["settle_to_rest_s"] = (f"heading or yaw rate outside its 2 % band at the end of "
+                                       f"the step window (t = {t_end:g} s)")
         out = {
             "adjusting_time_s": adj,
             "overshoot_deg": deg(M.overshoot(err, np.sign(step))),
@@ -81,7 +82,8 @@ class Result:
             "disturbance_peak_deg": None,
         }
         if rev_k is None:
-            why["first_reversal_psi_e_deg"] = why["first_reversal_r_deg_s"] = why["first_reversal_s"]
+            for key in ("first_reversal_psi_e_deg", "first_reversal_r_deg_s"):
+                why[key] = why["first_reversal_s"]
         if self.k_dist is not None:
             after = M.heading_error(self.psi[self.k_dist:], self.psi_d[self.k_dist:])
             out["disturbance_peak_deg"] = deg(M.disturbance_peak(after))

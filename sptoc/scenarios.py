@@ -38,7 +38,8 @@ class Scenario:
     speed_m_s: float | None = None     # overrides the propeller: steady surge speed (m/s)
     step_deg: float = 30.0             # setpoint change psi_d - psi0 (deg), wrapped to (-180, 180]
     t_step: float = 0.0                # time of the setpoint change (s)
-    psi0_deg: float = 0.0              # initial heading (deg); the vehicle starts at rest in yaw
+    psi0_deg: float = 0.0              # initial heading (deg)
+    r0_deg_s: float = 0.0              # initial yaw rate (deg/s); the paper's runs start at rest
     duration: float = 30.0             # end of the run (s)
     ts: float = 1e-3                   # controller sample time (s); the rudder is held over it
     substeps: int = 1                  # RK4 steps of the plant per sample
@@ -70,15 +71,17 @@ class Scenario:
         """Raise InputError on values no run can have (the plant-dependent checks are in
         :func:`sptoc.simulation.build`: the propeller's range and Ts against the plant's T)."""
         if self.plant not in PLANT_NAMES:
-            raise InputError(f"unknown plant {self.plant!r}; choose one of: {', '.join(PLANT_NAMES)}")
+            raise InputError(f"unknown plant {self.plant!r}; choose one of: "
+                             f"{', '.join(PLANT_NAMES)}")
         if self.controller not in CONTROLLER_NAMES:
             raise InputError(f"unknown controller {self.controller!r}; choose one of: "
                              f"{', '.join(CONTROLLER_NAMES)}")
-        _finite(self, "volt", "step_deg", "t_step", "psi0_deg", "duration", "ts", "dist_t",
-                "dist_deg", "b_scale", "T_scale")
+        _finite(self, "volt", "step_deg", "t_step", "psi0_deg", "r0_deg_s", "duration", "ts",
+                "dist_t", "dist_deg", "b_scale", "T_scale")
         step = math.remainder(self.step_deg, 360.0)
         if step == 0.0:
-            raise InputError(f"the heading step must not be 0 deg (modulo 360), got {self.step_deg!r}")
+            raise InputError(f"the heading step must not be 0 deg (modulo 360), "
+                             f"got {self.step_deg!r}")
         if self.ts <= 0:
             raise InputError(f"the sample time Ts must be positive, got {self.ts!r} s")
         if not (isinstance(self.substeps, int) and self.substeps >= 1):
@@ -88,13 +91,16 @@ class Scenario:
                              f"duration={self.duration!r} s")
         if self.ts > self.duration - self.t_step:
             raise InputError(f"Ts = {self.ts!r} s is longer than the run after the step")
-        if self.speed_m_s is not None and not (math.isfinite(self.speed_m_s) and self.speed_m_s > 0):
+        if self.speed_m_s is not None and not (
+                math.isfinite(self.speed_m_s) and self.speed_m_s > 0):
             raise InputError(f"the speed must be positive, got {self.speed_m_s!r} m/s")
         if self.b_scale <= 0 or self.T_scale <= 0:
-            raise InputError("b_scale and T_scale must be positive (they scale the controller's b~, T~)")
+            raise InputError("b_scale and T_scale must be positive "
+                             "(they scale the controller's b~, T~)")
         if self.rudder_rate_max_deg_s is not None and not (
                 math.isfinite(self.rudder_rate_max_deg_s) and self.rudder_rate_max_deg_s > 0):
-            raise InputError(f"the rudder rate limit must be positive, got {self.rudder_rate_max_deg_s!r} deg/s")
+            raise InputError(f"the rudder rate limit must be positive, "
+                             f"got {self.rudder_rate_max_deg_s!r} deg/s")
         return self
 
     def to_dict(self) -> dict:
@@ -120,7 +126,8 @@ def _label(overrides: dict) -> str:
 def _perturbations(*fractions: float) -> tuple[dict, ...]:
     out: list[dict] = [{}]
     for sign in (-1.0, 1.0):
-        out += [{"b_scale": round(1 + sign * f, 6), "T_scale": round(1 + sign * f, 6)} for f in fractions]
+        out += [{"b_scale": round(1 + sign * f, 6), "T_scale": round(1 + sign * f, 6)}
+                for f in fractions]
     return tuple(out)
 
 
@@ -137,20 +144,24 @@ SCENARIOS: dict[str, Scenario] = {
                    "disturbance from 150 s, b~ = b0, T~ = T0"),
         _WL3.with_(name="mcadrc-perturbed", controller="mc-adrc", step_deg=3.0,
                    sweep=({}, {"b_scale": 0.7, "T_scale": 0.7}, {"b_scale": 1.3, "T_scale": 1.3}),
-                   description="Sec. IV-B case 1, Fig. 12: as mcadrc-3v with b~, T~ scaled by 0.7 and 1.3"),
+                   description="Sec. IV-B case 1, Fig. 12: as mcadrc-3v with b~, T~ scaled by "
+                   "0.7 and 1.3"),
         _WL3.with_(name="mcadrc-selftuning", controller="mc-adrc", step_deg=3.0, volt=1.0,
                    self_tuning=True, sweep=({"volt": 1.0}, {"volt": 5.0}),
-                   description="Sec. IV-B case 2, Fig. 13: self-tuning MC-ADRC (29) at 1 V and 5 V, 3 deg step"),
+                   description="Sec. IV-B case 2, Fig. 13: self-tuning MC-ADRC (29) at 1 V and "
+                   "5 V, 3 deg step"),
         _WL3.with_(name="sptoc-3v", controller="sptoc", sweep=_BESIDE_MCADRC,
-                   description="Sec. IV-C case 1, Fig. 14: SPTOC (MC-ADRC beside it) at 3 V, 30 deg at "
-                   "100 s, disturbance from 150 s"),
+                   description="Sec. IV-C case 1, Fig. 14: SPTOC (MC-ADRC beside it) at 3 V, "
+                   "30 deg at 100 s, disturbance from 150 s"),
         _WL3.with_(name="sptoc-perturbed", controller="sptoc", sweep=_perturbations(0.1, 0.2, 0.3),
                    description="Sec. IV-C, Fig. 15: SPTOC at 3 V with b~, T~ perturbed by "
                    "+-10/20/30 % (the paper does not give the sign: both are run)"),
-        _WL3.with_(name="sptoc-1v", controller="sptoc", volt=1.0, self_tuning=True, sweep=_BESIDE_MCADRC,
-                   description="Sec. IV-C case 2, Fig. 16: self-tuning SPTOC and MC-ADRC at 1 V, 30 deg"),
-        _WL3.with_(name="sptoc-5v", controller="sptoc", volt=5.0, self_tuning=True, sweep=_BESIDE_MCADRC,
-                   description="Sec. IV-C case 2, Fig. 17: self-tuning SPTOC and MC-ADRC at 5 V, 30 deg"),
+        _WL3.with_(name="sptoc-1v", controller="sptoc", volt=1.0, self_tuning=True,
+                   sweep=_BESIDE_MCADRC, description="Sec. IV-C case 2, Fig. 16: self-tuning "
+                   "SPTOC and MC-ADRC at 1 V, 30 deg"),
+        _WL3.with_(name="sptoc-5v", controller="sptoc", volt=5.0, self_tuning=True,
+                   sweep=_BESIDE_MCADRC, description="Sec. IV-C case 2, Fig. 17: self-tuning "
+                   "SPTOC and MC-ADRC at 5 V, 30 deg"),
     )
 }
 
@@ -175,7 +186,8 @@ def get_scenario(name: str) -> Scenario:
     try:
         return SCENARIOS[name]
     except KeyError:
-        raise InputError(f"unknown scenario {name!r}; choose one of: {', '.join(SCENARIOS)}") from None
+        raise InputError(f"unknown scenario {name!r}; choose one of: "
+                         f"{', '.join(SCENARIOS)}") from None
 
 
 __all__ = ["CONTROLLER_NAMES", "PAPER_TABLE8", "PAPER_TOC", "PLANT_NAMES", "SCENARIOS", "Scenario",

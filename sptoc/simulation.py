@@ -1,4 +1,4 @@
-"""The sampled-data closed loop (the reference path): controller every Ts, rudder held, plant by RK4.
+"""The sampled-data closed loop (reference path): controller every Ts, rudder held, plant by RK4.
 
 At each sample t_k = k Ts (k = 0..n, n = round(duration / Ts)):
 
@@ -50,6 +50,7 @@ class Setup:
     ts: float
     substeps: int
     psi0: float              # initial heading (rad)
+    r0: float                # initial yaw rate (rad/s)
     psi_target: float        # psi_d after the step (rad, psi0 + step as given)
     step: float              # the step wrapped to (-pi, pi] (rad)
     k_step: int
@@ -58,9 +59,6 @@ class Setup:
     rate_step: float | None  # largest rudder change per sample (rad), None: no rate limit
     k_end: int               # end (exclusive) of the step-response window
 
-    def setpoint(self, k: int) -> float:
-        return self.psi_target if k >= self.k_step else self.psi0
-
 
 def build(scenario: Scenario) -> Setup:
     """Check a scenario and build its plant and controller (InputError on bad input)."""
@@ -68,8 +66,8 @@ def build(scenario: Scenario) -> Setup:
     vehicle = load_vehicle(sc.vehicle)
     plant = make_plant(sc.plant, vehicle, sc.volt, sc.readings, speed=sc.speed_m_s)
     if sc.ts > plant.T:
-        raise InputError(f"Ts = {sc.ts:g} s is larger than the plant's time constant T = {plant.T:.4g} s "
-                         "at this speed; choose a smaller --ts")
+        raise InputError(f"Ts = {sc.ts:g} s is larger than the plant's time constant "
+                         f"T = {plant.T:.4g} s at this speed; choose a smaller --ts")
     K0, T0 = nominal_nomoto(vehicle)
     design = Design.perturbed(K0, T0, sc.b_scale, sc.T_scale, u0=vehicle.u0,
                               delta_max=vehicle.delta_max, ts=sc.ts, self_tuning=sc.self_tuning,
@@ -83,22 +81,22 @@ def build(scenario: Scenario) -> Setup:
     k_end = k_dist if k_dist is not None and k_dist > k_step + 1 else n + 1
     psi0 = rad(sc.psi0_deg)
     rate = None if sc.rudder_rate_max_deg_s is None else rad(sc.rudder_rate_max_deg_s) * sc.ts
-    return Setup(sc, vehicle, plant, controller, n, sc.ts, sc.substeps, psi0,
+    return Setup(sc, vehicle, plant, controller, n, sc.ts, sc.substeps, psi0, rad(sc.r0_deg_s),
                  psi0 + rad(sc.step_deg), rad(math.remainder(sc.step_deg, 360.0)), k_step, k_dist,
                  plant.b_nominal * rad(sc.dist_deg), rate, k_end)
 
 
-def _rk4(f, x, d, dist, h):
-    """One classical RK4 step of x' = f(FLOAT, x, d, dist) with d, dist held."""
+def _rk4(f, x, held, h):
+    """One classical RK4 step of x' = f(FLOAT, x, held) with the inputs held."""
     F = O.FLOAT
     hh = 0.5 * h
-    k1 = f(F, x, d, dist)
-    k2 = f(F, tuple([a + hh * b for a, b in zip(x, k1)]), d, dist)
-    k3 = f(F, tuple([a + hh * b for a, b in zip(x, k2)]), d, dist)
-    k4 = f(F, tuple([a + h * b for a, b in zip(x, k3)]), d, dist)
+    k1 = f(F, x, held)
+    k2 = f(F, tuple([a + hh * b for a, b in zip(x, k1, strict=True)]), held)
+    k3 = f(F, tuple([a + hh * b for a, b in zip(x, k2, strict=True)]), held)
+    k4 = f(F, tuple([a + h * b for a, b in zip(x, k3, strict=True)]), held)
     h6 = h / 6.0
     return tuple([a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
-                  for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)])
+                  for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4, strict=True)])
 
 
 def run_reference(su: Setup, progress=None) -> Result:
@@ -106,15 +104,15 @@ def run_reference(su: Setup, progress=None) -> Result:
     start = time.perf_counter()
     F = O.FLOAT
     plant, ctrl = su.plant, su.controller
-    f, cstep, surge, sat = plant.rhs, ctrl.step, plant.surge, scaling.sat
+    f, hold, cstep, surge, sat = plant.f, plant.hold, ctrl.step, plant.surge, scaling.sat
     H, R, dmax = plant.HEADING, plant.RATE, plant.delta_max
     n, ts, h, subs = su.n, su.ts, su.ts / su.substeps, su.substeps
     k_step, k_dist = su.k_step, (su.n + 1 if su.k_dist is None else su.k_dist)
     rate, dist_on = su.rate_step, su.dist_r
-    x = plant.initial_state(su.psi0)
+    x = plant.initial_state(su.psi0, su.r0)
     cs = ctrl.initial_state(su.psi0)
     psi_d = psi_s0 = su.psi0
-    held = 0.0
+    rudder = 0.0
     X, D, PD, S = [], [], [], []
     every = max(1, n // 100)
     for k in range(n + 1):
@@ -122,16 +120,16 @@ def run_reference(su: Setup, progress=None) -> Result:
             psi_d, psi_s0 = su.psi_target, x[H]
         cs, d, sig = cstep(F, cs, k * ts, x[H], surge(x), psi_d, psi_s0, x[R])
         if rate is not None:
-            d = held + sat(F, d - held, rate)
-        held = d = sat(F, d, dmax)
+            d = rudder + sat(F, d - rudder, rate)
+        rudder = d = sat(F, d, dmax)
         X.append(x)
         D.append(d)
         PD.append(psi_d)
         S.append(sig)
         if k < n:
-            dist = dist_on if k >= k_dist else 0.0
+            held = hold(F, d, dist_on if k >= k_dist else 0.0)
             for _ in range(subs):
-                x = _rk4(f, x, d, dist, h)
+                x = _rk4(f, x, held, h)
         if progress is not None and k % every == 0:
             progress(k / n)
     Xa = np.asarray(X, dtype=float)

@@ -66,9 +66,8 @@ def test_mcreso_estimates_a_constant_disturbance_on_the_exact_model():
     # On the Nomoto plant the controller's model is exact, so the total disturbance f1 of (18)
     # is the yaw acceleration d alone. At the observer's fixed point e = 0 and f^ = d; the
     # compensation (23) then holds the heading with delta = -d/b (a +5 deg rudder for -5 deg).
-    from sptoc.simulation import run_reference
     from sptoc.scenarios import Scenario
-    from sptoc.simulation import build
+    from sptoc.simulation import build, run_reference
 
     sc = Scenario(plant="nomoto", controller="mc-adrc", step_deg=3.0, t_step=0.0, duration=40.0,
                   disturbance=True, dist_t=5.0, ts=2e-3)

@@ -46,8 +46,9 @@ def test_nomoto_rk4_step_response_matches_closed_form():
     K, T, d, h = 0.194, 0.695, 0.3, 1e-3
     p = NomotoPlant(K, T, DMAX, 1.04)
     x = (0.0, 0.0)
+    held = p.hold(O.FLOAT, d, 0.0)
     for _ in range(2000):
-        x = _rk4(p.rhs, x, d, 0.0, h)
+        x = _rk4(p.f, x, held, h)
     t = 2.0
     assert x[1] == pytest.approx(K * d * (1 - math.exp(-t / T)), rel=1e-10)
     assert x[0] == pytest.approx(K * d * (t - T * (1 - math.exp(-t / T))), rel=1e-10)

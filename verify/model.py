@@ -17,11 +17,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from types import SimpleNamespace
 
 import casadi as ca
 import numpy as np
 
-from sptoc.errors import InputError
+from sptoc.errors import InputError, SolverFailed
 from sptoc.ops import FLOAT, casadi_ops
 
 #: Fraction of the step that defines the paper's adjusting time (2 % error bound).
@@ -38,6 +39,8 @@ class HeadingModel:
     x0: np.ndarray
     #: psi_e = error_offset + error_sign * x[heading]
     heading: int
+    #: index of the yaw rate
+    rate: int
     error_sign: float
     error_offset: float
     #: indices of the states that are zero at the end (yaw rate; and sway velocity for WL-3)
@@ -125,7 +128,7 @@ def nomoto_model(K: float, T: float, delta_max: float, step: float) -> HeadingMo
         state_names=("psi_e", "r"),
         f=ca.Function("f", [x, d], [dx]),
         x0=np.array([step, 0.0]),
-        heading=0, error_sign=1.0, error_offset=0.0,
+        heading=0, rate=1, error_sign=1.0, error_offset=0.0,
         rest=(1,),
         delta_max=delta_max,
         nomoto_KT=(K, T),
@@ -134,7 +137,7 @@ def nomoto_model(K: float, T: float, delta_max: float, step: float) -> HeadingMo
 
 
 def plant_model(plant, step: float, nomoto_KT: tuple[float, float], params: dict | None = None,
-                x0: np.ndarray | None = None) -> HeadingModel:
+                x0: np.ndarray | None = None, smooth: float = 0.0) -> HeadingModel:
     """The OCP on a :class:`sptoc.plants.Plant`: its own ``rhs`` with the disturbance off.
 
     The heading change is ``psi: psi0 -> psi0 + step`` from ``x0`` (default the plant's
@@ -142,7 +145,7 @@ def plant_model(plant, step: float, nomoto_KT: tuple[float, float], params: dict
     are zero. ``nomoto_KT`` is only used for the initial guess.
     """
     _check_step(step)
-    ops = casadi_ops()
+    ops = smoothed_ops(smooth) if smooth else casadi_ops()
     names = tuple(plant.state_names)
     full0 = np.asarray(plant.initial_state(0.0) if x0 is None else x0, dtype=float)
     xf = ca.SX.sym("x", len(names))
@@ -160,12 +163,17 @@ def plant_model(plant, step: float, nomoto_KT: tuple[float, float], params: dict
         state_names=kept,
         f=ca.Function("f", [x, d], [dx]),
         x0=full0[keep],
-        heading=heading, error_sign=-1.0, error_offset=float(full0[plant.HEADING] + step),
+        heading=heading, rate=kept.index(names[plant.RATE]), error_sign=-1.0, error_offset=float(full0[plant.HEADING] + step),
         rest=tuple(kept.index(n) for n in rest_names),
         delta_max=float(plant.delta_max),
         nomoto_KT=nomoto_KT,
         params=dict(params or {}),
     )
+
+
+def smoothed_ops(eps: float) -> SimpleNamespace:
+    """CasADi ops with |x| replaced by x tanh(x / eps) (C-infinity, within 0.28 eps of |x|)."""
+    return SimpleNamespace(**{**vars(casadi_ops()), "fabs": lambda x: x * ca.tanh(x / eps)})
 
 
 def _needed_states(x: ca.SX, dx: ca.SX, required: set[int]) -> list[int]:
@@ -199,17 +207,51 @@ def _check_step(step: float) -> None:
 
 
 def bang_bang_guess(model: HeadingModel, n: int) -> tuple[float, np.ndarray, np.ndarray]:
-    """Initial guess: the Nomoto closed form (``toc_times``) of the model's (K, T), simulated.
+    """Initial guess: the one-switch bang-bang manoeuvre of the model itself, by shooting.
 
-    Returns ``(t_f, rudder[n], states[nx, n+1])`` on a uniform grid of n intervals; the switch
-    falls inside one interval, which takes the equal-area intermediate rudder.
+    Full rudder towards the target until the switch time t_s, then full opposite rudder until
+    the yaw rate vanishes at t_f; t_s is found by root finding so that the heading error is
+    zero there (on the Nomoto plant this is the closed form ``toc_times``, which also brackets
+    the search on any plant). Other rest states (sway) are left as they fall. Returns
+    ``(t_f, rudder[n], states[nx, n+1])`` on a uniform grid of n intervals; the switch falls
+    inside one interval, which takes the equal-area intermediate rudder.
     """
+    from scipy.optimize import brentq
+
     from sptoc.laws.toc import toc_times
 
     K, T = model.nomoto_KT
     s = math.copysign(1.0, model.step)
-    t_s, t_f = toc_times(FLOAT, abs(model.step), K, T, model.delta_max)
+    t_s0, t_f0 = toc_times(FLOAT, abs(model.step), K, T, model.delta_max)
+    steps = 2000
+    dt = 4.0 * t_f0 / steps
+    roll = model.rk4(1).mapaccum(steps)
+    grid = dt * np.arange(steps + 1)
+
+    def rudder_on(t, t_s):
+        frac = np.clip((t_s - t[:-1]) / np.diff(t), 0.0, 1.0)  # share of the first arc
+        return s * model.delta_max * (2.0 * frac - 1.0)
+
+    def stop(t_s):
+        """(time, s * psi_e) where the yaw rate first returns to zero after the switch."""
+        x = np.hstack([model.x0[:, None], np.asarray(roll(model.x0, rudder_on(grid, t_s), dt))])
+        r = s * x[model.rate]
+        k0 = int(np.searchsorted(grid, t_s))
+        past = np.flatnonzero(r[k0 + 1:] <= 0.0)
+        if not past.size:
+            return grid[-1], -abs(model.step)  # still turning at the horizon: too late a switch
+        k = k0 + 1 + int(past[0])
+        w = r[k - 1] / (r[k - 1] - r[k]) if r[k - 1] != r[k] else 1.0
+        e = s * model.psi_e(x)
+        return grid[k - 1] + w * dt, e[k - 1] + w * (e[k] - e[k - 1])
+
+    hi = 1.5 * t_s0
+    while stop(hi)[1] > 0.0:
+        hi *= 1.5
+        if hi > grid[-1]:
+            raise SolverFailed("Guess_Failed", "no bang-bang manoeuvre of the plant reaches the target")
+    t_s = brentq(lambda ts: stop(ts)[1], 0.0, hi, xtol=1e-9 * hi)
+    t_f = float(stop(t_s)[0])
     t = np.linspace(0.0, t_f, n + 1)
-    frac = np.clip((t_s - t[:-1]) / (t[1] - t[0]), 0.0, 1.0)  # share of +delta_max in each interval
-    rudder = s * model.delta_max * (2.0 * frac - 1.0)
+    rudder = rudder_on(t, t_s)
     return t_f, rudder, model.simulate(rudder, np.diff(t))

@@ -36,7 +36,8 @@ def add_arguments(p):
     p.add_argument("--plant", metavar="{nomoto,wl3}", help="plant model (default wl3)")
     p.add_argument("--controller", metavar="{toc,rtoc,mc-adrc,sptoc}",
                    help="controller (default sptoc)")
-    p.add_argument("--step", type=float, metavar="DEG", help="heading step psi_d - psi0 (deg; default 30)")
+    p.add_argument("--step", type=float, metavar="DEG",
+                   help="heading step psi_d - psi0 (deg; default 30)")
     p.add_argument("--volt", type=float, metavar="V", help="propeller input voltage (default 3)")
     add_speed_args(p)
     p.add_argument("--ts", type=float, metavar="S", help="controller sample time (default 0.001 s)")
@@ -46,9 +47,12 @@ def add_arguments(p):
     p.add_argument("--substeps", type=int, metavar="N", help="RK4 steps of the plant per sample")
     p.add_argument("--disturbance", action=argparse.BooleanOptionalAction,
                    help="sea disturbance tau_rd = b (dist-deg) from --dist-t on")
-    p.add_argument("--dist-t", type=float, metavar="S", help="onset of the disturbance (default 150 s)")
-    p.add_argument("--dist-deg", type=float, metavar="DEG", help="disturbance as a rudder angle (default -5)")
-    p.add_argument("--b-scale", type=float, metavar="X", help="controller's b~ = X b0 (perturbation)")
+    p.add_argument("--dist-t", type=float, metavar="S",
+                   help="onset of the disturbance (default 150 s)")
+    p.add_argument("--dist-deg", type=float, metavar="DEG",
+                   help="disturbance as a rudder angle (default -5)")
+    p.add_argument("--b-scale", type=float, metavar="X",
+                   help="controller's b~ = X b0 (perturbation)")
     p.add_argument("--T-scale", dest="t_scale", type=float, metavar="X",
                    help="controller's T~ = X T0 (perturbation)")
     p.add_argument("--self-tuning", action=argparse.BooleanOptionalAction,
@@ -56,7 +60,8 @@ def add_arguments(p):
     p.add_argument("--rudder-rate-max", type=float, metavar="DEG_S",
                    help="rudder rate limit (deg/s; default none, as in the paper)")
     p.add_argument("--reading", action="append", default=[], metavar="FIELD=VALUE",
-                   help="override a reading of sptoc/readings.py, e.g. controller_units=deg (repeatable)")
+                   help="override a reading of sptoc/readings.py, e.g. controller_units=deg "
+                   "(repeatable)")
     add_vehicle_arg(p)
     p.add_argument("--path", default="reference", metavar="{reference,fast}",
                    help="simulation path (default reference)")
@@ -64,7 +69,8 @@ def add_arguments(p):
     p.add_argument("--csv", metavar="FILE", help="write the sampled signals as CSV (degrees); "
                    "a multi-run scenario writes FILE-1.csv, FILE-2.csv, ...")
     p.add_argument("--npz", metavar="FILE", help="write the sampled signals as NPZ (SI units)")
-    p.add_argument("--plot", metavar="FILE.png", help="plot heading, yaw rate, rudder and estimates")
+    p.add_argument("--plot", metavar="FILE.png",
+                   help="plot heading, yaw rate, rudder and estimates")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
@@ -78,7 +84,8 @@ def _readings(base, items):
     for item in items:
         key, sep, value = item.partition("=")
         if not sep or key not in names:
-            raise InputError(f"--reading {item!r}: expected FIELD=VALUE with FIELD one of {', '.join(names)}")
+            raise InputError(f"--reading {item!r}: expected FIELD=VALUE with FIELD one of "
+                             f"{', '.join(names)}")
         if value not in CHOICES[key]:
             raise InputError(f"--reading {key}={value!r}: choose one of {', '.join(CHOICES[key])}")
         kw[key] = value
@@ -172,9 +179,9 @@ def run(args) -> int:
     if not args.json:
         for d in docs:
             adj = d["adjusting_time_s"]
-            print(f"{d['scenario']} {d['label']}: adjusting time "
-                  f"{'undefined' if adj is None else f'{adj:.3f} s'}, overshoot {d['overshoot_deg']:.3f} deg",
-                  file=sys.stderr)
+            adj = "undefined" if adj is None else f"{adj:.3f} s"
+            print(f"{d['scenario']} {d['label']}: adjusting time {adj}, "
+                  f"overshoot {d['overshoot_deg']:.3f} deg", file=sys.stderr)
     return 0
 
 
@@ -189,9 +196,10 @@ def plot(results, path: str) -> None:
 
     has_w = any("w_pd" in r.signals for r in results)
     has_f = any("f_hat" in r.signals for r in results)
-    panels = ["heading", "rate", "rudder"] + (["f_hat"] if has_f else []) + (["weights"] if has_w else [])
-    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.2 * len(panels)), sharex=True, squeeze=False)
-    ax = dict(zip(panels, axes[:, 0]))
+    panels = ["heading", "rate", "rudder"] + ["f_hat"] * has_f + ["weights"] * has_w
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.2 * len(panels)), sharex=True,
+                             squeeze=False)
+    ax = dict(zip(panels, axes[:, 0], strict=True))
     for res in results:
         name = f"{res.scenario.controller} {res.scenario.label}".strip()
         ax["heading"].plot(res.t, deg(res.psi), label=name)
@@ -205,8 +213,9 @@ def plot(results, path: str) -> None:
             ax["weights"].plot(res.t, res.signals["w_pd"], label=f"w_PD {name}")
             ax["weights"].plot(res.t, res.signals["w_rt"], label=f"w_RT {name}")
     ax["heading"].plot(results[0].t, deg(results[0].psi_d), "k:", label="psi_d")
-    labels = {"heading": "heading psi (deg)", "rate": "yaw rate (deg/s)", "rudder": "rudder delta (deg)",
-              "f_hat": "f^ (deg/s^2)", "weights": "strength coefficient"}
+    labels = {"heading": "heading psi (deg)", "rate": "yaw rate (deg/s)",
+              "rudder": "rudder delta (deg)", "f_hat": "f^ (deg/s^2)",
+              "weights": "strength coefficient"}
     for key, a in ax.items():
         a.set_ylabel(labels[key])
         a.grid(True, alpha=0.3)

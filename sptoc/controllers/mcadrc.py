@@ -1,4 +1,4 @@
-"""MC-ADRC (23)-(25) with the self-tuning (29): PD on the MC-RESO estimates, disturbance compensated.
+"""MC-ADRC (23)-(25) with the self-tuning (29): PD on the MC-RESO estimates, compensated.
 
     u_0 = kp psi_e - kd r^  (25),   delta = sat(u_0 - f^/b~)  (23)
 

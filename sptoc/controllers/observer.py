@@ -3,7 +3,8 @@
 MC-RESO (22) estimates the yaw rate r^ and the total disturbance f^ from the measured heading:
 
     r~ = d psi_s / dt,   e = r^ - r~ (Readings.reso_error_sign),
-    r^' = f^ - beta1 fal(e, alpha1, sigma1) - r^/T~ + b~ delta,   f^' = -beta2 fal(e, alpha2, sigma2)
+    r^' = f^ - beta1 fal(e, alpha1, sigma1) - r^/T~ + b~ delta,
+    f^' = -beta2 fal(e, alpha2, sigma2)
 
 (the rates are the generated law ``observer.mc_reso_rates``). Discretisation: forward Euler at the
 controller's sample time Ts, ``z[k+1] = z[k] + Ts * rates(z[k], r~[k], delta[k])``, where
@@ -83,7 +84,10 @@ class ObserverController(Controller):
         return (float(psi0), 0.0, 0.0)
 
     def command(self, ops, psi_e, r_hat, b, T, kp, kd, u, psi_e0):
-        """Virtual control u_c (controller units) and extra signals; psi_e0 = |psi_d - psi_s0| (35)."""
+        """Virtual control u_c (controller units) and extra signals.
+
+        psi_e0 = |psi_d - psi_s0| (35), in controller units.
+        """
         raise NotImplementedError  # pragma: no cover
 
     def step(self, ops, state, t, psi_meas, u_meas, psi_d, psi_s0, r_meas):
@@ -96,4 +100,5 @@ class ObserverController(Controller):
         delta = scaling.compensated_rudder(ops, u_c, f_hat, b, self.delta_max_c)
         r_tilde = self.observer.rate(ops, psi_meas, psi_prev, r_meas)
         r_hat1, f_hat1 = self.observer.advance(ops, r_hat, f_hat, r_tilde, delta, b, T)
-        return (psi_meas, r_hat1, f_hat1), delta * (1.0 / s), (r_hat * (1.0 / s), f_hat * (1.0 / s)) + extra
+        signals = (r_hat * (1.0 / s), f_hat * (1.0 / s)) + extra
+        return (psi_meas, r_hat1, f_hat1), delta * (1.0 / s), signals

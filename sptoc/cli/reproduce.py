@@ -1,0 +1,46 @@
+"""Regenerate Section IV of the paper: every figure that shows data (Figs. 4, 7-17, PNG + SVG),
+Table 3 with the derived Nomoto parameters, Tables 6-7 as used, Table 8 beside the paper's
+numbers and the minimum achievable adjusting time, and DIR/report.md with the errata and the
+assumptions register (each alternative reading re-run and its effect on Table 8 measured).
+DIR/results.json holds every number of the report. Progress goes to stderr."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+from sptoc.errors import InputError
+
+
+def add_arguments(p):
+    p.add_argument("--out", default="reproduction", metavar="DIR", help="output folder (default: reproduction)")
+    p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), metavar="N",
+                   help="worker processes for the simulations (default: min(2, cores))")
+    p.add_argument("--path", choices=("fast", "reference"), default="fast",
+                   help="simulation path: the compiled CasADi loop (default) or the reference Python loop")
+    p.add_argument("--no-sensitivity", action="store_true",
+                   help="skip re-running Table 8 under every alternative reading (faster, less report)")
+    p.add_argument("--no-optimum", action="store_true", help="skip the optimal-control problems (verify/)")
+    p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+
+
+def run(args) -> int:
+    from derivations import build
+    from sptoc.reproduce import reproduce
+
+    if args.jobs < 1:
+        raise InputError(f"--jobs must be >= 1, got {args.jobs}")
+    optimum = None
+    if not args.no_optimum:
+        from verify.reproduction import optima as optimum
+    out = Path(args.out)
+    data = reproduce(out, derivation_record=build.record(), optimum=optimum, jobs=args.jobs,
+                     path=args.path, quiet=args.quiet, sensitivity=not args.no_sensitivity)
+    bad = [c["claim"] for c in data["claims"] if not c["holds"]]
+    print(f"sptoc reproduce: wrote {out}/report.md, {out}/results.json and {len(data['figures'])} figure files",
+          file=sys.stderr)
+    if bad:
+        print("sptoc reproduce: claims of the paper that this reproduction does not confirm: " + "; ".join(bad),
+              file=sys.stderr)
+    return 0

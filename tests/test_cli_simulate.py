@@ -1,0 +1,107 @@
+"""`sptoc simulate`: Table 8 from the CLI, JSON keys, exports, and bad input (exit 2, one line)."""
+
+import json
+
+import pytest
+
+from sptoc.cli import main
+from sptoc.scenarios import PAPER_TABLE8
+
+KEYS = ("adjusting_time_s", "overshoot_deg", "first_reversal_s", "settle_to_rest_s",
+        "rudder_effort", "rudder_reversals")
+
+
+def run_json(capsys, *argv):
+    code = main(["simulate", *argv, "--json", "-", "--quiet"])
+    out = capsys.readouterr().out
+    assert code == 0
+    return json.loads(out)
+
+
+@pytest.fixture(scope="module")
+def table8():
+    """Table 8 from the CLI: each named 1/3/5 V scenario with --controller, a 20 s window after
+    the step (the step moved to 0.5 s: the vehicle rests exactly at its equilibrium before it)."""
+    import contextlib
+    import io
+
+    out = {}
+    for volt, name in ((1.0, "sptoc-1v"), (3.0, "sptoc-3v"), (5.0, "sptoc-5v")):
+        for ctrl in ("mc-adrc", "sptoc"):
+            buf = io.StringIO()
+            with contextlib.redirect_stdout(buf):
+                code = main(["simulate", "--scenario", name, "--controller", ctrl,
+                             "--t-step", "0.5", "--duration", "20.5", "--no-disturbance",
+                             "--json", "-", "--quiet"])
+            assert code == 0
+            out[ctrl, volt] = json.loads(buf.getvalue())
+    return out
+
+
+@pytest.mark.parametrize("key", sorted(PAPER_TABLE8))
+def test_table8_within_15_percent(table8, key):
+    # Table 8 of the paper (adjusting time, 2 %, 30 deg step); overshoot below 0.3 deg.
+    doc = table8[key]
+    assert doc["adjusting_time_s"] == pytest.approx(PAPER_TABLE8[key], rel=0.15)
+    assert doc["overshoot_deg"] < 0.3
+
+
+@pytest.mark.parametrize("volt", [1.0, 3.0, 5.0])
+def test_sptoc_faster_than_mcadrc(table8, volt):
+    assert table8["sptoc", volt]["adjusting_time_s"] < table8["mc-adrc", volt]["adjusting_time_s"]
+
+
+def test_table8_runs_are_the_papers_cases(table8):
+    # 3 V: b~ = b0, T~ = T0 (Fig. 14); 1 V and 5 V: self-tuning (29), (36) (Figs. 16-17)
+    for (ctrl, volt), doc in table8.items():
+        assert doc["inputs"]["controller"] == ctrl and doc["inputs"]["volt"] == volt
+        assert doc["inputs"]["self_tuning"] is (volt != 3.0)
+        assert doc["inputs"]["step_deg"] == 30.0
+
+
+def test_json_keys_and_inputs(capsys):
+    doc = run_json(capsys, "--plant", "nomoto", "--controller", "toc", "--step", "10",
+                   "--duration", "6")
+    for k in KEYS:
+        assert k in doc
+    assert doc["inputs"]["plant"] == "nomoto" and doc["inputs"]["step_deg"] == 10.0
+    assert doc["plant_parameters"]["T_s"] > 0
+
+
+def test_null_metric_with_reason(capsys):
+    doc = run_json(capsys, "--controller", "mc-adrc", "--step", "30", "--duration", "2")
+    assert doc["adjusting_time_s"] is None
+    assert doc["undefined"]["adjusting_time_s"]
+
+
+def test_sweep_scenario_runs_every_member(capsys, tmp_path):
+    doc = run_json(capsys, "--scenario", "mcadrc-perturbed", "--t-step", "0.5", "--duration", "3",
+                   "--no-disturbance", "--csv", str(tmp_path / "r.csv"))
+    scales = [r["inputs"]["b_scale"] for r in doc["runs"]]
+    assert scales == [1.0, 0.7, 1.3]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r-1.csv", "r-2.csv", "r-3.csv"]
+
+
+def test_plot(capsys, tmp_path):
+    out = tmp_path / "run.png"
+    assert main(["simulate", "--step", "10", "--duration", "3", "--plot", str(out), "--quiet"]) == 0
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("argv,what", [
+    (["--scenario", "nope"], "unknown scenario"),
+    (["--controller", "pid"], "unknown controller"),
+    (["--plant", "tanker"], "unknown plant"),
+    (["--step", "0"], "must not be 0"),
+    (["--ts", "0"], "must be positive"),
+    (["--ts", "0.9"], "time constant"),
+    (["--volt", "7"], "outside the propeller"),
+    (["--speed-kn", "0"], "positive speed"),
+    (["--reading", "controller_units=grad"], "choose one of"),
+])
+def test_bad_input_exits_2_with_one_line(capsys, argv, what):
+    code = main(["simulate", *argv, "--duration", "1", "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert what in err
+    assert len(err.strip().splitlines()) == 1
