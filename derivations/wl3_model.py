@@ -252,11 +252,15 @@ physical if it is ever run astern.
             verdict="ambiguous",
             note=r"""
 (3) prints $X'_\delta u^2 \delta$, odd in $\delta$: with $X'_\delta < 0$ (Table 3) a rudder
-deflection to one side would brake the vehicle and to the other side push it forward, which a
-passive rudder cannot do (its induced drag is even in $\delta$). Reading taken: $X'_\delta u^2
-\delta^2$ (drag for either sign, $X'_\delta < 0$ being that drag). The generated `wl3_rhs`
-takes the factor as the argument `delta_surge` $=\delta_s$; the runtime passes $\delta^2$ or
-$\delta$ according to `Readings.rudder_surge` ("delta-squared", the default, or "printed").
+deflection to one side brakes the vehicle and to the other side pushes it forward, which a
+passive rudder cannot do (its induced drag is even in $\delta$; the physical form is
+$X'_\delta u^2 \delta^2$, shown as "derived"). Reading taken for the reproduction: **as printed**,
+because it is the model the paper simulated and it reproduces Table 8 more closely (the sum of the
+six relative differences to the paper is about 13 % as printed against 31 % with $\delta^2$; both
+are within 15 % case by case, see the assumptions register of `sptoc reproduce`). For another
+vehicle, or physical studies, choose `Readings.rudder_surge = "delta-squared"`. The generated
+`wl3_rhs` takes the factor as the argument `delta_surge` $=\delta_s$; the runtime passes $\delta$
+("printed", the default) or $\delta^2$ ("delta-squared").
 """ + _surge_rudder_numbers(),
         ),
         Equation(

@@ -21,7 +21,7 @@ field of the phase plane), which is RTOC's domain ("RTOC far from the origin", S
 
 from __future__ import annotations
 
-from operator import itemgetter
+from operator import mul
 
 from sptoc.laws import fuzzy as fuzzy_laws
 from sptoc.laws import scaling
@@ -55,17 +55,6 @@ del _
 _TINY = 1e-300
 
 
-def _cells(table, empty_cells: str):
-    """[(row, col, value)] of the rules a table defines under the empty-cell reading."""
-    out = []
-    for i, row in enumerate(table):
-        for j, v in enumerate(row):
-            if v is None and empty_cells == "absent":
-                continue
-            out.append((i, j, 0.0 if v is None else float(v)))
-    return out
-
-
 class SoftSwitch:
     """The T-S soft switch: ``weights(ops, x_psi, x_r) -> (omega_PD, omega_RT)``.
 
@@ -78,19 +67,9 @@ class SoftSwitch:
         self.rows_are_r = readings.fuzzy_rows == "r_hat"
         self.product = readings.fuzzy_and == "product"
         self.shoulder = 1.0 if readings.outer_mf == "shoulder" else 0.0
-        self.pd_cells = _cells(TABLE4_PD, readings.empty_cells)
-        self.rt_cells = _cells(TABLE5_RT, readings.empty_cells)
-        #: the cells that hold a rule in either table, (row, column) indices into TERMS
-        self.cells = sorted({(i, j) for i, j, _ in self.pd_cells + self.rt_cells})
-        index = {c: k for k, c in enumerate(self.cells)}
-        # Each table's rules grouped by output value: wtaver = sum_v v S_v / sum_v S_v, where S_v
-        # is the summed strength of the rules with output v (fewer operations per sample).
-        self._groups = []
-        for cells in (self.pd_cells, self.rt_cells):
-            by_value: dict[float, list[int]] = {}
-            for i, j, v in cells:
-                by_value.setdefault(v, []).append(index[i, j])
-            self._groups.append([(v, _picker(ks)) for v, ks in sorted(by_value.items())])
+        # Each table as two vectors over the 25 cells k = 5 row + column: the rule outputs (0
+        # where there is none) and the rule indicator, so that wtaver is two dot products.
+        self._tables = [_vectors(table, readings.empty_cells) for table in (TABLE4_PD, TABLE5_RT)]
 
     def memberships(self, ops, x_psi, x_r):
         """(mu_psi, mu_r): the five term memberships of each input (NB..PB)."""
@@ -99,41 +78,37 @@ class SoftSwitch:
         return mu_psi, mu_r
 
     def strengths(self, ops, x_psi, x_r) -> list:
-        """Firing strength AND(mu_row, mu_col) of each cell of :attr:`cells`, in that order."""
+        """Firing strength AND(mu_row, mu_col) of the 25 cells, cell k = 5 row + column."""
         mu_psi, mu_r = self.memberships(ops, x_psi, x_r)
         rows, cols = (mu_r, mu_psi) if self.rows_are_r else (mu_psi, mu_r)
         if self.product:
-            return [rows[i] * cols[j] for i, j in self.cells]
+            return [a * b for a in rows for b in cols]
         fmin = ops.fmin
-        return [fmin(rows[i], cols[j]) for i, j in self.cells]
+        return [fmin(a, b) for a in rows for b in cols]
 
     def firing(self, ops, x_psi, x_r) -> dict:
-        """{(row term, column term): strength} for every cell that holds a rule in either table."""
+        """{(row term, column term): strength} of every cell (for logging which cells fire)."""
         s = self.strengths(ops, x_psi, x_r)
-        return {(TERMS[i], TERMS[j]): s[k] for k, (i, j) in enumerate(self.cells)}
+        return {(TERMS[k // 5], TERMS[k % 5]): s[k] for k in range(25)}
 
     def weights(self, ops, x_psi, x_r):
         """(omega_PD, omega_RT) by wtaver over Tables 4-5 (guarded, see the module doc)."""
         s = self.strengths(ops, x_psi, x_r)
         out = []
-        for groups in self._groups:
-            num = den = 0.0
-            for v, pick in groups:
-                g = sum(pick(s))
-                den = den + g
-                if v != 0.0:
-                    num = num + (g if v == 1.0 else v * g)
+        for values, rules in self._tables:
+            num, den = sum(map(mul, s, values)), sum(map(mul, s, rules))
             out.append(ops.if_else(den > 0, num / ops.fmax(den, _TINY), 0.0))
         w_pd, w_rt = out
         return w_pd, ops.if_else(w_pd + w_rt > 0, w_rt, 1.0)
 
 
-def _picker(indices: list[int]):
-    """A function returning the tuple of a list's items at ``indices``."""
-    if len(indices) == 1:
-        (k,) = indices
-        return lambda s: (s[k],)
-    return itemgetter(*indices)
+def _vectors(table, empty_cells: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """(outputs, rule indicator) of a table over the 25 cells, per the empty-cell reading:
+    "absent" = an empty cell holds no rule, "zero" = a rule with output 0."""
+    cells = [v for row in table for v in row]
+    values = tuple(0.0 if v is None else float(v) for v in cells)
+    rules = tuple(0.0 if v is None and empty_cells == "absent" else 1.0 for v in cells)
+    return values, rules
 
 
 def normalised(ops, x, x0):

@@ -37,9 +37,10 @@ class Readings:
     #: How tau_rd = b~ (-5 deg) enters model (3): "yaw-acceleration" (an extra yaw acceleration
     #: b~ * (-5 deg) in the r equation) or "rudder-offset" (an extra -5 deg on the rudder in all of (3)).
     disturbance: str = "yaw-acceleration"
-    #: The rudder term of the surge equation of (3): "delta-squared" (X'_delta u^2 delta^2, drag
-    #: even in delta) or "printed" (X'_delta u^2 delta, odd in delta as printed).
-    rudder_surge: str = "delta-squared"
+    #: The rudder term of the surge equation of (3): "printed" (X'_delta u^2 delta, odd in delta,
+    #: as the paper prints and simulated it) or "delta-squared" (X'_delta u^2 delta^2, the
+    #: physical form: drag for either sign). The printed form reproduces Table 8 more closely.
+    rudder_surge: str = "printed"
 
     def with_(self, **kw) -> Readings:
         return replace(self, **kw)
@@ -54,7 +55,7 @@ CHOICES = {
     "reso_error_sign": ("stable", "printed"),
     "rate_measurement": ("difference", "gyro"),
     "disturbance": ("yaw-acceleration", "rudder-offset"),
-    "rudder_surge": ("delta-squared", "printed"),
+    "rudder_surge": ("printed", "delta-squared"),
 }
 
 PAPER = Readings()
@@ -182,7 +183,9 @@ REGISTER = {
         "turns. Simulation: with 'printed' Table 8 moves toward the paper (MC-ADRC "
         "17.96/8.33/4.42 s, SPTOC 16.57/7.73/4.04 s, against 17.06/8.14/4.19 and "
         "15.72/7.45/3.84 s with 'delta-squared'; paper 17.96/8.84/4.57 and 15.98/7.7/4.03): the "
-        "odd term brakes a positive turn harder. Both readings are within 15 %; 'printed' also "
-        "makes a negative step differ from a positive one.",
+        "odd term brakes a positive turn harder. Both readings are within 15 % case by case; the sum "
+        "of the six relative differences is 13 % printed against 31 % with delta-squared, so the "
+        "reproduction takes the model as printed (the one the paper simulated). 'printed' makes a "
+        "negative step differ from a positive one; choose 'delta-squared' for physical studies.",
     },
 }

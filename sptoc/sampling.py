@@ -12,7 +12,8 @@ At sample k (t_k = k Ts):
 - :func:`sample`: the controller's step on the exact measurements (heading, surge, yaw rate),
   the optional rudder rate limit (the held rudder moves at most ``rate_step`` per sample), the
   saturation to +-delta_max (generated ``scaling.sat``), then ``substeps`` classical RK4 steps of
-  the plant over [t_k, t_k+1) with the rudder and the disturbance held.
+  the plant over [t_k, t_k+1) with the rudder and the disturbance held (``plant.hold`` forms
+  the plant's inputs once per sample, ``plant.f`` is evaluated by RK4).
 """
 
 from __future__ import annotations
@@ -29,22 +30,22 @@ def schedule(ops, k, k_step, k_dist, psi0, psi_target, psi_meas, psi_s0_prev, di
     return psi_d, psi_s0, dist
 
 
-def rk4(ops, f, x, d, dist, h):
-    """One classical RK4 step of x' = f(ops, x, d, dist) with the rudder d and dist held."""
+def rk4(ops, f, x, held, h):
+    """One classical RK4 step of x' = f(ops, x, held) with the plant's inputs ``held``."""
     hh = 0.5 * h
-    k1 = f(ops, x, d, dist)
-    k2 = f(ops, tuple([a + hh * b for a, b in zip(x, k1)]), d, dist)
-    k3 = f(ops, tuple([a + hh * b for a, b in zip(x, k2)]), d, dist)
-    k4 = f(ops, tuple([a + h * b for a, b in zip(x, k3)]), d, dist)
+    k1 = f(ops, x, held)
+    k2 = f(ops, [a + hh * b for a, b in zip(x, k1, strict=True)], held)
+    k3 = f(ops, [a + hh * b for a, b in zip(x, k2, strict=True)], held)
+    k4 = f(ops, [a + h * b for a, b in zip(x, k3, strict=True)], held)
     h6 = h / 6.0
     return tuple([a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
-                  for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)])
+                  for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4, strict=True)])
 
 
-def sample(ops, plant, controller, x, cs, held, t, psi_d, psi_s0, dist, rate_step, h, substeps):
+def sample(ops, plant, controller, x, cs, rudder, t, psi_d, psi_s0, dist, rate_step, h, substeps):
     """One sample: ``(x_next, cs_next, delta, signals)``.
 
-    ``x`` the plant state at t_k, ``cs`` the controller's state, ``held`` the rudder of the
+    ``x`` the plant state at t_k, ``cs`` the controller's state, ``rudder`` the rudder of the
     previous sample (the rate limit's reference), ``rate_step`` the largest rudder change per
     sample (rad; None: no limit), ``h`` = Ts / substeps. ``delta`` is the rudder applied over
     [t_k, t_k+1) and ``signals`` the controller's signals at t_k.
@@ -52,9 +53,9 @@ def sample(ops, plant, controller, x, cs, held, t, psi_d, psi_s0, dist, rate_ste
     cs, d, sig = controller.step(ops, cs, t, x[plant.HEADING], plant.surge(x), psi_d, psi_s0,
                                  x[plant.RATE])
     if rate_step is not None:
-        d = held + scaling.sat(ops, d - held, rate_step)
+        d = rudder + scaling.sat(ops, d - rudder, rate_step)
     d = scaling.sat(ops, d, plant.delta_max)
-    f = plant.rhs
+    held, f = plant.hold(ops, d, dist), plant.f
     for _ in range(substeps):
-        x = rk4(ops, f, x, d, dist, h)
+        x = rk4(ops, f, x, held, h)
     return x, cs, d, sig

@@ -91,9 +91,9 @@ def _rk4(f, x, held, h):
     F = O.FLOAT
     hh = 0.5 * h
     k1 = f(F, x, held)
-    k2 = f(F, tuple([a + hh * b for a, b in zip(x, k1, strict=True)]), held)
-    k3 = f(F, tuple([a + hh * b for a, b in zip(x, k2, strict=True)]), held)
-    k4 = f(F, tuple([a + h * b for a, b in zip(x, k3, strict=True)]), held)
+    k2 = f(F, [a + hh * b for a, b in zip(x, k1, strict=True)], held)
+    k3 = f(F, [a + hh * b for a, b in zip(x, k2, strict=True)], held)
+    k4 = f(F, [a + h * b for a, b in zip(x, k3, strict=True)], held)
     h6 = h / 6.0
     return tuple([a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
                   for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4, strict=True)])
@@ -151,8 +151,13 @@ def simulate(scenario: Scenario, path: str = "reference", progress=None) -> Resu
     if path not in PATHS:
         raise InputError(f"unknown simulation path {path!r}; choose one of: {', '.join(PATHS)}")
     if path == "fast":
-        from sptoc.fastpath import simulate_fast
-
+        try:
+            from sptoc.fastpath import simulate_fast
+        except ModuleNotFoundError as exc:
+            if exc.name != "sptoc.fastpath":
+                raise
+            raise InputError("the fast simulation path is not installed (sptoc/fastpath.py); "
+                             "use --path reference") from None
         return simulate_fast(scenario, progress=progress)
     return run_reference(build(scenario), progress)
 

@@ -76,7 +76,7 @@ def test_wl3_initial_state_is_straight_running_equilibrium():
 
 def test_wl3_mirror_symmetry_with_delta_squared():
     # With the surge rudder term even in delta, (3) is symmetric under (y, psi, v, r, delta) -> -.
-    p = WL3Plant(VEH, 3.0)
+    p = WL3Plant(VEH, 3.0, PAPER.with_(rudder_surge="delta-squared"))
     x = (1.0, 0.5, 0.3, 0.9, 0.05, 0.04)
     m = (1.0, -0.5, -0.3, 0.9, -0.05, -0.04)
     a = p.rhs(O.FLOAT, x, 0.2, 0.01)

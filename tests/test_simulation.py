@@ -19,6 +19,10 @@ from sptoc.errors import InputError
 from sptoc.laws import toc as toc_laws
 from sptoc.plants import nominal_nomoto
 from sptoc.readings import PAPER
+
+#: (3) with the surge rudder term even in delta (Readings.rudder_surge = "delta-squared") is
+#: mirror-symmetric; the paper's printed, odd term (the default reading) is not.
+SYMMETRIC = PAPER.with_(rudder_surge="delta-squared")
 from sptoc.scenarios import PAPER_TOC, SCENARIOS, Scenario, table8_scenario
 from sptoc.simulation import build, simulate
 from sptoc.units import deg, rad
@@ -81,8 +85,8 @@ def test_toc_reaches_the_origin_with_at_most_one_reversal(psi0, r0):
     assert res.t[near[0]] <= tf + 0.05  # and about as fast as the optimum
 
 
-@pytest.mark.parametrize("controller,readings", [("mc-adrc", PAPER), ("rtoc", PAPER),
-                                                 ("sptoc", PAPER.with_(fuzzy_rows="psi_e"))])
+@pytest.mark.parametrize("controller,readings", [("mc-adrc", SYMMETRIC), ("rtoc", SYMMETRIC),
+                                                 ("sptoc", SYMMETRIC.with_(fuzzy_rows="psi_e"))])
 def test_negative_step_mirrors_positive(controller, readings):
     # WL-3 (3) with the rudder drag even in delta is mirror-symmetric, and so are these laws.
     base = table8_scenario(controller, 3.0).with_(t_step=0.5, duration=10.5, disturbance=False,
@@ -98,7 +102,8 @@ def test_sptoc_mirror_breaks_exactly_at_the_asymmetric_cell():
     # first sample at which (NB, Z) fires.
     from sptoc.units import wrap_pi
 
-    base = table8_scenario("sptoc", 3.0).with_(t_step=0.5, duration=8.5, disturbance=False)
+    base = table8_scenario("sptoc", 3.0).with_(t_step=0.5, duration=8.5, disturbance=False,
+                                               readings=SYMMETRIC)
     a, neg = simulate(base), base.with_(step_deg=-30.0)
     b = simulate(neg)
     differ = np.flatnonzero(np.abs(a.delta + b.delta) > 0)
@@ -156,10 +161,13 @@ def test_controller_units_reading_evidence():
     # RTOC slab 2/gamma is 0.1 rad (5.7 deg) in "rad" but 0.1 deg in "deg", where the RTOC is
     # nearly bang-bang: its rudder jumps by more than 1 deg within one sample, against less than
     # 0.2 deg in "rad" (the paper calls the control signal smooth). Both stay within Table 8's 15 %.
+    # (The MC-ADRC equality is shown on the symmetric plant: with the printed, odd surge term the
+    # observer error briefly exceeds sigma = 0.05 deg/s in degrees, leaving the linear band.)
     base = dict(t_step=0.5, duration=8.5, disturbance=False)
     deg_units = PAPER.with_(controller_units="deg")
-    ad_rad = simulate(table8_scenario("mc-adrc", 3.0).with_(**base))
-    ad_deg = simulate(table8_scenario("mc-adrc", 3.0).with_(**base, readings=deg_units))
+    ad_rad = simulate(table8_scenario("mc-adrc", 3.0).with_(**base, readings=SYMMETRIC))
+    ad_deg = simulate(table8_scenario("mc-adrc", 3.0).with_(
+        **base, readings=SYMMETRIC.with_(controller_units="deg")))
     assert np.max(np.abs(ad_rad.psi - ad_deg.psi)) < 1e-12
     sp_rad = simulate(table8_scenario("sptoc", 3.0).with_(**base))
     sp_deg = simulate(table8_scenario("sptoc", 3.0).with_(**base, readings=deg_units))

@@ -18,16 +18,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sptoc.errors import SolverFailed
 from verify.model import HeadingModel
 from verify.phases import Guess, Phase, Trajectory, solve
 
-#: An interval whose |rudder| is below this fraction of delta_max is not on a bang arc.
-SATURATED = 0.5
+#: An interval is on a bang arc when |rudder| >= SATURATED * delta_max (IPOPT's tolerance).
+SATURATED = 0.999
+#: A run of at least this many unsaturated intervals between bang arcs is an interior arc (a
+#: smooth rudder reversal); a shorter one is a sharp switch smeared by the grid.
+INTERIOR_MIN = 3
 
 
 @dataclass(frozen=True)
 class Arc:
+    """One arc: bang (``sign`` = +-1, rudder sign * delta_max) or interior (``sign`` = 0)."""
+
     sign: float
     start: float
     end: float
@@ -38,56 +42,77 @@ class Arc:
 
 
 def arcs(traj: Trajectory, delta_max: float, phase: int = 0) -> list[Arc]:
-    """The bang arcs of one phase of a direct solution, with estimated switch times.
+    """The arcs of one phase of a direct solution, with estimated switch times.
 
-    Runs of saturated intervals of one sign are arcs; the intervals between two runs (where the
-    grid smears the reversal) are shared by equal area: an interval with rudder u holds the
-    fraction (1 + s u / delta_max) / 2 of the preceding arc's sign s.
+    Runs of saturated intervals of one sign are bang arcs. Between two of them, a run of at
+    least :data:`INTERIOR_MIN` unsaturated intervals is an interior arc (the Hamiltonian is not
+    linear in the rudder on WL-3: the rudder drag of the surge equation makes the reversal
+    smooth); a shorter run is a sharp switch, placed by equal area: an interval with rudder u
+    holds the fraction (1 + s u / delta_max) / 2 of the preceding arc's sign s.
     """
     idx = np.flatnonzero(traj.phase_of == phase)
     u, t = traj.u[idx] / delta_max, traj.t[idx[0]:idx[-1] + 2]
     h = np.diff(t)
     sat = np.abs(u) >= SATURATED
-    if not sat.any():
-        raise SolverFailed("No_Bang_Arc", "the direct solution has no saturated rudder interval")
-    signs = np.sign(u)
-    runs = []  # (sign, first interval, last interval)
+    runs = []  # [sign, first interval, last interval] of saturated runs
     for k in np.flatnonzero(sat):
-        if runs and runs[-1][0] == signs[k]:
+        if runs and runs[-1][0] == np.sign(u[k]) and runs[-1][2] == k - 1:
             runs[-1][2] = k
         else:
-            runs.append([signs[k], k, k])
-    out, start = [], t[0]
-    for (s, _, last), nxt in zip(runs, runs[1:] + [None]):
-        if nxt is None:
-            end = t[-1]
+            runs.append([np.sign(u[k]), k, k])
+    if not runs:
+        return [Arc(0.0, float(t[0]), float(t[-1]))]
+    out = []
+    if runs[0][1] > 0:
+        out.append(Arc(0.0, float(t[0]), float(t[runs[0][1]])))
+    for (s, first, last), nxt in zip(runs, runs[1:] + [None]):
+        start = out[-1].end if out else float(t[first])
+        gap = (nxt[1] if nxt else len(u)) - last - 1
+        if nxt is None or gap >= INTERIOR_MIN or nxt[0] == s:
+            out.append(Arc(float(s), start, float(t[last + 1])))
+            if gap:
+                out.append(Arc(0.0, float(t[last + 1]), float(t[last + 1 + gap])))
         else:
-            mid = range(last + 1, nxt[1])
-            end = t[last + 1] + sum(h[k] * (1.0 + s * u[k]) / 2.0 for k in mid)
-        out.append(Arc(float(s), float(start), float(end)))
-        start = end
+            end = t[last + 1] + sum(h[k] * (1.0 + s * u[k]) / 2.0 for k in range(last + 1, nxt[1]))
+            out.append(Arc(float(s), start, float(end)))
     return out
 
 
-def refine(model: HeadingModel, direct: Trajectory, intervals: int = 400,
-           tol: float = 1e-12) -> Trajectory:
-    """Re-solve ``direct`` with its phase-1 arcs as bang arcs of free duration.
+def switches(found: list[Arc]) -> list[float]:
+    """Times of the rudder reversals: between bang arcs of opposite signs (through interior arcs)."""
+    out, last_sign, pending = [], 0.0, None
+    for a in found:
+        if a.sign == 0.0:
+            pending = pending if pending is not None else a
+            continue
+        if last_sign and a.sign != last_sign:
+            out.append((pending.start + pending.end) / 2.0 if pending is not None else a.start)
+        last_sign, pending = a.sign, None
+    return out
 
-    A one-phase ``direct`` is the rest-to-rest problem; a two-phase one is the adjusting-time
-    problem, whose band phase is kept as it is (free rudder, same number of intervals).
+
+def refine(model: HeadingModel, direct: Trajectory, bang_intervals: int = 200,
+           interior_intervals: int = 40, tol: float = 1e-10) -> Trajectory:
+    """Re-solve ``direct`` with its phase-1 arcs as arcs of free duration.
+
+    Bang arcs get a fixed rudder and ``bang_intervals`` RK4 intervals, interior arcs a free
+    rudder on ``interior_intervals``. A one-phase ``direct`` is the rest-to-rest problem; a
+    two-phase one is the adjusting-time problem, whose band phase is kept as it is (free
+    rudder, same number of intervals).
     """
     found = arcs(direct, model.delta_max, phase=0)
-    phases = [Phase(intervals, rudder=a.sign * model.delta_max) for a in found]
+    phases = [Phase(bang_intervals, rudder=a.sign * model.delta_max) if a.sign
+              else Phase(interior_intervals) for a in found]
     durations = [a.duration for a in found]
-    times = [np.linspace(a.start, a.end, intervals + 1) for a in found]
-    rudder = [np.full(intervals, a.sign * model.delta_max) for a in found]
-    band = direct.phases[1:] if len(direct.phases) > 1 else ()
+    times = [np.linspace(a.start, a.end, ph.intervals + 1) for a, ph in zip(found, phases)]
+    band = direct.phases[1:]
     for p, ph in enumerate(band, start=1):
         phases.append(ph)
         t0 = direct.phase_start(p)
         durations.append(direct.durations[p])
         times.append(np.linspace(t0, t0 + direct.durations[p], ph.intervals + 1))
-        rudder.append(direct.u[direct.phase_of == p])
     nodes = np.concatenate([times[0]] + [tt[1:] for tt in times[1:]])
-    guess = Guess(np.array(durations), direct.x_at(nodes), np.concatenate(rudder))
+    rudder = np.concatenate([direct.u_at((tt[:-1] + tt[1:]) / 2.0) if ph.rudder is None
+                             else np.full(ph.intervals, ph.rudder) for tt, ph in zip(times, phases)])
+    guess = Guess(np.array(durations), direct.x_at(nodes), rudder)
     return solve(model, tuple(phases), guess, hit_target=not band, tol=tol)

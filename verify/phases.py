@@ -36,6 +36,8 @@ CONVERGED = ("Solve_Succeeded",)
 
 #: Upper bound of each scaled duration s_p = tau_p / tau_ref_p (a solution at it is rejected).
 DURATION_BOUND = 50.0
+import os
+EXPAND = os.environ.get("EXPAND","1")=="1"
 
 
 @dataclass(frozen=True)
@@ -155,7 +157,7 @@ def solve(model: HeadingModel, phases: tuple[Phase, ...], guess: Guess, hit_targ
     w0 = np.concatenate([guess.durations / t_ref, (guess.x / scale[:, None]).ravel(order="F"),
                          np.clip(guess.u[free] / dm, -1.0, 1.0)])
     w0 = np.clip(w0, lbx, ubx)
-    opts = {"expand": True, "print_time": False,
+    opts = {"expand": EXPAND, "print_time": False,
             "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter}}
     solver = ca.nlpsol("ocp", "ipopt", {"x": w, "f": cost, "g": g}, opts)
     build_s = time.perf_counter() - t_build
