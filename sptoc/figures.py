@@ -42,7 +42,8 @@ def save(fig, out_dir: Path, stem: str) -> list[Path]:
 
 def _grid(n: int, title: str, ncols: int = 2, size=(9.0, 2.6)):
     nrows = (n + ncols - 1) // ncols
-    fig, axes = plt.subplots(nrows, ncols, figsize=(size[0], size[1] * nrows), squeeze=False)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(size[0], size[1] * nrows), squeeze=False,
+                             layout="constrained")
     fig.suptitle(title, fontsize=10)
     flat = list(axes.ravel())
     for ax in flat[n:]:
@@ -74,6 +75,8 @@ def _plot_runs(ax, runs, key, label_fmt, scale=deg, window=None):
 def _heading_panel(ax, runs, window, i=0):
     first = next(iter(runs.values()))
     ax.plot(first.t, deg(first.psi_d), "k--", lw=0.9, label="desired $\\psi_d$")
+    target, band = deg(first.psi_d[-1]), 0.02 * abs(deg(first.step))
+    ax.axhspan(target - band, target + band, color="#abebc6", alpha=0.5, lw=0, label="2 % band")
     _plot_runs(ax, runs, "psi", str, window=window)
     ax.set_ylabel("heading $\\psi$ (deg)")
     _label(ax, i, "Heading angle response")
@@ -99,7 +102,7 @@ def fig04_switching_curve(K, T, delta_max, trajectories=()):
     fig, (ax,) = _grid(1, "Fig. 4  Switching curve of time-optimal control", ncols=1, size=(6.0, 4.2))
     ax.plot(deg(psi[r <= 0]), deg(r[r <= 0]), color=COLORS["toc"], lw=2, label="$l_1$ ($\\delta=+\\delta_{max}$)")
     ax.plot(deg(psi[r >= 0]), deg(r[r >= 0]), color=COLORS["rtoc"], lw=2, label="$l_2$ ($\\delta=-\\delta_{max}$)")
-    span = max(abs(deg(psi)).max(), 1.0)
+    span = 3.0 * max(abs(deg(psi)).max(), 1.0)  # a few times the curve's extent: both regions visible
     ax.fill_betweenx(deg(r), deg(psi), span * 1.2, color="#f5b7b1", alpha=0.35, label="$S^+$: $\\delta=+\\delta_{max}$")
     ax.fill_betweenx(deg(r), -span * 1.2, deg(psi), color="#aed6f1", alpha=0.35, label="$S^-$: $\\delta=-\\delta_{max}$")
     for name, (pe, rr) in dict(trajectories).items():
@@ -227,10 +230,10 @@ def fig12_mcadrc_perturbed(runs):
     for (name, res), c in zip(runs.items(), colors):
         axes[0].plot(res.t, deg(res.psi), color=c, lw=1.2, label=name)
         axes[1].plot(res.t, deg(res.delta), color=c, lw=1.0, label=name)
-        axes[3].plot(res.t, res.signals["f_hat"], color=c, lw=1.0, label=name)
+        axes[3].plot(res.t, deg(res.signals["f_hat"]), color=c, lw=1.0, label=name)
     axes[2].plot(nominal.t, deg(nominal.r), color="k", lw=1.4, label="actual $r$")
     axes[2].plot(nominal.t, deg(nominal.signals["r_hat"]), color="#e74c3c", lw=1.0, ls="--", label="estimated $\\hat r$")
-    ylabels = ("heading $\\psi$ (deg)", "rudder $\\delta$ (deg)", "yaw rate (deg/s)", "$\\hat f$ (controller units/s$^2$)")
+    ylabels = ("heading $\\psi$ (deg)", "rudder $\\delta$ (deg)", "yaw rate (deg/s)", "$\\hat f$ (deg/s$^2$)")
     titles = ("Heading angle response", "Output of control signal",
               "Actual and estimated angular velocity ($\\tilde b=b_0$, $\\tilde T=T_0$)", "Estimate of total disturbances")
     for i, ax in enumerate(axes):

@@ -14,7 +14,8 @@ event, summarised by :func:`disturbance_peak`). Every time is measured FROM the 
 - :func:`first_reversal`: the first sample at which the rudder's sign is opposite to the sign it
   first took after the step (the rudder is held over each sample, so a reversal happens at a
   sample instant; no interpolation). Also returns that sample's index.
-- :func:`rudder_reversals`: the number of sign changes of the rudder (zeros skipped).
+- :func:`rudder_reversals`: the number of sign changes of the rudder (angles within
+  :data:`RUDDER_DEADBAND` of zero skipped).
 - :func:`rudder_effort`: the integral of |delta| dt (rad s): exact for the held rudder.
 - :func:`settle_to_rest`: the first sample from which the heading stays in the 2 % band AND
   |r| stays <= 2 % of the window's peak |r| (the rate band scales with the manoeuvre).
@@ -57,8 +58,15 @@ def overshoot(err, step_sign: float) -> float:
     return float(max(0.0, np.max(step_sign * np.asarray(err, dtype=float))))
 
 
+#: A rudder angle below this (rad, 6e-5 deg) has no sign for the reversal metrics: far below any
+#: rudder servo's resolution and far above the ~1e-15 rad rounding noise of a rudder at rest (where
+#: the two simulation paths, equal to 1e-15, would otherwise count different sign flips).
+RUDDER_DEADBAND = 1e-6
+
+
 def _signs(delta) -> np.ndarray:
-    return np.sign(np.asarray(delta, dtype=float))
+    d = np.asarray(delta, dtype=float)
+    return np.where(np.abs(d) > RUDDER_DEADBAND, np.sign(d), 0.0)
 
 
 def first_reversal(t, delta, t_step: float) -> tuple[float | None, int | None]:

@@ -243,3 +243,40 @@ def _json_default(o):
     if hasattr(o, "item"):
         return o.item()
     raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+# --- the README's front-page block -------------------------------------------------------------
+
+README_BEGIN = "<!-- sptoc reproduce --readme: begin (generated, do not edit) -->"
+README_END = "<!-- sptoc reproduce --readme: end -->"
+
+
+def readme_block(data: dict) -> str:
+    """Table 8 beside the paper's and the headline gap to the optimum, for README.md."""
+    t8 = data["table8"]
+    sp = [r for r in t8 if r["controller"] == "sptoc" and r["ratio_to_optimal"] is not None]
+    lines = [README_BEGIN, "", table8_markdown(t8), ""]
+    if sp:
+        worst = max(sp, key=lambda r: r["ratio_to_optimal"])
+        best = min(sp, key=lambda r: r["ratio_to_optimal"])
+        lines.append(
+            f"**Headline gap.** SPTOC's 2 % adjusting time is {best['ratio_to_optimal']:.3f}x to "
+            f"{worst['ratio_to_optimal']:.3f}x the minimum achievable on the same WL-3 model "
+            f"({best['volt']:g} V and {worst['volt']:g} V); MC-ADRC's is "
+            + ", ".join(f"{r['ratio_to_optimal']:.3f}x" for r in t8
+                        if r["controller"] == "mc-adrc" and r["ratio_to_optimal"] is not None)
+            + " at 1, 3, 5 V.")
+        lines.append("")
+    lines.append(README_END)
+    return "\n".join(lines)
+
+
+def update_readme(path: Path, data: dict) -> None:
+    """Replace the generated block of README.md (between the markers) with this run's numbers."""
+    text = Path(path).read_text(encoding="utf-8")
+    i, j = text.find(README_BEGIN), text.find(README_END)
+    if i < 0 or j < i:
+        from sptoc.errors import InputError
+
+        raise InputError(f"{path}: no generated block (markers {README_BEGIN!r} ... {README_END!r})")
+    Path(path).write_text(text[:i] + readme_block(data) + text[j + len(README_END):], encoding="utf-8")

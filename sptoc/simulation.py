@@ -28,9 +28,9 @@ import numpy as np
 from sptoc import ops as O
 from sptoc.controllers import Controller, Design, make_controller
 from sptoc.errors import InputError
-from sptoc.laws import scaling
 from sptoc.plants import Plant, make_plant, nominal_nomoto
 from sptoc.results import Result
+from sptoc.sampling import sample, schedule
 from sptoc.scenarios import Scenario
 from sptoc.units import rad
 from sptoc.vehicle import load_vehicle
@@ -86,50 +86,34 @@ def build(scenario: Scenario) -> Setup:
                  plant.b_nominal * rad(sc.dist_deg), rate, k_end)
 
 
-def _rk4(f, x, held, h):
-    """One classical RK4 step of x' = f(FLOAT, x, held) with the inputs held."""
-    F = O.FLOAT
-    hh = 0.5 * h
-    k1 = f(F, x, held)
-    k2 = f(F, [a + hh * b for a, b in zip(x, k1, strict=True)], held)
-    k3 = f(F, [a + hh * b for a, b in zip(x, k2, strict=True)], held)
-    k4 = f(F, [a + h * b for a, b in zip(x, k3, strict=True)], held)
-    h6 = h / 6.0
-    return tuple([a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
-                  for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4, strict=True)])
-
-
 def run_reference(su: Setup, progress=None) -> Result:
-    """The readable per-sample loop on floats (sptoc.ops.FLOAT)."""
+    """The readable per-sample loop on floats (sptoc.ops.FLOAT).
+
+    Each sample is :func:`sptoc.sampling.schedule` and :func:`sptoc.sampling.sample`, the very
+    functions the compiled path traces (one semantics for both paths). The last sample's plant
+    step is computed and dropped (the run ends at t_n).
+    """
     start = time.perf_counter()
     F = O.FLOAT
     plant, ctrl = su.plant, su.controller
-    f, hold, cstep, surge, sat = plant.f, plant.hold, ctrl.step, plant.surge, scaling.sat
-    H, R, dmax = plant.HEADING, plant.RATE, plant.delta_max
+    H, R, surge = plant.HEADING, plant.RATE, plant.surge
     n, ts, h, subs = su.n, su.ts, su.ts / su.substeps, su.substeps
     k_step, k_dist = su.k_step, (su.n + 1 if su.k_dist is None else su.k_dist)
-    rate, dist_on = su.rate_step, su.dist_r
+    psi0, psi_target, dist_on, rate = su.psi0, su.psi_target, su.dist_r, su.rate_step
     x = plant.initial_state(su.psi0, su.r0)
     cs = ctrl.initial_state(su.psi0)
-    psi_d = psi_s0 = su.psi0
-    rudder = 0.0
+    psi_s0 = su.psi0
+    d = 0.0
     X, D, PD, S = [], [], [], []
     every = max(1, n // 100)
     for k in range(n + 1):
-        if k == k_step:
-            psi_d, psi_s0 = su.psi_target, x[H]
-        cs, d, sig = cstep(F, cs, k * ts, x[H], surge(x), psi_d, psi_s0, x[R])
-        if rate is not None:
-            d = rudder + sat(F, d - rudder, rate)
-        rudder = d = sat(F, d, dmax)
+        psi_d, psi_s0, dist = schedule(F, k, k_step, k_dist, psi0, psi_target, x[H], psi_s0,
+                                       dist_on)
         X.append(x)
+        x, cs, d, sig = sample(F, plant, ctrl, x, cs, d, k * ts, psi_d, psi_s0, dist, rate, h, subs)
         D.append(d)
         PD.append(psi_d)
         S.append(sig)
-        if k < n:
-            held = hold(F, d, dist_on if k >= k_dist else 0.0)
-            for _ in range(subs):
-                x = _rk4(f, x, held, h)
         if progress is not None and k % every == 0:
             progress(k / n)
     Xa = np.asarray(X, dtype=float)

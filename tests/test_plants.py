@@ -8,7 +8,7 @@ from sptoc import ops as O
 from sptoc.errors import InputError
 from sptoc.plants import NomotoPlant, WL3Plant, make_plant, nominal_nomoto
 from sptoc.readings import PAPER
-from sptoc.simulation import _rk4
+from sptoc.sampling import rk4
 from sptoc.units import rad
 from sptoc.vehicle import load_vehicle
 
@@ -48,7 +48,7 @@ def test_nomoto_rk4_step_response_matches_closed_form():
     x = (0.0, 0.0)
     held = p.hold(O.FLOAT, d, 0.0)
     for _ in range(2000):
-        x = _rk4(p.f, x, held, h)
+        x = rk4(O.FLOAT, p.f, x, held, h)
     t = 2.0
     assert x[1] == pytest.approx(K * d * (1 - math.exp(-t / T)), rel=1e-10)
     assert x[0] == pytest.approx(K * d * (t - T * (1 - math.exp(-t / T))), rel=1e-10)

@@ -25,7 +25,7 @@ from verify.phases import Guess, Phase, Trajectory, solve
 SATURATED = 0.999
 #: A run of at least this many unsaturated intervals between bang arcs is an interior arc (a
 #: smooth rudder reversal); a shorter one is a sharp switch smeared by the grid.
-INTERIOR_MIN = 3
+INTERIOR_MIN = 2
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,8 @@ def add_arguments(p):
     p.add_argument("--no-sensitivity", action="store_true",
                    help="skip re-running Table 8 under every alternative reading (faster, less report)")
     p.add_argument("--no-optimum", action="store_true", help="skip the optimal-control problems (verify/)")
+    p.add_argument("--readme", metavar="README.md",
+                   help="also rewrite the generated Table 8 block of this README with the run's numbers")
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
 
 
@@ -37,6 +39,14 @@ def run(args) -> int:
     out = Path(args.out)
     data = reproduce(out, derivation_record=build.record(), optimum=optimum, jobs=args.jobs,
                      path=args.path, quiet=args.quiet, sensitivity=not args.no_sensitivity)
+    if args.readme:
+        from sptoc.report import update_readme
+
+        update_readme(Path(args.readme), data)
+        # the front-page figure: Fig. 14 as reproduced in this run
+        import shutil
+
+        shutil.copyfile(out / "fig14_sptoc_3v.png", Path(args.readme).parent / "docs" / "fig14_sptoc_3v.png")
     bad = [c["claim"] for c in data["claims"] if not c["holds"]]
     print(f"sptoc reproduce: wrote {out}/report.md, {out}/results.json and {len(data['figures'])} figure files",
           file=sys.stderr)

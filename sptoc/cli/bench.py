@@ -1,0 +1,41 @@
+"""Steps per second of the two simulation paths, measured side by side in this process.
+
+The closed loop is SPTOC on WL-3 at 3 V (scenario sptoc-3v; --scenario picks another). The
+reference path (the readable Python loop) runs --reference-steps samples, the compiled path
+(CasADi, JIT-compiled with the system C compiler unless --no-jit) runs --steps samples; each rate
+is the best of --repeats runs. The build of the compiled path is timed apart (build_s).
+
+A table goes to stderr. JSON keys: reference_steps_per_s, fast_steps_per_s, ratio, build_s,
+jit, steps, reference_steps, nproc, machine, vm_steps_per_s (with the JIT), trace_s,
+n_instructions (per sample), paths_max_heading_diff_rad (the paths' agreement on the short
+run), target and target_met (the issue's >= 500 000 steps/s and >= 20x)."""
+
+from __future__ import annotations
+
+import sys
+
+from sptoc.cli.common import add_json_arg, write_json
+
+
+def add_arguments(p):
+    p.add_argument("--scenario", default="sptoc-3v", metavar="NAME",
+                   help="the closed loop to time: a named scenario's first run (default sptoc-3v)")
+    p.add_argument("--steps", type=int, default=250_000, metavar="N",
+                   help="samples of the compiled path's run (default 250000)")
+    p.add_argument("--reference-steps", type=int, default=20_000, metavar="N",
+                   help="samples of the reference path's run (default 20000)")
+    p.add_argument("--repeats", type=int, default=3, metavar="N",
+                   help="runs per path; the best is reported (default 3)")
+    p.add_argument("--no-jit", dest="jit", action="store_false",
+                   help="time the CasADi VM instead of the compiled C")
+    add_json_arg(p)
+
+
+def run(args) -> int:
+    from sptoc.bench import bench, table
+
+    res = bench(args.scenario, steps=args.steps, reference_steps=args.reference_steps,
+                repeats=args.repeats, jit=args.jit)
+    print(table(res), file=sys.stderr)
+    write_json(res, args.json)
+    return 0

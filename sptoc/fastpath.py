@@ -1,0 +1,257 @@
+"""The compiled simulation path: the closed-loop sample as one CasADi function, rolled out.
+
+The sample is the one the reference loop runs (:func:`sptoc.sampling.schedule` and
+:func:`sptoc.sampling.sample`), traced once on CasADi SX symbols. Its state is
+
+    z = (plant state x, controller state, rudder of the last sample, psi_s0 (35), sample index k)
+
+and its parameters p are every number the plant and the controller hold (their float
+attributes, lifted to symbols: coefficients, thrust, K~, T~, gains, Ts, ...) plus the run's
+schedule (k_step, k_dist, psi0, psi_target, the disturbance, the rate limit). The traced sample
+``F(z, p) -> (z_next, log)`` logs (psi, r, delta, u, psi_d, signals...) at t_k.
+
+Build (:func:`compiled`): the parts of F that depend on p alone (1/T~, the scheduled gains, ...)
+are hoisted out (``casadi.extract_parametric``) into q = Q(p), evaluated once per run; the rest,
+``G(z, q)``, is rolled over CHUNK samples by ``mapaccum`` and the run calls that chunk until it
+has n + 1 samples, writing straight into NumPy arrays (``Function.buffer``): the sample count is
+not part of the compiled code, and progress is reported per chunk.
+
+Parameters as inputs, not baked constants: one build serves every run of the same structure (a
+sweep of steps, voltages, perturbations, disturbance times). Measured on sptoc-3v on this
+2-core machine (rollout steps/s, JIT / VM): all numbers baked in 3.0 M / 0.71 M; parameters as
+inputs with the hoisting 2.9 M / 0.68 M; without the hoisting 1.9 M / 0.51 M (the parameters
+carried in the state). The 5 % left is not worth a compilation per run (~0.4 s, 1 M steps'
+worth). Many runs in one call (``map`` over runs with 2 threads) measured no faster than one
+run after another (3.1 M vs 3.3 M steps/s), so there is no batched API.
+The cache key is the generated C source of F itself, so two runs share a build exactly when
+their sample is the same program: a number that is not lifted (a table constant, a reading's
+choice) is part of the code and so of the key.
+
+JIT: the chunk is generated as C (``casadi.CodeGenerator``), compiled once with the system C
+compiler (``cc -O2``) in a temporary directory and loaded with ``casadi.external``. Without a
+compiler, or if compiling fails, the CasADi virtual machine runs the same function (a warning
+says so).
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import shutil
+import subprocess
+import tempfile
+import time
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from sptoc import ops as O
+from sptoc.controllers import Controller
+from sptoc.controllers.base import Design
+from sptoc.controllers.observer import MCRESO
+from sptoc.plants import Plant
+from sptoc.results import Result
+from sptoc.sampling import sample, schedule
+from sptoc.scenarios import Scenario
+
+#: Samples per call of the compiled rollout (the last chunk of a run is cut to length). 1000
+#: measured a little faster than 10 000 (the chunk's arrays stay in cache) and builds faster.
+CHUNK = 1000
+#: Flags of the JIT compilation.
+CFLAGS = ("-O2", "-fPIC", "-shared")
+#: Rows of the per-sample log before the controller's signals.
+LOG_ROWS = ("psi", "r", "delta", "u", "psi_d")
+#: Objects whose float attributes become parameters of the traced sample.
+LIFTED_TYPES = (Plant, Controller, MCRESO, Design)
+
+
+@dataclass(frozen=True)
+class Traced:
+    """A run's sample on symbols: ``step(z, p) -> (z_next, log)``, the numbers to call it with."""
+
+    step: object        # casadi.Function, SX
+    p: np.ndarray
+    z0: np.ndarray
+    key: str            # sha256 of the C source of ``step``
+
+
+@dataclass(frozen=True)
+class Compiled:
+    """The rollout of one sample program, shared by every run with the same ``Traced.key``."""
+
+    hoist: object       # casadi.Function p -> q, the parameter-only parts of the sample
+    sample: object      # casadi.Function (z, q) -> (z_next, log), SX: the sample rolled out
+    roll: object        # casadi.Function (z0, q over CHUNK samples) -> (Z, LOG)
+    jit: bool           # compiled C (True) or the CasADi VM (False)
+    build_s: float      # time to build it (hoisting, mapaccum and the C compilation)
+
+
+_CACHE: dict[tuple[str, bool], Compiled] = {}
+
+
+class _Params:
+    """Lifts numbers to fresh SX symbols and remembers their values, in order."""
+
+    def __init__(self, ca):
+        self.ca, self.symbols, self.values = ca, [], []
+
+    def __call__(self, value: float):
+        s = self.ca.SX.sym(f"p{len(self.values)}")
+        self.symbols.append(s)
+        self.values.append(float(value))
+        return s
+
+    def lift(self, value):
+        """``value`` with its floats replaced by symbols (a plant, controller...: a lifted copy)."""
+        if isinstance(value, float):
+            return self(value)
+        if isinstance(value, tuple) and value and all(isinstance(v, float) for v in value):
+            return tuple(self(v) for v in value)
+        if isinstance(value, LIFTED_TYPES):
+            twin = copy.copy(value)
+            for name, attr in vars(value).items():
+                lifted = self.lift(attr)
+                if lifted is not attr:
+                    object.__setattr__(twin, name, lifted)  # also on frozen dataclasses (Design)
+            return twin
+        return value
+
+
+def trace(su) -> Traced:
+    """The closed-loop sample of a :class:`~sptoc.simulation.Setup` on SX symbols."""
+    import casadi as ca
+
+    C = O.casadi_ops()
+    par = _Params(ca)
+    plant, ctrl = par.lift(su.plant), par.lift(su.controller)
+    k_dist = su.n + 1 if su.k_dist is None else su.k_dist
+    k_step, k_dist, psi0, psi_target, dist_on, ts = (
+        par(v) for v in (su.k_step, k_dist, su.psi0, su.psi_target, su.dist_r, su.ts))
+    rate = None if su.rate_step is None else par(su.rate_step)
+
+    x0 = su.plant.initial_state(su.psi0, su.r0)
+    c0 = su.controller.initial_state(su.psi0)
+    nx, nc = len(x0), len(c0)
+    z = ca.SX.sym("z", nx + nc + 3)
+    x, cs = tuple(z[i] for i in range(nx)), tuple(z[nx + i] for i in range(nc))
+    rudder, psi_s0_prev, k = z[nx + nc], z[nx + nc + 1], z[nx + nc + 2]
+
+    psi_d, psi_s0, dist = schedule(C, k, k_step, k_dist, psi0, psi_target, x[plant.HEADING],
+                                   psi_s0_prev, dist_on)
+    x1, cs1, d, sig = sample(C, plant, ctrl, x, cs, rudder, k * ts, psi_d, psi_s0, dist, rate,
+                             ts / su.substeps, su.substeps)
+    z1 = ca.vertcat(*x1, *cs1, d, psi_s0, k + 1)
+    log = ca.vertcat(x[plant.HEADING], x[plant.RATE], d, plant.surge(x), psi_d, *sig)
+    if log.numel() != len(LOG_ROWS) + len(ctrl.signal_names):
+        raise RuntimeError(f"{ctrl.name}: {len(sig)} signals for names {ctrl.signal_names}")
+    p = ca.vertcat(*par.symbols)
+    step = ca.Function("sptoc_sample", [z, p], [z1, log], ["z", "p"], ["z_next", "log"])
+    cg = ca.CodeGenerator("sptoc_sample", {"with_header": False})
+    cg.add(step)
+    key = hashlib.sha256(cg.dump().encode()).hexdigest()
+    z_init = np.array([*x0, *c0, 0.0, su.psi0, 0.0], dtype=float)
+    return Traced(step, np.asarray(par.values, dtype=float), z_init, key)
+
+
+def compiler() -> str | None:
+    """The system C compiler used for the JIT (``cc`` or ``gcc`` on PATH), or None."""
+    return shutil.which("cc") or shutil.which("gcc")
+
+
+def _compile(fn, workdir: Path):
+    """``fn`` generated as C, compiled with the system compiler and loaded (casadi.external)."""
+    import casadi as ca
+
+    cc = compiler()
+    if cc is None:
+        raise RuntimeError("no C compiler (cc or gcc) on PATH")
+    src, lib = workdir / "sptoc_roll.c", workdir / "sptoc_roll.so"
+    cg = ca.CodeGenerator(src.name, {"with_header": False})
+    cg.add(fn)
+    cg.generate(f"{workdir}/")
+    proc = subprocess.run([cc, *CFLAGS, str(src), "-o", str(lib)], capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise RuntimeError(f"{cc} failed: {proc.stderr.strip()[:400]}")
+    return ca.external(fn.name(), str(lib))
+
+
+def compiled(tr: Traced, jit: bool = True, fresh: bool = False) -> Compiled:
+    """The rollout of a traced sample: from the process cache, or built (and compiled) now.
+
+    ``fresh``: build it again even if it is cached (``sptoc bench`` times the build).
+    """
+    import casadi as ca
+
+    hit = None if fresh else _CACHE.get((tr.key, jit))
+    if hit is not None:
+        return hit
+    start = time.perf_counter()
+    z, p = ca.SX.sym("z", tr.z0.size), ca.SX.sym("p", tr.p.size)
+    (z1, log), qs, q_of_p = ca.extract_parametric(ca.cse(list(tr.step(z, p))), p,
+                                                  {"extract_trivial": True})
+    q = ca.vertcat(*qs)
+    hoist = ca.Function("sptoc_hoist", [p], [ca.vertcat(*q_of_p)])
+    sample_q = ca.Function("sptoc_sample_q", [z, q], [z1, log])
+    roll = sample_q.mapaccum("sptoc_roll", CHUNK, [0], [0])
+    used_jit = False
+    if jit:
+        try:
+            with tempfile.TemporaryDirectory(prefix="sptoc-jit-") as tmp:
+                roll = _compile(roll, Path(tmp))
+            used_jit = True
+        except (OSError, RuntimeError) as exc:
+            warnings.warn(f"sptoc fast path: JIT compilation failed ({exc}); running the CasADi VM",
+                          RuntimeWarning, stacklevel=2)
+    out = Compiled(hoist, sample_q, roll, used_jit, time.perf_counter() - start)
+    _CACHE[(tr.key, jit)] = out
+    return out
+
+
+def rollout(tr: Traced, fn: Compiled, n1: int, progress=None) -> np.ndarray:
+    """The log of samples 0..n1-1, shape (n1, rows): the chunk called until n1 are done."""
+    q = np.asarray(fn.hoist(tr.p), dtype=float).ravel()
+    qb = np.ascontiguousarray(np.broadcast_to(q, (CHUNK, q.size)))
+    zin = tr.z0.copy()
+    Z = np.empty((CHUNK, zin.size))
+    chunks = -(-n1 // CHUNK)
+    logs = np.empty((chunks * CHUNK, fn.roll.size1_out(1)))
+    # casadi is column-major: a (CHUNK, rows) C-order array is the (rows x CHUNK) output.
+    buf, call = fn.roll.buffer()
+    buf.set_arg(0, memoryview(zin))
+    buf.set_arg(1, memoryview(qb))
+    buf.set_res(0, memoryview(Z))
+    for c in range(chunks):
+        buf.set_res(1, memoryview(logs[c * CHUNK:(c + 1) * CHUNK]))
+        call()
+        zin[:] = Z[-1]
+        if progress is not None:
+            progress(min(1.0, (c + 1) * CHUNK / n1))
+    return logs[:n1]
+
+
+def run_fast(su, progress=None, jit: bool = True) -> Result:
+    """A Setup run on the compiled path: the reference path's Result, with path="fast"."""
+    start = time.perf_counter()
+    tr = trace(su)
+    log = np.ascontiguousarray(rollout(tr, compiled(tr, jit), su.n + 1, progress).T)
+    rows = dict(zip(LOG_ROWS, log, strict=False))
+    signals = {name: log[len(LOG_ROWS) + i] for i, name in enumerate(su.controller.signal_names)}
+    return Result(
+        scenario=su.scenario, t=np.arange(su.n + 1) * su.ts, psi=rows["psi"], r=rows["r"],
+        delta=rows["delta"], u=rows["u"], psi_d=rows["psi_d"], signals=signals,
+        plant=dict(su.plant.describe(), controller=su.controller.name), step=su.step,
+        k_step=su.k_step, k_end=su.k_end, k_dist=su.k_dist, path="fast",
+        elapsed_s=time.perf_counter() - start)
+
+
+def simulate_fast(scenario: Scenario, progress=None, jit: bool = True) -> Result:
+    """Run one scenario on the compiled path (see :func:`sptoc.simulation.simulate`).
+
+    ``jit``: compile the rollout with the system C compiler (falls back to the CasADi VM with a
+    warning when that fails); False runs the VM directly (no compilation).
+    """
+    from sptoc.simulation import build
+
+    return run_fast(build(scenario), progress, jit)

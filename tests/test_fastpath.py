@@ -1,0 +1,160 @@
+"""The compiled path (sptoc.fastpath) against the reference loop, and ``sptoc bench``.
+
+Both paths run the same per-sample functions (sptoc.sampling) in IEEE double precision; they
+differ only in the order CasADi evaluates a few operations and in its exact algebraic
+simplifications, so they agree to rounding. The tolerance, 1e-9 of each signal's magnitude,
+leaves room for rounding differences to accumulate over thousands of samples; a real
+difference (a missed term, a shifted sample, a wrong parameter) is orders of magnitude larger.
+Most tests run the CasADi VM (no compilation); one runs the JIT when a C compiler exists.
+"""
+
+import json
+import math
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from sptoc import fastpath
+from sptoc.cli import main
+from sptoc.errors import InputError
+from sptoc.scenarios import SCENARIOS
+from sptoc.simulation import build, run_reference, simulate
+
+RTOL = 1e-9
+ROWS = ("psi", "r", "delta", "u", "psi_d")
+
+
+def short(name, after=3.0, t_step=1.0, **kw):
+    """A paper scenario's first run with the step at ``t_step`` and ``after`` seconds after it."""
+    return SCENARIOS[name].with_(sweep=(), t_step=t_step, duration=t_step + after, **kw)
+
+
+def assert_agree(fast, ref):
+    assert fast.path == "fast" and ref.path == "reference"
+    np.testing.assert_array_equal(fast.t, ref.t)
+    for name in ROWS:
+        a, b = getattr(fast, name), getattr(ref, name)
+        assert a.shape == b.shape, name
+        assert np.max(np.abs(a - b)) <= RTOL * max(np.max(np.abs(b)), 1e-12), name
+    assert fast.signals.keys() == ref.signals.keys()
+    for name, b in ref.signals.items():
+        assert np.max(np.abs(fast.signals[name] - b)) <= RTOL * max(np.max(np.abs(b)), 1e-12), name
+    assert_metrics_equal(fast.metrics(), ref.metrics())
+
+
+def assert_metrics_equal(mf, mr):
+    assert mf.keys() == mr.keys()
+    for key, vr in mr.items():
+        vf = mf[key]
+        if isinstance(vr, float):
+            assert vf == pytest.approx(vr, rel=RTOL, abs=1e-12), key
+        else:
+            assert vf == vr, key
+
+
+def both(sc, jit=False):
+    su = build(sc)
+    return fastpath.run_fast(su, jit=jit), run_reference(su)
+
+
+@pytest.mark.parametrize("sc", [
+    short("toc-nomoto", after=5.0),                                   # TOC on Nomoto (Sec. IV-A)
+    short("sptoc-3v", controller="rtoc"),                             # RTOC on WL-3
+    short("mcadrc-3v"),                                               # MC-ADRC on WL-3
+    short("sptoc-3v"),                                                # SPTOC on WL-3
+    short("sptoc-5v", after=2.0),                                     # self-tuning (29), (36)
+    short("sptoc-3v", after=2.0, substeps=2, rudder_rate_max_deg_s=60.0, psi0_deg=170.0,
+          readings=SCENARIOS["sptoc-3v"].readings.with_(controller_units="deg",
+                                                        disturbance="rudder-offset")),
+], ids=["toc-nomoto", "rtoc-wl3", "mcadrc-wl3", "sptoc-wl3", "sptoc-selftuning", "sptoc-options"])
+def test_paths_agree_on_every_controller(sc):
+    assert_agree(*both(sc))
+
+
+def test_paths_agree_on_the_paper_toc_run_and_a_disturbance():
+    # The whole toc-nomoto run (60 s, 60 001 samples: bang-bang, the relaxed stop (39)) and an
+    # SPTOC run through the disturbance onset: trajectories and every metric, the disturbance
+    # peak included.
+    assert_agree(*both(SCENARIOS["toc-nomoto"]))
+    sc = short("sptoc-3v", after=14.0, t_step=2.0, dist_t=10.0)
+    fast, ref = both(sc)
+    assert_agree(fast, ref)
+    assert ref.k_dist == 10_000 and ref.metrics()["disturbance_peak_deg"] is not None
+
+
+@settings(max_examples=5, deadline=None)
+@given(step=st.floats(-150.0, 150.0).filter(lambda s: abs(s) >= 1.0),
+       controller=st.sampled_from(["sptoc", "mc-adrc"]))
+def test_paths_agree_from_random_steps(step, controller):
+    assert_agree(*both(short("sptoc-3v", after=2.0, t_step=0.5, step_deg=step,
+                             controller=controller)))
+
+
+def test_one_build_serves_a_sweep():
+    # Parameters are inputs of the compiled sample: runs that differ in numbers only (voltage,
+    # step, perturbation, disturbance time) are the same program; a different reading or
+    # controller is another program.
+    base = short("sptoc-3v", after=1.0)
+    keys = {fastpath.trace(build(base.with_(**o))).key for o in (
+        {}, {"volt": 5.0}, {"step_deg": -70.0}, {"b_scale": 0.7, "T_scale": 1.3},
+        {"disturbance": False})}
+    assert len(keys) == 1
+    other = {fastpath.trace(build(base.with_(**o))).key for o in (
+        {"controller": "mc-adrc"}, {"readings": base.readings.with_(fuzzy_and="product")})}
+    assert len(other) == 2 and not other & keys
+    # ... and the shared build runs the other numbers correctly
+    assert_agree(*both(base.with_(volt=5.0, step_deg=-70.0)))
+
+
+def test_progress_and_result_shape():
+    seen = []
+    fast = fastpath.simulate_fast(short("mcadrc-3v", after=1.5), progress=seen.append, jit=False)
+    assert fast.t.size == 2501 and len(fast.psi) == 2501
+    assert seen == sorted(seen) and seen[-1] == 1.0
+    assert all(np.isfinite(a).all() for a in (fast.psi, fast.r, fast.delta, *fast.signals.values()))
+
+
+def test_bad_input_is_an_input_error_on_the_fast_path():
+    with pytest.raises(InputError, match="step"):
+        simulate(short("sptoc-3v", step_deg=0.0), path="fast")
+
+
+def test_jit_falls_back_to_the_vm_without_a_compiler(monkeypatch):
+    monkeypatch.setattr(fastpath, "_CACHE", {})
+    monkeypatch.setattr(fastpath, "compiler", lambda: None)
+    tr = fastpath.trace(build(short("mcadrc-3v", after=1.0)))
+    with pytest.warns(RuntimeWarning, match="CasADi VM"):
+        built = fastpath.compiled(tr, jit=True)
+    assert built.jit is False
+
+
+@pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
+def test_jit_agrees_with_the_reference():
+    sc = short("sptoc-3v")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a failed compilation would warn and run the VM
+        fast, ref = both(sc, jit=True)
+    assert fastpath.compiled(fastpath.trace(build(sc)), jit=True).jit is True
+    assert_agree(fast, ref)
+
+
+def test_bench_cli_reports_both_paths(capsys):
+    assert main(["bench", "--steps", "3000", "--reference-steps", "2000", "--repeats", "1",
+                 "--no-jit", "--json", "-"]) == 0
+    out = capsys.readouterr()
+    res = json.loads(out.out)
+    for key in ("reference_steps_per_s", "fast_steps_per_s", "ratio", "build_s", "jit", "steps",
+                "nproc"):
+        assert key in res
+    assert res["jit"] is False and res["steps"] == 3000 and res["reference_steps"] == 2000
+    assert res["ratio"] == pytest.approx(res["fast_steps_per_s"] / res["reference_steps_per_s"])
+    assert res["paths_max_heading_diff_rad"] <= RTOL * math.radians(30.0)
+    assert "steps/s" in out.err
+
+
+def test_bench_rejects_bad_counts(capsys):
+    assert main(["bench", "--steps", "10", "--json", "-"]) == 2
+    assert "steps must be an integer >= 1000" in capsys.readouterr().err
