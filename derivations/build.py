@@ -64,14 +64,29 @@ def _render_doc(secs: list[Section]) -> str:
             lines.append(f"| {s.title} | ({e.number}) {e.title} | {e.verdict} |")
     lines.append("")
     for s in secs:
-        lines += [f"## {s.title}", "", f"Module: `derivations/{s.module}.py`"
-                  + (f"; generated laws: `sptoc/laws/{s.module}.py`" if s.laws else "") + ".", ""]
+        lines += [
+            f"## {s.title}",
+            "",
+            f"Module: `derivations/{s.module}.py`"
+            + (f"; generated laws: `sptoc/laws/{s.module}.py`" if s.laws else "")
+            + ".",
+            "",
+        ]
         if s.intro.strip():
             lines += [s.intro.strip(), ""]
         for e in s.equations:
-            lines += [f"### ({e.number}) {e.title}: {e.verdict}", "", "As printed:", "",
-                      f"$$ {e.as_json(s.title)['printed']} $$", "", "As derived:", "",
-                      f"$$ {e.as_json(s.title)['derived']} $$", ""]
+            lines += [
+                f"### ({e.number}) {e.title}: {e.verdict}",
+                "",
+                "As printed:",
+                "",
+                f"$$ {e.as_json(s.title)['printed']} $$",
+                "",
+                "As derived:",
+                "",
+                f"$$ {e.as_json(s.title)['derived']} $$",
+                "",
+            ]
             if e.corrected is not None:
                 lines += ["Corrected:", "", f"$$ {e.as_json(s.title)['corrected']} $$", ""]
             lines += [e.note.strip(), ""]
@@ -79,7 +94,9 @@ def _render_doc(secs: list[Section]) -> str:
             lines += ["Generated functions:", ""]
             for law in s.laws:
                 args = ", ".join(a.name for a in law.args)
-                lines.append(f"- `{law.name}({args})`: eq. {law.equation}. {law.doc.strip().splitlines()[0]}")
+                lines.append(
+                    f"- `{law.name}({args})`: eq. {law.equation}. {law.doc.strip().splitlines()[0]}"
+                )
             lines.append("")
         if s.extra_md.strip():
             lines += [s.extra_md.strip(), ""]
@@ -89,8 +106,11 @@ def _render_doc(secs: list[Section]) -> str:
 def outputs(secs: list[Section] | None = None) -> dict[str, str]:
     """Every generated file, as {path relative to the repository: text}."""
     secs = sections() if secs is None else secs
-    files = {f"sptoc/laws/{s.module}.py": render_module(s.module, s.title, s.laws)
-             for s in secs if s.laws}
+    files = {
+        f"sptoc/laws/{s.module}.py": render_module(s.module, s.title, s.laws)
+        for s in secs
+        if s.laws
+    }
     files[DOC] = _render_doc(secs)
     return files
 
@@ -102,9 +122,14 @@ def record(secs: list[Section] | None = None) -> dict:
         "sympy_version": sp.__version__,
         "equations": [e.as_json(s.title) for s in secs for e in s.equations],
         "laws": [
-            {"name": law.name, "module": f"sptoc.laws.{s.module}", "equation": law.equation,
-             "args": [a.name for a in law.args]}
-            for s in secs for law in s.laws
+            {
+                "name": law.name,
+                "module": f"sptoc.laws.{s.module}",
+                "equation": law.equation,
+                "args": [a.name for a in law.args],
+            }
+            for s in secs
+            for law in s.laws
         ],
     }
 
@@ -127,10 +152,19 @@ def check(files: dict[str, str], root: Path = REPO) -> str:
         path = root / rel
         old = path.read_text(encoding="utf-8") if path.exists() else ""
         if old != text:
-            diffs.extend(difflib.unified_diff(old.splitlines(True), text.splitlines(True),
-                                              f"committed/{rel}", f"generated/{rel}"))
-    stale = sorted(p.relative_to(root).as_posix() for p in (root / "sptoc/laws").glob("*.py")
-                   if p.name != "__init__.py" and p.relative_to(root).as_posix() not in files)
+            diffs.extend(
+                difflib.unified_diff(
+                    old.splitlines(True),
+                    text.splitlines(True),
+                    f"committed/{rel}",
+                    f"generated/{rel}",
+                )
+            )
+    stale = sorted(
+        p.relative_to(root).as_posix()
+        for p in (root / "sptoc/laws").glob("*.py")
+        if p.name != "__init__.py" and p.relative_to(root).as_posix() not in files
+    )
     for rel in stale:
         diffs.append(f"stale generated file with no derivation: {rel}\n")
     return "".join(diffs)

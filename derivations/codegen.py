@@ -20,7 +20,12 @@ from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.str import StrPrinter
 
 _UNARY = {
-    "Abs": "fabs", "sign": "sign", "log": "log", "exp": "exp", "sin": "sin", "cos": "cos",
+    "Abs": "fabs",
+    "sign": "sign",
+    "log": "log",
+    "exp": "exp",
+    "sin": "sin",
+    "cos": "cos",
     "log1p": "log1p",
 }
 
@@ -155,8 +160,11 @@ def render_function(law: Law) -> str:
         lines.append(f"    {sym.name} = {printer.doprint(sub)}")
     rendered = [printer.doprint(e) for e in reduced]
     if isinstance(law.outputs, tuple):
-        lines.append(f"    return ({', '.join(rendered)},)" if len(rendered) == 1
-                     else f"    return ({', '.join(rendered)})")
+        lines.append(
+            f"    return ({', '.join(rendered)},)"
+            if len(rendered) == 1
+            else f"    return ({', '.join(rendered)})"
+        )
     else:
         lines.append(f"    return {rendered[0]}")
     return "\n".join(lines) + "\n"

@@ -43,10 +43,10 @@ def tex(obj) -> str:
 class Equation:
     """One checked equation of the paper."""
 
-    number: str            # the paper's number, e.g. "15" (a range such as "6" or "26-28" is fine)
+    number: str  # the paper's number, e.g. "15" (a range such as "6" or "26-28" is fine)
     title: str
-    printed: object        # SymPy object or LaTeX string: the equation as printed
-    derived: object        # SymPy object or LaTeX string: the equation as derived here
+    printed: object  # SymPy object or LaTeX string: the equation as printed
+    derived: object  # SymPy object or LaTeX string: the equation as derived here
     verdict: str
     note: str
     corrected: object = None  # for an erratum: the corrected form (SymPy object or LaTeX)
@@ -74,9 +74,9 @@ class Equation:
 class Section:
     """What one derivation module contributes: equations, generated laws and prose."""
 
-    module: str            # the module's name in derivations/, also the generated sptoc/laws/<module>.py
+    module: str  # the module's name in derivations/, also the generated sptoc/laws/<module>.py
     title: str
-    intro: str             # Markdown (may hold LaTeX) for docs/derivations.md
+    intro: str  # Markdown (may hold LaTeX) for docs/derivations.md
     equations: list[Equation] = field(default_factory=list)
     laws: list[Law] = field(default_factory=list)
-    extra_md: str = ""     # Markdown appended after the equations (tables of numbers, remarks)
+    extra_md: str = ""  # Markdown appended after the equations (tables of numbers, remarks)

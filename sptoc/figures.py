@@ -21,13 +21,49 @@ from sptoc import ops as O  # noqa: E402
 from sptoc.units import deg  # noqa: E402
 
 DPI = 150
-COLORS = {"sptoc": "#c0392b", "mc-adrc": "#2471a3", "toc": "#117a65", "rtoc": "#7d3c98",
-          "optimum": "#000000", "reference": "#7f8c8d"}
-plt.rcParams.update({
-    "figure.dpi": DPI, "axes.grid": True, "grid.alpha": 0.3, "axes.spines.top": False,
-    "axes.spines.right": False, "font.size": 9, "axes.titlesize": 9, "legend.fontsize": 8,
-    "svg.hashsalt": "sptoc", "svg.fonttype": "none",
-})
+COLORS = {
+    "sptoc": "#c0392b",
+    "mc-adrc": "#2471a3",
+    "toc": "#117a65",
+    "rtoc": "#7d3c98",
+    "optimum": "#000000",
+    "reference": "#7f8c8d",
+}
+plt.rcParams.update(
+    {
+        "figure.dpi": DPI,
+        "axes.grid": True,
+        "grid.alpha": 0.3,
+        "axes.spines.top": False,
+        "axes.spines.right": False,
+        "font.size": 9,
+        "axes.titlesize": 9,
+        "legend.fontsize": 8,
+        "svg.hashsalt": "sptoc",
+        "svg.fonttype": "none",
+    }
+)
+
+
+#: Samples drawn per line at most: a 1 ms run has 200 000; drawing them all makes 30 s of SVG.
+MAX_POINTS = 4000
+
+
+def _line(ax, x, y, *args, **kw):
+    """``ax.plot`` of a sampled signal, thinned to :data:`MAX_POINTS` by keeping the minimum and
+    the maximum of each bin (spikes and chattering stay visible; nothing is interpolated)."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    n = y.size
+    if n > MAX_POINTS:
+        bins = MAX_POINTS // 2
+        edges = np.linspace(0, n, bins + 1).astype(int)
+        idx = []
+        for a, b in zip(edges[:-1], edges[1:], strict=True):
+            seg = y[a:b]
+            idx += sorted({a + int(np.argmin(seg)), a + int(np.argmax(seg))})
+        idx = np.asarray(idx)
+        x, y = x[idx], y[idx]
+    return ax.plot(x, y, *args, **kw)
 
 
 def save(fig, out_dir: Path, stem: str) -> list[Path]:
@@ -42,8 +78,9 @@ def save(fig, out_dir: Path, stem: str) -> list[Path]:
 
 def _grid(n: int, title: str, ncols: int = 2, size=(9.0, 2.6)):
     nrows = (n + ncols - 1) // ncols
-    fig, axes = plt.subplots(nrows, ncols, figsize=(size[0], size[1] * nrows), squeeze=False,
-                             layout="constrained")
+    fig, axes = plt.subplots(
+        nrows, ncols, figsize=(size[0], size[1] * nrows), squeeze=False, layout="constrained"
+    )
     fig.suptitle(title, fontsize=10)
     flat = list(axes.ravel())
     for ax in flat[n:]:
@@ -65,8 +102,12 @@ def _window(result, before=5.0, after=None):
 
 def _plot_runs(ax, runs, key, label_fmt, scale=deg, window=None):
     for name, res in runs.items():
-        y = scale(getattr(res, key)) if key in ("psi", "r", "delta", "psi_d") else scale(res.signals[key])
-        ax.plot(res.t, y, label=label_fmt(name), color=COLORS.get(name), lw=1.2)
+        y = (
+            scale(getattr(res, key))
+            if key in ("psi", "r", "delta", "psi_d")
+            else scale(res.signals[key])
+        )
+        _line(ax, res.t, y, label=label_fmt(name), color=COLORS.get(name), lw=1.2)
     if window:
         ax.set_xlim(*window)
     ax.set_xlabel("time t (s)")
@@ -74,7 +115,7 @@ def _plot_runs(ax, runs, key, label_fmt, scale=deg, window=None):
 
 def _heading_panel(ax, runs, window, i=0):
     first = next(iter(runs.values()))
-    ax.plot(first.t, deg(first.psi_d), "k--", lw=0.9, label="desired $\\psi_d$")
+    _line(ax, first.t, deg(first.psi_d), "k--", lw=0.9, label="desired $\\psi_d$")
     target, band = deg(first.psi_d[-1]), 0.02 * abs(deg(first.step))
     ax.axhspan(target - band, target + band, color="#abebc6", alpha=0.5, lw=0, label="2 % band")
     _plot_runs(ax, runs, "psi", str, window=window)
@@ -92,6 +133,7 @@ def _rudder_panel(ax, runs, window, i=1):
 
 # --- Figures from the laws ---------------------------------------------------------------
 
+
 def fig04_switching_curve(K, T, delta_max, trajectories=()):
     """Fig. 4: the time-optimal switching curve l_T = l1 + l2 (15) and the regions S+ / S-."""
     from sptoc.laws import toc
@@ -99,14 +141,44 @@ def fig04_switching_curve(K, T, delta_max, trajectories=()):
     a = K * delta_max
     r = np.linspace(-0.98 * a, 0.98 * a, 801)
     psi = toc.switching_curve(O.NUMPY, r, K, T, delta_max)
-    fig, (ax,) = _grid(1, "Fig. 4  Switching curve of time-optimal control", ncols=1, size=(6.0, 4.2))
-    ax.plot(deg(psi[r <= 0]), deg(r[r <= 0]), color=COLORS["toc"], lw=2, label="$l_1$ ($\\delta=+\\delta_{max}$)")
-    ax.plot(deg(psi[r >= 0]), deg(r[r >= 0]), color=COLORS["rtoc"], lw=2, label="$l_2$ ($\\delta=-\\delta_{max}$)")
-    span = 3.0 * max(abs(deg(psi)).max(), 1.0)  # a few times the curve's extent: both regions visible
-    ax.fill_betweenx(deg(r), deg(psi), span * 1.2, color="#f5b7b1", alpha=0.35, label="$S^+$: $\\delta=+\\delta_{max}$")
-    ax.fill_betweenx(deg(r), -span * 1.2, deg(psi), color="#aed6f1", alpha=0.35, label="$S^-$: $\\delta=-\\delta_{max}$")
+    fig, (ax,) = _grid(
+        1, "Fig. 4  Switching curve of time-optimal control", ncols=1, size=(6.0, 4.2)
+    )
+    ax.plot(
+        deg(psi[r <= 0]),
+        deg(r[r <= 0]),
+        color=COLORS["toc"],
+        lw=2,
+        label="$l_1$ ($\\delta=+\\delta_{max}$)",
+    )
+    ax.plot(
+        deg(psi[r >= 0]),
+        deg(r[r >= 0]),
+        color=COLORS["rtoc"],
+        lw=2,
+        label="$l_2$ ($\\delta=-\\delta_{max}$)",
+    )
+    span = 3.0 * max(
+        abs(deg(psi)).max(), 1.0
+    )  # a few times the curve's extent: both regions visible
+    ax.fill_betweenx(
+        deg(r),
+        deg(psi),
+        span * 1.2,
+        color="#f5b7b1",
+        alpha=0.35,
+        label="$S^+$: $\\delta=+\\delta_{max}$",
+    )
+    ax.fill_betweenx(
+        deg(r),
+        -span * 1.2,
+        deg(psi),
+        color="#aed6f1",
+        alpha=0.35,
+        label="$S^-$: $\\delta=-\\delta_{max}$",
+    )
     for name, (pe, rr) in dict(trajectories).items():
-        ax.plot(deg(pe), deg(rr), color=COLORS.get(name, "k"), lw=1, ls="--", label=name)
+        _line(ax, deg(pe), deg(rr), color=COLORS.get(name, "k"), lw=1, ls="--", label=name)
     ax.set_xlim(-span * 1.2, span * 1.2)
     ax.set_xlabel("heading error $\\psi_e = x_1$ (deg)")
     ax.set_ylabel("yaw rate $r = x_2$ (deg/s)")
@@ -130,7 +202,9 @@ def fig07_rtoc_regions(b, T, delta_max, gamma, unit_scale=1.0):
     fig, (ax,) = _grid(1, "Fig. 7  Operating regions of RTOC", ncols=1, size=(6.0, 4.2))
     for side in (r < 0, r > 0):
         ax.plot(deg(-fs[side]), deg(r[side]), color="k", lw=1.5)
-        ax.fill_betweenx(deg(r[side]), deg(-fs[side] - width), deg(-fs[side] + width), color="#f9e79f", alpha=0.8)
+        ax.fill_betweenx(
+            deg(r[side]), deg(-fs[side] - width), deg(-fs[side] + width), color="#f9e79f", alpha=0.8
+        )
     ax.plot([], [], color="k", label="$\\psi_e = -f_s(r)$")
     ax.fill_between([], [], color="#f9e79f", label="unsaturated region $U$")
     ax.text(0.75, 0.2, "$S^+$", transform=ax.transAxes, fontsize=12)
@@ -148,9 +222,11 @@ def fig09_10_memberships(peaks_psi, peaks_r, shoulder: bool):
     x = np.linspace(-1, 1, 801)
     fig, axes = _grid(3, "Figs. 9-10  Fuzzy membership functions", ncols=3, size=(11.0, 3.0))
     names = ("NB", "NS", "Z", "PS", "PB")
-    for i, (ax, (p1, p2), var) in enumerate(zip(axes, (peaks_psi, peaks_r), ("\\psi_e/\\psi_{e0}", "\\hat r/r_{max}"))):
+    for i, (ax, (p1, p2), var) in enumerate(
+        zip(axes, (peaks_psi, peaks_r), ("\\psi_e/\\psi_{e0}", "\\hat r/r_{max}"))
+    ):
         mus = fuzzy.memberships(O.NUMPY, x, p1, p2, 1.0 if shoulder else 0.0)
-        for name, mu in zip(names, mus):
+        for name, mu in zip(names, mus, strict=True):
             ax.plot(x, np.broadcast_to(mu, x.shape), lw=1.4, label=name)
         ax.set_xlabel(f"${var}$ (normalised)")
         ax.set_ylabel("membership")
@@ -170,12 +246,20 @@ def fig09_10_memberships(peaks_psi, peaks_r, shoulder: bool):
 
 # --- Figures from simulations -----------------------------------------------------------
 
+
 def fig08_phase_loci(runs, psi_pd=None):
     """Fig. 8: phase loci (psi_e, r) of ADRC and PTOC with the PD region |psi_e| <= psi_PD."""
     fig, (ax,) = _grid(1, "Fig. 8  Phase loci of MC-ADRC and SPTOC", ncols=1, size=(6.0, 4.2))
     for name, res in runs.items():
         m = res.t >= res.scenario.t_step
-        ax.plot(deg(res.psi_d[m] - res.psi[m]), deg(res.r[m]), color=COLORS.get(name), lw=1.3, label=name)
+        _line(
+            ax,
+            deg(res.psi_d[m] - res.psi[m]),
+            deg(res.r[m]),
+            color=COLORS.get(name),
+            lw=1.3,
+            label=name,
+        )
     if psi_pd:
         ax.axvspan(-deg(psi_pd), deg(psi_pd), color="#d5f5e3", alpha=0.6, label="PD control region")
     ax.set_xlabel("heading error $\\psi_e$ (deg)")
@@ -198,20 +282,47 @@ def fig11_toc(result, optimum=None, K=None, T=None, delta_max=None):
     _label(axes[2], 2, "Output of control signal")
     ax = axes[3]
     m = result.t >= result.scenario.t_step
-    ax.plot(deg(result.psi_d[m] - result.psi[m]), deg(result.r[m]), color=COLORS["toc"], lw=1.4, label="TOC")
+    _line(
+        ax,
+        deg(result.psi_d[m] - result.psi[m]),
+        deg(result.r[m]),
+        color=COLORS["toc"],
+        lw=1.4,
+        label="TOC",
+    )
     if K is not None:
         from sptoc.laws import toc
 
         a = K * delta_max
         r = np.linspace(-0.99 * a, 0.99 * a, 401)
-        ax.plot(deg(toc.switching_curve(O.NUMPY, r, K, T, delta_max)), deg(r), "k:", lw=1, label="switching curve $l_T$")
+        ax.plot(
+            deg(toc.switching_curve(O.NUMPY, r, K, T, delta_max)),
+            deg(r),
+            "k:",
+            lw=1,
+            label="switching curve $l_T$",
+        )
     if optimum is not None:
         t0 = result.scenario.t_step
         for i, key in ((0, "psi"), (1, "r"), (2, "delta")):
-            axes[i].plot(t0 + optimum["t"], deg(optimum[key]) + (deg(result.psi[0]) if key == "psi" else 0.0),
-                         color=COLORS["optimum"], lw=0.9, ls="--", label="optimum (OCP)")
+            _line(
+                axes[i],
+                t0 + optimum["t"],
+                deg(optimum[key]) + (deg(result.psi[0]) if key == "psi" else 0.0),
+                color=COLORS["optimum"],
+                lw=0.9,
+                ls="--",
+                label="optimum (OCP)",
+            )
             axes[i].legend()
-        ax.plot(deg(optimum["psi_e"]), deg(optimum["r"]), color=COLORS["optimum"], lw=0.9, ls="--", label="optimum (OCP)")
+        ax.plot(
+            deg(optimum["psi_e"]),
+            deg(optimum["r"]),
+            color=COLORS["optimum"],
+            lw=0.9,
+            ls="--",
+            label="optimum (OCP)",
+        )
     ax.set_xlabel("heading error $\\psi_e$ (deg)")
     ax.set_ylabel("yaw rate $r$ (deg/s)")
     _label(ax, 3, "Phase locus")
@@ -226,16 +337,33 @@ def fig12_mcadrc_perturbed(runs):
     window = (nominal.scenario.t_step - 5.0, nominal.scenario.duration)
     colors = ("#2471a3", "#e67e22", "#27ae60")
     first = next(iter(runs.values()))
-    axes[0].plot(first.t, deg(first.psi_d), "k--", lw=0.9, label="desired")
-    for (name, res), c in zip(runs.items(), colors):
-        axes[0].plot(res.t, deg(res.psi), color=c, lw=1.2, label=name)
-        axes[1].plot(res.t, deg(res.delta), color=c, lw=1.0, label=name)
-        axes[3].plot(res.t, deg(res.signals["f_hat"]), color=c, lw=1.0, label=name)
-    axes[2].plot(nominal.t, deg(nominal.r), color="k", lw=1.4, label="actual $r$")
-    axes[2].plot(nominal.t, deg(nominal.signals["r_hat"]), color="#e74c3c", lw=1.0, ls="--", label="estimated $\\hat r$")
-    ylabels = ("heading $\\psi$ (deg)", "rudder $\\delta$ (deg)", "yaw rate (deg/s)", "$\\hat f$ (deg/s$^2$)")
-    titles = ("Heading angle response", "Output of control signal",
-              "Actual and estimated angular velocity ($\\tilde b=b_0$, $\\tilde T=T_0$)", "Estimate of total disturbances")
+    _line(axes[0], first.t, deg(first.psi_d), "k--", lw=0.9, label="desired")
+    for (name, res), c in zip(runs.items(), colors, strict=True):
+        _line(axes[0], res.t, deg(res.psi), color=c, lw=1.2, label=name)
+        _line(axes[1], res.t, deg(res.delta), color=c, lw=1.0, label=name)
+        _line(axes[3], res.t, deg(res.signals["f_hat"]), color=c, lw=1.0, label=name)
+    _line(axes[2], nominal.t, deg(nominal.r), color="k", lw=1.4, label="actual $r$")
+    _line(
+        axes[2],
+        nominal.t,
+        deg(nominal.signals["r_hat"]),
+        color="#e74c3c",
+        lw=1.0,
+        ls="--",
+        label="estimated $\\hat r$",
+    )
+    ylabels = (
+        "heading $\\psi$ (deg)",
+        "rudder $\\delta$ (deg)",
+        "yaw rate (deg/s)",
+        "$\\hat f$ (deg/s$^2$)",
+    )
+    titles = (
+        "Heading angle response",
+        "Output of control signal",
+        "Actual and estimated angular velocity ($\\tilde b=b_0$, $\\tilde T=T_0$)",
+        "Estimate of total disturbances",
+    )
     for i, ax in enumerate(axes):
         ax.set_xlim(*window)
         ax.set_xlabel("time t (s)")
@@ -263,8 +391,17 @@ def fig_heading_rudder(runs, title, weights=False, rate=False):
     if weights:
         for name, res in runs.items():
             if "w_pd" in res.signals:
-                axes[i].plot(res.t, res.signals["w_pd"], lw=1.2, label=f"$\\omega_{{PD}}$ ({name})")
-                axes[i].plot(res.t, res.signals["w_rt"], lw=1.2, ls="--", label=f"$\\omega_{{RT}}$ ({name})")
+                _line(
+                    axes[i], res.t, res.signals["w_pd"], lw=1.2, label=f"$\\omega_{{PD}}$ ({name})"
+                )
+                _line(
+                    axes[i],
+                    res.t,
+                    res.signals["w_rt"],
+                    lw=1.2,
+                    ls="--",
+                    label=f"$\\omega_{{RT}}$ ({name})",
+                )
         axes[i].set_xlim(first.scenario.t_step - 2.0, first.scenario.t_step + 25.0)
         axes[i].set_xlabel("time t (s)")
         axes[i].set_ylabel("strength coefficient (-)")

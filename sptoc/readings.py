@@ -76,8 +76,10 @@ def alternatives(base: Readings = PAPER):
                 yield f.name, value, replace(base, **{f.name: value})
 
 
-#: What the paper says, the reading taken and why. Filled in with the evidence as it is measured;
-#: the reproduction report prints it with the measured sensitivity of Table 8.
+#: What the paper says, the reading taken and why. The numbers inside the evidence were measured
+#: when each reading was decided, before the surge rudder term was switched to the printed form
+#: (they say so); `sptoc reproduce` re-measures Table 8 under every alternative in the current
+#: readings and prints those live numbers beside this text.
 REGISTER = {
     "controller_units": {
         "paper": "No unit is given for beta, alpha, sigma (Table 6), gamma (Table 7) or inside fal/sat.",
@@ -88,7 +90,7 @@ REGISTER = {
         "observer gains and poles are the same in both units, and the Sec. IV-B disturbance "
         "keeps the observer error inside fal's linear region in both (peak 8.2e-4 rad/s vs "
         "0.047 deg/s against sigma1 = 0.05), so 'about 3 s' does not discriminate "
-        "(derivations/observer.py). Simulation (Table 8: 30 deg steps, 20 s after the step, "
+        "(derivations/observer.py). Simulation with rudder_surge = 'delta-squared' (Table 8: 30 deg steps, 20 s after the step, "
         "1/3/5 V): 'rad' gives MC-ADRC 17.06/8.14/4.19 s and SPTOC 15.72/7.45/3.84 s, 'deg' "
         "17.06/8.14/4.18 s and 15.59/7.37/3.81 s (paper 17.96/8.84/4.57 and 15.98/7.7/4.03): "
         "both within 15 %, 'rad' a little closer for SPTOC; MC-ADRC hardly depends on the unit "
@@ -101,7 +103,7 @@ REGISTER = {
     },
     "fuzzy_rows": {
         "paper": "The corner cell of Tables 4-5 reads 'omega = psi_e r^' (OCR): which variable indexes the rows is not said.",
-        "evidence": "Simulation (SPTOC, the 30 deg steps of Table 8): with rows = r_hat a "
+        "evidence": "Simulation with rudder_surge = 'delta-squared' (SPTOC, the 30 deg steps of Table 8): with rows = r_hat a "
         "positive step starts in the cell (r_hat Z, psi_e PB) = (PD 0, RT 1), pure RTOC far "
         "from the target, and every sample of the 1/3/5 V step responses fires only cells that "
         "both tables define ((Z,PB) -> (PS,PB), (PB,PB) -> (PB,PS) -> (PS,PS), (PS,Z) -> "
@@ -117,7 +119,7 @@ REGISTER = {
     },
     "empty_cells": {
         "paper": "Tables 4-5 have cells with no value ('-', '_').",
-        "evidence": "Simulation: with rows = r_hat no empty cell fires on any step response of "
+        "evidence": "Simulation with rudder_surge = 'delta-squared': with rows = r_hat no empty cell fires on any step response of "
         "Sec. IV (0 of 20001 samples of the 3 V step), so 'absent' and 'zero' give the same "
         "Table 8 (SPTOC 15.72/7.45/3.84 s). 'absent' keeps wtaver over the rules the tables "
         "define; where no rule fires at all (0/0) the runtime takes RTOC alone, (omega_PD, "
@@ -126,7 +128,7 @@ REGISTER = {
     },
     "fuzzy_and": {
         "paper": "The AND operator of the rules is not stated.",
-        "evidence": "Simulation: 'product' leaves Table 8 unchanged to 0.01 s (SPTOC "
+        "evidence": "Simulation with rudder_surge = 'delta-squared': 'product' leaves Table 8 unchanged to 0.01 s (SPTOC "
         "15.72/7.45/3.84 s): at most two neighbouring terms of each input are nonzero and in the "
         "cells visited omega_PD + omega_RT = 1, so the AND only reshapes the blend near the "
         "target (largest change of omega_PD 0.07 at 3 V). Reading: 'min', the Mamdani "
@@ -135,7 +137,7 @@ REGISTER = {
     "outer_mf": {
         "paper": "Fig. 9 (missing) shows the membership functions; the text gives only the peaks "
         "(-0.3,-0.15,0,0.15,0.3) for psi_e and (-0.5,-0.25,0,0.25,0.5) for r^, triangular.",
-        "evidence": "Simulation: 'triangle' gives the same Table 8 (SPTOC 15.72/7.45/3.84 s): the "
+        "evidence": "Simulation with rudder_surge = 'delta-squared': 'triangle' gives the same Table 8 (SPTOC 15.72/7.45/3.84 s): the "
         "outer region is reached only far from the target, where every firing rule has "
         "omega_RT = 1. With 'triangle' NB and PB vanish at -1 and +1, so at the start of every "
         "step (psi_e/psi_e0 = 1) no psi_e term fires and only the 0/0 guard decides; "
@@ -148,13 +150,13 @@ REGISTER = {
         "l_i = beta_i sigma_i^(alpha_i-1): a real positive root for every beta2 > 0 (Table 6 gains: "
         "poles -0.547 and +25.94 1/s). With e = r^ - r~ (as in (20)): s^2 + (l1 + 1/T~)s + l2, "
         "poles -27.76 and -0.511 1/s, whose slow pole makes f^ reach 80 % of a disturbance step in "
-        "3.2 s, matching 'about 3 s' (Sec. IV-B). 'printed' diverges. Simulation: with "
+        "3.2 s, matching 'about 3 s' (Sec. IV-B). 'printed' diverges. Simulation with rudder_surge = 'delta-squared': with "
         "'printed' no Table 8 run settles (the estimates diverge; at 5 V the heading runs away "
         "by 180 deg).",
     },
     "rate_measurement": {
         "paper": "(20)/(22): r~ = d psi_s / dt.",
-        "evidence": "Simulation: the backward difference of the heading sampled at Ts = 1 ms "
+        "evidence": "Simulation with rudder_surge = 'delta-squared': the backward difference of the heading sampled at Ts = 1 ms "
         "and the plant's yaw rate give Table 8 within 0.001 s (MC-ADRC 17.064 vs 17.063 s at "
         "1 V); "
         "the difference lags the rate by Ts/2. Reading: 'difference', as (20)/(22) write it.",
@@ -167,7 +169,7 @@ REGISTER = {
         "the yaw moment (Iz - rho/2 l^5 N'_rdot) dist_r, exactly the acceleration dist_r in the "
         "yaw-only model (38) the paper's K0, T0 come from (derivations/wl3_model.py, '(3) sea "
         "disturbance'). 'rudder-offset' reads b~ * (-5 deg) as a -5 deg rudder offset, which in "
-        "(3) also drives sway and surge. Simulation (3 V, onset at 150 s): with "
+        "(3) also drives sway and surge. Simulation with rudder_surge = 'delta-squared' (3 V, onset at 150 s): with "
         "'yaw-acceleration' f^ reaches 90 % of its new level 2.5 s after the onset (MC-ADRC and "
         "SPTOC), matching 'about 3 s' (Sec. IV-B); with 'rudder-offset' 4.5 s. Peak heading "
         "deviation 0.124 vs 0.138 deg (MC-ADRC), 0.036 vs 0.038 deg (SPTOC). Table 8 (steps "
@@ -180,7 +182,7 @@ REGISTER = {
         "u0 = 1.04 m/s: half the 18.0 N hull drag), which a passive rudder cannot do; its induced "
         "drag is even in delta. 'delta-squared' gives -3.8 N at either delta_max "
         "(derivations/wl3_model.py, '(3) surge rudder term'). It acts on the surge speed in "
-        "turns. Simulation: with 'printed' Table 8 moves toward the paper (MC-ADRC "
+        "turns. Simulation with rudder_surge = 'delta-squared': with 'printed' Table 8 moves toward the paper (MC-ADRC "
         "17.96/8.33/4.42 s, SPTOC 16.57/7.73/4.04 s, against 17.06/8.14/4.19 and "
         "15.72/7.45/3.84 s with 'delta-squared'; paper 17.96/8.84/4.57 and 15.98/7.7/4.03): the "
         "odd term brakes a positive turn harder. Both readings are within 15 % case by case; the sum "

@@ -24,7 +24,6 @@ import numpy as np
 
 from sptoc import readings as RD
 from sptoc.scenarios import PAPER_TABLE8, PAPER_TOC, SCENARIOS, table8_scenario
-from sptoc.units import deg
 
 VOLTS = (1.0, 3.0, 5.0)
 CONTROLLERS = ("mc-adrc", "sptoc")
@@ -34,22 +33,39 @@ class Progress:
     """One line per finished piece of work on stderr: '[ 3/40  12.1 s] what'."""
 
     def __init__(self, total: int, stream=sys.stderr, quiet=False):
-        self.total, self.done, self.t0, self.stream, self.quiet = total, 0, time.perf_counter(), stream, quiet
+        self.total, self.done, self.t0, self.stream, self.quiet = (
+            total,
+            0,
+            time.perf_counter(),
+            stream,
+            quiet,
+        )
 
     def __call__(self, what: str):
         self.done += 1
         if not self.quiet:
-            print(f"[{self.done:3d}/{self.total}  {time.perf_counter() - self.t0:6.1f} s] {what}",
-                  file=self.stream, flush=True)
+            print(
+                f"[{self.done:3d}/{self.total}  {time.perf_counter() - self.t0:6.1f} s] {what}",
+                file=self.stream,
+                flush=True,
+            )
 
 
 # --- the runs -------------------------------------------------------------------------------
 
+
 def paper_runs() -> dict[str, object]:
     """Every simulation of Section IV, by id 'scenario/label'."""
     runs = {}
-    for name in ("toc-nomoto", "mcadrc-perturbed", "mcadrc-selftuning", "sptoc-3v",
-                 "sptoc-perturbed", "sptoc-1v", "sptoc-5v"):
+    for name in (
+        "toc-nomoto",
+        "mcadrc-perturbed",
+        "mcadrc-selftuning",
+        "sptoc-3v",
+        "sptoc-perturbed",
+        "sptoc-1v",
+        "sptoc-5v",
+    ):
         for sc in SCENARIOS[name].runs():
             runs[f"{name}/{sc.label or 'nominal'}"] = sc
     return runs
@@ -81,7 +97,7 @@ def run_many(scenarios: dict, jobs: int, path: str, progress=None) -> dict:
     out = {}
     if jobs > 1 and len(keys) > 1:
         with ProcessPoolExecutor(max_workers=jobs) as pool:
-            for k, res in zip(keys, pool.map(_simulate, [(scenarios[k], path) for k in keys])):
+            for k, res in zip(keys, pool.map(_simulate, [(scenarios[k], path) for k in keys]), strict=True):
                 out[k] = res
                 if progress:
                     progress(f"simulated {k}")
@@ -94,6 +110,7 @@ def run_many(scenarios: dict, jobs: int, path: str, progress=None) -> dict:
 
 
 # --- vehicle-file assumptions ----------------------------------------------------------------
+
 
 def _vehicle_variant(tmp: Path, name: str, pattern: str, replacement: str) -> str:
     """A copy of wl3.toml with one value replaced (exactly one match), as a file path."""
@@ -112,22 +129,38 @@ def vehicle_alternatives(tmp: Path) -> dict[str, dict]:
     power = math.log(2.0) / math.log(5.0 / 3.0)  # u ~ V^p through (3 V, 2 kn) and (5 V, 4 kn)
     u1 = 1.04 * (1.0 / 3.0) ** power
     return {
-        "rho": {"paper": "Water density not stated.", "chosen": "1025 kg/m^3 (sea water)",
-                "alternative": "1000 kg/m^3 (fresh water)",
-                "vehicle": _vehicle_variant(tmp, "rho1000", r"^rho = \{ value = 1025\.0", "rho = { value = 1000.0")},
-        "knot": {"paper": "'2 kn' cruising speed at 3 V.", "chosen": "2 kn = 1.04 m/s (1 kn = 0.52 m/s)",
-                 "alternative": f"the exact knot: 2 kn = {2 * knot:.4f} m/s (propeller table scaled alike)",
-                 "vehicle": _vehicle_variant(
-                     tmp, "exact-knot",
-                     r"^u0 = \{ value = 1\.04,(.*)$", rf"u0 = {{ value = {2 * knot!r},\1")},
-        "propeller_1v": {"paper": "Speed at 1 V not stated.", "chosen": "1 V -> 1 kn = 0.52 m/s (from Table 8's time ratios)",
-                         "alternative": f"power law through the stated points, u ~ V^{power:.3f}: 1 V -> {u1:.3f} m/s",
-                         "vehicle": _vehicle_variant(tmp, "power-law-1v", r"^speed_m_s = \[0\.52,",
-                                                     f"speed_m_s = [{u1!r},")},
+        "rho": {
+            "paper": "Water density not stated.",
+            "chosen": "1025 kg/m^3 (sea water)",
+            "alternative": "1000 kg/m^3 (fresh water)",
+            "vehicle": _vehicle_variant(
+                tmp, "rho1000", r"^rho = \{ value = 1025\.0", "rho = { value = 1000.0"
+            ),
+        },
+        "knot": {
+            "paper": "'2 kn' cruising speed at 3 V.",
+            "chosen": "2 kn = 1.04 m/s (1 kn = 0.52 m/s)",
+            "alternative": f"the exact knot: 2 kn = {2 * knot:.4f} m/s (propeller table scaled alike)",
+            "vehicle": _vehicle_variant(
+                tmp,
+                "exact-knot",
+                r"^u0 = \{ value = 1\.04,(.*)$",
+                rf"u0 = {{ value = {2 * knot!r},\1",
+            ),
+        },
+        "propeller_1v": {
+            "paper": "Speed at 1 V not stated.",
+            "chosen": "1 V -> 1 kn = 0.52 m/s (from Table 8's time ratios)",
+            "alternative": f"power law through the stated points, u ~ V^{power:.3f}: 1 V -> {u1:.3f} m/s",
+            "vehicle": _vehicle_variant(
+                tmp, "power-law-1v", r"^speed_m_s = \[0\.52,", f"speed_m_s = [{u1!r},"
+            ),
+        },
     }
 
 
 # --- measurements of the paper's claims ----------------------------------------------------------
+
 
 def estimate_settling(res, frac=0.1) -> float | None:
     """Time after the disturbance's onset for f^ to come within ``frac`` of its final change."""
@@ -136,7 +169,7 @@ def estimate_settling(res, frac=0.1) -> float | None:
     f = res.signals["f_hat"]
     k0 = res.k_dist
     before = f[k0 - 1]
-    tail = f[-int(max(1, 2.0 / res.scenario.ts)):]
+    tail = f[-int(max(1, 2.0 / res.scenario.ts)) :]
     final = float(np.mean(tail))
     change = final - before
     if abs(change) < 1e-12:
@@ -153,32 +186,72 @@ def claims(results: dict) -> list[dict]:
     out = []
     t8 = {k: v for k, v in results.items() if k.startswith(("sptoc-3v", "sptoc-1v", "sptoc-5v"))}
     ov = {k: r.metrics()["overshoot_deg"] for k, r in t8.items()}
-    out.append({"claim": "MC-ADRC and SPTOC have no overshoot (Table 8 runs)",
-                "measured": {k: round(v, 4) for k, v in ov.items()},
-                "holds": all(v < 0.3 for v in ov.values()), "criterion": "overshoot < 0.3 deg"})
-    mp = {k: results[k].metrics()["adjusting_time_s"] for k in results if k.startswith("mcadrc-perturbed/")}
+    out.append(
+        {
+            "claim": "MC-ADRC and SPTOC have no overshoot (Table 8 runs)",
+            "measured": {k: round(v, 4) for k, v in ov.items()},
+            "holds": all(v < 0.3 for v in ov.values()),
+            "criterion": "overshoot < 0.3 deg",
+        }
+    )
+    mp = {
+        k: results[k].metrics()["adjusting_time_s"]
+        for k in results
+        if k.startswith("mcadrc-perturbed/")
+    }
     vals = [v for v in mp.values() if v is not None]
     spread = (max(vals) - min(vals)) / min(vals) if len(vals) == len(mp) and vals else None
-    out.append({"claim": "MC-ADRC is scarcely influenced by +-30 % error in b~ and T~ (Fig. 12, 3 deg step)",
-                "measured": {k: v for k, v in mp.items()}, "spread": spread,
-                "holds": spread is not None and spread < 0.15, "criterion": "adjusting times within 15 % of each other"})
-    sp = {k: results[k].metrics()["adjusting_time_s"] for k in results if k.startswith("sptoc-perturbed/")}
+    out.append(
+        {
+            "claim": "MC-ADRC is scarcely influenced by +-30 % error in b~ and T~ (Fig. 12, 3 deg step)",
+            "measured": {k: v for k, v in mp.items()},
+            "spread": spread,
+            "holds": spread is not None and spread < 0.15,
+            "criterion": "adjusting times within 15 % of each other",
+        }
+    )
+    sp = {
+        k: results[k].metrics()["adjusting_time_s"]
+        for k in results
+        if k.startswith("sptoc-perturbed/")
+    }
     nominal = sp.get("sptoc-perturbed/nominal")
-    worse = [k for k, v in sp.items() if nominal is not None and v is not None and v > nominal * 1.001]
-    out.append({"claim": "SPTOC worsens with parameter error (Fig. 15)", "measured": sp,
-                "holds": len(worse) >= 1, "criterion": "some perturbed run is slower than the nominal",
-                "slower_runs": worse})
+    worse = [
+        k for k, v in sp.items() if nominal is not None and v is not None and v > nominal * 1.001
+    ]
+    out.append(
+        {
+            "claim": "SPTOC worsens with parameter error (Fig. 15)",
+            "measured": sp,
+            "holds": len(worse) >= 1,
+            "criterion": "some perturbed run is slower than the nominal",
+            "slower_runs": worse,
+        }
+    )
     est = estimate_settling(results["mcadrc-perturbed/nominal"])
-    out.append({"claim": "MC-RESO takes about 3 s to estimate the disturbance (Fig. 12(d))",
-                "measured": {"f_hat_within_10pct_s": est}, "holds": est is not None and 1.0 <= est <= 6.0,
-                "criterion": "f^ within 10 % of its final change in 1-6 s after the onset"})
+    out.append(
+        {
+            "claim": "MC-RESO takes about 3 s to estimate the disturbance (Fig. 12(d))",
+            "measured": {"f_hat_within_10pct_s": est},
+            "holds": est is not None and 1.0 <= est <= 6.0,
+            "criterion": "f^ within 10 % of its final change in 1-6 s after the onset",
+        }
+    )
     return out
 
 
 # --- the whole job -------------------------------------------------------------------------------
 
-def reproduce(out_dir: Path, derivation_record: dict, optimum=None, jobs: int = 1, path: str = "fast",
-              quiet: bool = False, sensitivity: bool = True) -> dict:
+
+def reproduce(
+    out_dir: Path,
+    derivation_record: dict,
+    optimum=None,
+    jobs: int = 1,
+    path: str = "fast",
+    quiet: bool = False,
+    sensitivity: bool = True,
+) -> dict:
     """Run everything and write the figures, report.md and results.json into ``out_dir``.
 
     ``derivation_record`` is ``derivations.build.record()`` (the errata list) and ``optimum`` a
@@ -211,12 +284,21 @@ def reproduce(out_dir: Path, derivation_record: dict, optimum=None, jobs: int = 
     sens = run_many(sens_runs, jobs, path, prog)
 
     vehicle = load_vehicle("wl3")
-    data = report.collect(results=results, optimum=opt, sensitivity=sens, vehicle=vehicle,
-                          nomoto=nomoto_params(vehicle, vehicle.u0),
-                          derivations=derivation_record, claims=claims(results),
-                          vehicle_alternatives={k: {kk: vv for kk, vv in v.items() if kk != "vehicle"}
-                                                for k, v in alt_vehicles.items()},
-                          readings=asdict(RD.PAPER), paper_table8=PAPER_TABLE8, paper_toc=PAPER_TOC)
+    data = report.collect(
+        results=results,
+        optimum=opt,
+        sensitivity=sens,
+        vehicle=vehicle,
+        nomoto=nomoto_params(vehicle, vehicle.u0),
+        derivations=derivation_record,
+        claims=claims(results),
+        vehicle_alternatives={
+            k: {kk: vv for kk, vv in v.items() if kk != "vehicle"} for k, v in alt_vehicles.items()
+        },
+        readings=asdict(RD.PAPER),
+        paper_table8=PAPER_TABLE8,
+        paper_toc=PAPER_TOC,
+    )
     figs = report.figures(results, opt, vehicle, out_dir)
     prog("figures")
     data["figures"] = [p.name for p in figs]

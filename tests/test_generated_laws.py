@@ -33,15 +33,23 @@ def test_generated_matches_sympy(module, law):
     ref = law.lambdify_reference()
     pts = _points(law, seed=len(law.name) * 7919)
     want = [np.broadcast_to(np.asarray(w, dtype=float), (N,)) for w in _as_list(ref(*pts))]
-    got_np = [np.broadcast_to(np.asarray(g, dtype=float), (N,)) for g in _as_list(gen(O.NUMPY, *pts))]
+    got_np = [
+        np.broadcast_to(np.asarray(g, dtype=float), (N,)) for g in _as_list(gen(O.NUMPY, *pts))
+    ]
     assert len(got_np) == len(want)
-    for g, w in zip(got_np, want):
-        np.testing.assert_allclose(g, w, rtol=1e-12, atol=1e-12 * max(1.0, float(np.max(np.abs(w)))))
-    idx = range(0, N, 7)  # the scalar path on a subset (it is slow in a Python loop), still > 100 points
+    for g, w in zip(got_np, want, strict=True):
+        np.testing.assert_allclose(
+            g, w, rtol=1e-12, atol=1e-12 * max(1.0, float(np.max(np.abs(w))))
+        )
+    idx = range(
+        0, N, 7
+    )  # the scalar path on a subset (it is slow in a Python loop), still > 100 points
     for i in idx:
         got_f = _as_list(gen(O.FLOAT, *[float(p[i]) for p in pts]))
-        for g, w in zip(got_f, want):
-            assert g == pytest.approx(float(w[i]), rel=1e-12, abs=1e-12 * max(1.0, abs(float(w[i]))))
+        for g, w in zip(got_f, want, strict=True):
+            assert g == pytest.approx(
+                float(w[i]), rel=1e-12, abs=1e-12 * max(1.0, abs(float(w[i])))
+            )
 
 
 @pytest.mark.parametrize("module,law", LAWS, ids=[f"{m}.{law.name}" for m, law in LAWS])
@@ -56,6 +64,6 @@ def test_generated_runs_on_casadi(module, law):
     for i in range(0, N, 50):
         got = fun(*[float(p[i]) for p in pts])
         got = _as_list(got) if isinstance(got, (tuple, list)) else [got]
-        for g, w in zip(got, want):
+        for g, w in zip(got, want, strict=True):
             wi = float(np.broadcast_to(np.asarray(w, dtype=float), (N,))[i])
             assert float(g) == pytest.approx(wi, rel=1e-12, abs=1e-12 * max(1.0, abs(wi)))

@@ -20,9 +20,6 @@ from sptoc.laws import toc as toc_laws
 from sptoc.plants import nominal_nomoto
 from sptoc.readings import PAPER
 
-#: (3) with the surge rudder term even in delta (Readings.rudder_surge = "delta-squared") is
-#: mirror-symmetric; the paper's printed, odd term (the default reading) is not.
-SYMMETRIC = PAPER.with_(rudder_surge="delta-squared")
 from sptoc.scenarios import PAPER_TOC, SCENARIOS, Scenario, table8_scenario
 from sptoc.simulation import build, simulate
 from sptoc.units import deg, rad
@@ -30,6 +27,9 @@ from sptoc.vehicle import load_vehicle
 
 VEH = load_vehicle("wl3")
 K0, T0 = nominal_nomoto(VEH)
+#: (3) with the surge rudder term even in delta (Readings.rudder_surge = "delta-squared") is
+#: mirror-symmetric; the paper's printed, odd term (the default reading) is not.
+SYMMETRIC = PAPER.with_(rudder_surge="delta-squared")
 A = K0 * VEH.delta_max  # the largest steady yaw rate K delta_max
 
 

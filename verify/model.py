@@ -16,7 +16,8 @@ bound.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 from types import SimpleNamespace
 
 import casadi as ca
@@ -50,6 +51,8 @@ class HeadingModel:
     nomoto_KT: tuple[float, float]
     #: plant parameters for the JSON output
     params: dict = field(default_factory=dict)
+    #: when f has |x|: widths (one per state, SI) -> the same model with |x| smoothed
+    smoothed: Callable[[np.ndarray], HeadingModel] | None = None
 
     @property
     def nx(self) -> int:
@@ -65,6 +68,11 @@ class HeadingModel:
         """The 2 % band of the adjusting time, rad."""
         return ADJUSTING_BAND * abs(self.step)
 
+    @property
+    def rate_band(self) -> float:
+        """The yaw-rate band of the rest box: 2 % of the full-rudder yaw rate K delta_max, rad/s."""
+        return ADJUSTING_BAND * self.nomoto_KT[0] * self.delta_max
+
     def psi_e(self, x):
         """Heading error of a state (NumPy: the last axis, or rows of a (nx, n) array)."""
         x = np.asarray(x, dtype=float)
@@ -75,6 +83,24 @@ class HeadingModel:
         a = (lo - self.error_offset) / self.error_sign
         b = (hi - self.error_offset) / self.error_sign
         return min(a, b), max(a, b)
+
+    @property
+    def affine_in_rudder(self) -> bool:
+        """Whether f is affine in the rudder (then H is linear in it and the optimum is bang-bang).
+
+        Checked numerically: the second difference in delta over (-delta_max/2, 0, delta_max/2)
+        vanishes at the initial state and at perturbed states.
+        """
+        rng = np.random.default_rng(0)
+        dm = self.delta_max / 2
+        for k in range(4):
+            spread = np.maximum(np.abs(self.x0), 0.1)
+            x = self.x0 + (0.1 * k) * rng.standard_normal(self.nx) * spread
+            second = self.f(x, dm) - 2 * self.f(x, 0.0) + self.f(x, -dm)
+            first = self.f(x, dm) - self.f(x, -dm)
+            if float(ca.norm_inf(second)) > 1e-9 * max(float(ca.norm_inf(first)), 1e-300):
+                return False
+        return True
 
     def rk4(self, substeps: int = 1) -> ca.Function:
         """``F(x, delta, h)``: ``substeps`` classical RK4 steps of length h/substeps."""
@@ -92,10 +118,10 @@ class HeadingModel:
         return ca.Function("F", [x, d, h], [y])
 
     def simulate(self, rudder: np.ndarray, h: np.ndarray, substeps: int = 4) -> np.ndarray:
-        """States at the nodes of a piecewise-constant rudder sequence, shape (nx, len(rudder)+1)."""
+        """States at the nodes of a piecewise-constant rudder, shape (nx, len(rudder) + 1)."""
         step = self.rk4(substeps)
         xs = [self.x0]
-        for d, hk in zip(rudder, h):
+        for d, hk in zip(rudder, h, strict=True):
             xs.append(np.asarray(step(xs[-1], d, hk)).ravel())
         return np.array(xs).T
 
@@ -106,8 +132,9 @@ def _vector_function(names, exprs_of) -> tuple[ca.SX, ca.SX, ca.SX]:
     return x, d, ca.vertcat(*exprs_of(x, d))
 
 
-def nomoto_model(K: float, T: float, delta_max: float, step: float) -> HeadingModel:
-    """Problem (8): Nomoto (4) in x = (psi_e, r), from (step, 0) to the origin.
+def nomoto_model(K: float, T: float, delta_max: float, step: float, r0: float = 0.0,
+                 params: dict | None = None) -> HeadingModel:
+    """Problem (8): Nomoto (4) in x = (psi_e, r), from (step, r0) to the origin.
 
     ``nomoto_rhs`` gives (d psi/dt, dr/dt); with psi_e = psi_d - psi, d psi_e/dt = -d psi/dt.
     """
@@ -127,53 +154,79 @@ def nomoto_model(K: float, T: float, delta_max: float, step: float) -> HeadingMo
         plant="nomoto",
         state_names=("psi_e", "r"),
         f=ca.Function("f", [x, d], [dx]),
-        x0=np.array([step, 0.0]),
+        x0=np.array([step, r0]),
         heading=0, rate=1, error_sign=1.0, error_offset=0.0,
         rest=(1,),
         delta_max=delta_max,
         nomoto_KT=(K, T),
-        params={"K": K, "T": T, "delta_max": delta_max},
+        params=dict(params or {}),
     )
 
 
 def plant_model(plant, step: float, nomoto_KT: tuple[float, float], params: dict | None = None,
-                x0: np.ndarray | None = None, smooth: float = 0.0) -> HeadingModel:
+                x0: np.ndarray | None = None) -> HeadingModel:
     """The OCP on a :class:`sptoc.plants.Plant`: its own ``rhs`` with the disturbance off.
 
     The heading change is ``psi: psi0 -> psi0 + step`` from ``x0`` (default the plant's
     ``initial_state(0)``); at the end the yaw rate and, if the plant has one, the sway velocity
-    are zero. ``nomoto_KT`` is only used for the initial guess.
+    are zero. ``nomoto_KT`` is only used for the initial guess. When the right-hand side has
+    |.| (the r|r|, v|v|, |v|r terms of (3)), :attr:`HeadingModel.smoothed` builds the twin with
+    |x| replaced by x tanh(x / eps) for the Pontryagin certificate (see :mod:`verify.optimum`).
     """
     _check_step(step)
-    ops = smoothed_ops(smooth) if smooth else casadi_ops()
     names = tuple(plant.state_names)
     full0 = np.asarray(plant.initial_state(0.0) if x0 is None else x0, dtype=float)
+    rest_names = [n for n in ("v", "r") if n in names]
     xf = ca.SX.sym("x", len(names))
     d = ca.SX.sym("delta")
-    dxf = ca.vertcat(*_as_list(plant.rhs(ops, xf, d, 0.0)))
-    rest_names = [n for n in ("v", "r") if n in names]
-    keep = _needed_states(xf, dxf, {plant.HEADING, plant.RATE, *(names.index(n) for n in rest_names)})
-    x = xf[keep]
-    dx = ca.substitute(dxf[keep], ca.vertcat(*[xf[i] for i in range(len(names)) if i not in keep]),
-                       ca.DM.zeros(len(names) - len(keep))) if len(keep) < len(names) else dxf
+    exact = ca.vertcat(*_as_list(plant.rhs(casadi_ops(), xf, d, 0.0)))
+    required = {plant.HEADING, plant.RATE, *(names.index(n) for n in rest_names)}
+    keep = _needed_states(xf, exact, required)
+    dropped = [i for i in range(len(names)) if i not in keep]
+
+    def reduced(dx):
+        if dropped:
+            dx = ca.substitute(dx, ca.vertcat(*[xf[i] for i in dropped]), ca.DM.zeros(len(dropped)))
+        return ca.Function("f", [xf[keep], d], [dx[keep]])
+
     kept = tuple(names[i] for i in keep)
-    heading = kept.index(names[plant.HEADING])
-    return HeadingModel(
+    model = HeadingModel(
         plant=getattr(plant, "name", "plant"),
         state_names=kept,
-        f=ca.Function("f", [x, d], [dx]),
+        f=reduced(exact),
         x0=full0[keep],
-        heading=heading, rate=kept.index(names[plant.RATE]), error_sign=-1.0, error_offset=float(full0[plant.HEADING] + step),
+        heading=kept.index(names[plant.HEADING]), rate=kept.index(names[plant.RATE]),
+        error_sign=-1.0, error_offset=float(full0[plant.HEADING] + step),
         rest=tuple(kept.index(n) for n in rest_names),
         delta_max=float(plant.delta_max),
         nomoto_KT=nomoto_KT,
         params=dict(params or {}),
     )
+    probe: list = []
+    plant.rhs(smoothed_ops(xf, np.ones(len(names)), probe), xf, d, 0.0)
+    if not probe:
+        return model
+
+    def smoothed(widths: np.ndarray) -> HeadingModel:
+        full = np.full(len(names), float(np.min(widths)))
+        full[keep] = widths
+        dx = ca.vertcat(*_as_list(plant.rhs(smoothed_ops(xf, full), xf, d, 0.0)))
+        return replace(model, f=reduced(dx), smoothed=None)
+
+    return replace(model, smoothed=smoothed)
 
 
-def smoothed_ops(eps: float) -> SimpleNamespace:
-    """CasADi ops with |x| replaced by x tanh(x / eps) (C-infinity, within 0.28 eps of |x|)."""
-    return SimpleNamespace(**{**vars(casadi_ops()), "fabs": lambda x: x * ca.tanh(x / eps)})
+def smoothed_ops(x: ca.SX, widths: np.ndarray, used: list | None = None) -> SimpleNamespace:
+    """CasADi ops with |y| replaced by y tanh(y / eps): C-infinity, within 0.28 eps of |y| and
+    equal to it to rounding for |y| > 20 eps. eps is ``widths[i]`` when y is the state x[i]
+    (the smallest width otherwise). Each use of |.| is appended to ``used``."""
+    def fabs(y):
+        if used is not None:
+            used.append(y)
+        eps = next((widths[i] for i in range(x.numel()) if ca.is_equal(y, x[i])), np.min(widths))
+        return y * ca.tanh(y / eps)
+
+    return SimpleNamespace(**{**vars(casadi_ops()), "fabs": fabs})
 
 
 def _needed_states(x: ca.SX, dx: ca.SX, required: set[int]) -> list[int]:
@@ -206,15 +259,31 @@ def _check_step(step: float) -> None:
            "(a larger command is the shorter turn the other way)")
 
 
-def bang_bang_guess(model: HeadingModel, n: int) -> tuple[float, np.ndarray, np.ndarray]:
-    """Initial guess: the one-switch bang-bang manoeuvre of the model itself, by shooting.
+@dataclass(frozen=True)
+class BangBang:
+    """A one-switch manoeuvre: rudder s delta_max until t_s, -s delta_max until t_f, then 0."""
 
-    Full rudder towards the target until the switch time t_s, then full opposite rudder until
-    the yaw rate vanishes at t_f; t_s is found by root finding so that the heading error is
-    zero there (on the Nomoto plant this is the closed form ``toc_times``, which also brackets
-    the search on any plant). Other rest states (sway) are left as they fall. Returns
-    ``(t_f, rudder[n], states[nx, n+1])`` on a uniform grid of n intervals; the switch falls
-    inside one interval, which takes the equal-area intermediate rudder.
+    sign: float
+    t_s: float
+    t_f: float
+    delta_max: float
+
+    def rudder(self, t: np.ndarray) -> np.ndarray:
+        """Rudder on each interval [t_i, t_i+1) of the nodes t, by equal area across t_s, t_f."""
+        t = np.asarray(t, dtype=float)
+        lo, hi = t[:-1], t[1:]
+        first = np.clip(np.minimum(hi, self.t_s) - lo, 0.0, None)
+        second = np.clip(np.minimum(hi, self.t_f) - np.maximum(lo, self.t_s), 0.0, None)
+        return self.sign * self.delta_max * (first - second) / (hi - lo)
+
+
+def bang_bang(model: HeadingModel) -> BangBang:
+    """The initial guess: the one-switch bang-bang manoeuvre of the model itself, by shooting.
+
+    Full rudder towards the target until t_s, then full opposite rudder until the yaw rate
+    vanishes at t_f; t_s is found by root finding so that the heading error is zero there. On
+    the Nomoto plant this is the closed form ``toc_times``, which also brackets the search on
+    any plant. Other rest states (sway) are left as they fall.
     """
     from scipy.optimize import brentq
 
@@ -228,13 +297,10 @@ def bang_bang_guess(model: HeadingModel, n: int) -> tuple[float, np.ndarray, np.
     roll = model.rk4(1).mapaccum(steps)
     grid = dt * np.arange(steps + 1)
 
-    def rudder_on(t, t_s):
-        frac = np.clip((t_s - t[:-1]) / np.diff(t), 0.0, 1.0)  # share of the first arc
-        return s * model.delta_max * (2.0 * frac - 1.0)
-
     def stop(t_s):
         """(time, s * psi_e) where the yaw rate first returns to zero after the switch."""
-        x = np.hstack([model.x0[:, None], np.asarray(roll(model.x0, rudder_on(grid, t_s), dt))])
+        rudder = BangBang(s, t_s, grid[-1], model.delta_max).rudder(grid)
+        x = np.hstack([model.x0[:, None], np.asarray(roll(model.x0, rudder, dt))])
         r = s * x[model.rate]
         k0 = int(np.searchsorted(grid, t_s))
         past = np.flatnonzero(r[k0 + 1:] <= 0.0)
@@ -249,9 +315,7 @@ def bang_bang_guess(model: HeadingModel, n: int) -> tuple[float, np.ndarray, np.
     while stop(hi)[1] > 0.0:
         hi *= 1.5
         if hi > grid[-1]:
-            raise SolverFailed("Guess_Failed", "no bang-bang manoeuvre of the plant reaches the target")
+            raise SolverFailed("Guess_Failed",
+                               "no bang-bang manoeuvre of the plant reaches the target")
     t_s = brentq(lambda ts: stop(ts)[1], 0.0, hi, xtol=1e-9 * hi)
-    t_f = float(stop(t_s)[0])
-    t = np.linspace(0.0, t_f, n + 1)
-    rudder = rudder_on(t, t_s)
-    return t_f, rudder, model.simulate(rudder, np.diff(t))
+    return BangBang(s, float(t_s), float(stop(t_s)[0]), model.delta_max)

@@ -14,7 +14,8 @@ keeps the heading in the band, stays a free-rudder phase as in the direct soluti
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -23,9 +24,6 @@ from verify.phases import Guess, Phase, Trajectory, solve
 
 #: An interval is on a bang arc when |rudder| >= SATURATED * delta_max (IPOPT's tolerance).
 SATURATED = 0.999
-#: A run of at least this many unsaturated intervals between bang arcs is an interior arc (a
-#: smooth rudder reversal); a shorter one is a sharp switch smeared by the grid.
-INTERIOR_MIN = 2
 
 
 @dataclass(frozen=True)
@@ -41,15 +39,19 @@ class Arc:
         return self.end - self.start
 
 
-def arcs(traj: Trajectory, delta_max: float, phase: int = 0) -> list[Arc]:
+def arcs(traj: Trajectory, delta_max: float, affine: bool, phase: int = 0) -> list[Arc]:
     """The arcs of one phase of a direct solution, with estimated switch times.
 
-    Runs of saturated intervals of one sign are bang arcs. Between two of them, a run of at
-    least :data:`INTERIOR_MIN` unsaturated intervals is an interior arc (the Hamiltonian is not
-    linear in the rudder on WL-3: the rudder drag of the surge equation makes the reversal
-    smooth); a shorter run is a sharp switch, placed by equal area: an interval with rudder u
-    holds the fraction (1 + s u / delta_max) / 2 of the preceding arc's sign s.
+    Runs of saturated intervals of one sign are bang arcs. The grid smears a sharp reversal over
+    the interval that holds it (sometimes two); a longer run of unsaturated intervals is an
+    interior arc, a smooth reversal (or a singular arc). When the dynamics are affine in the
+    rudder the Hamiltonian is linear in it and reversals are sharp, so a run of up to two
+    intervals is a switch; otherwise (WL-3 with the even rudder drag of ``Readings.rudder_surge
+    = "delta-squared"``: H is quadratic in the rudder and reverses it smoothly) only a single
+    interval is. A switch is placed by equal area: an interval with rudder u holds the fraction
+    (1 + s u / delta_max) / 2 of the preceding arc's sign s.
     """
+    interior_min = 3 if affine else 2
     idx = np.flatnonzero(traj.phase_of == phase)
     u, t = traj.u[idx] / delta_max, traj.t[idx[0]:idx[-1] + 2]
     h = np.diff(t)
@@ -65,21 +67,26 @@ def arcs(traj: Trajectory, delta_max: float, phase: int = 0) -> list[Arc]:
     out = []
     if runs[0][1] > 0:
         out.append(Arc(0.0, float(t[0]), float(t[runs[0][1]])))
-    for (s, first, last), nxt in zip(runs, runs[1:] + [None]):
+    for (s, first, last), nxt in zip(runs, runs[1:] + [None], strict=True):
         start = out[-1].end if out else float(t[first])
         gap = (nxt[1] if nxt else len(u)) - last - 1
-        if nxt is None or gap >= INTERIOR_MIN or nxt[0] == s:
+        if gap >= interior_min or (nxt is not None and nxt[0] == s):
+            out += [Arc(float(s), start, float(t[last + 1])),
+                    Arc(0.0, float(t[last + 1]), float(t[last + 1 + gap]))]
+        elif gap == 0:
             out.append(Arc(float(s), start, float(t[last + 1])))
-            if gap:
-                out.append(Arc(0.0, float(t[last + 1]), float(t[last + 1 + gap])))
-        else:
-            end = t[last + 1] + sum(h[k] * (1.0 + s * u[k]) / 2.0 for k in range(last + 1, nxt[1]))
+        else:  # a sharp switch: to the next arc, or at the end of the phase to the opposite sign
+            smeared = range(last + 1, last + 1 + gap)
+            end = t[last + 1] + sum(h[k] * (1.0 + s * u[k]) / 2.0 for k in smeared)
             out.append(Arc(float(s), start, float(end)))
+            if nxt is None:
+                out.append(Arc(-float(s), float(end), float(t[-1])))
     return out
 
 
 def switches(found: list[Arc]) -> list[float]:
-    """Times of the rudder reversals: between bang arcs of opposite signs (through interior arcs)."""
+    """Times of the rudder reversals: between bang arcs of opposite signs (an interior arc
+    between them counts at its middle)."""
     out, last_sign, pending = [], 0.0, None
     for a in found:
         if a.sign == 0.0:
@@ -91,28 +98,49 @@ def switches(found: list[Arc]) -> list[float]:
     return out
 
 
-def refine(model: HeadingModel, direct: Trajectory, bang_intervals: int = 200,
-           interior_intervals: int = 40, tol: float = 1e-10) -> Trajectory:
+def refine(model: HeadingModel, direct: Trajectory, bang_intervals: int = 100,
+           interior_intervals: int = 40) -> Trajectory:
     """Re-solve ``direct`` with its phase-1 arcs as arcs of free duration.
 
     Bang arcs get a fixed rudder and ``bang_intervals`` RK4 intervals, interior arcs a free
     rudder on ``interior_intervals``. A one-phase ``direct`` is the rest-to-rest problem; a
     two-phase one is the adjusting-time problem, whose band phase is kept as it is (free
-    rudder, same number of intervals).
+    rudder, same number of intervals). Every interval takes enough RK4 substeps that the step
+    is at most T/5 (T the plant's Nomoto time constant), so long arcs stay accurate.
     """
-    found = arcs(direct, model.delta_max, phase=0)
-    phases = [Phase(bang_intervals, rudder=a.sign * model.delta_max) if a.sign
-              else Phase(interior_intervals) for a in found]
+    found = arcs(direct, model.delta_max, model.affine_in_rudder, phase=0)
+    h_max = model.nomoto_KT[1] / 5.0
+
+    def sub(duration, intervals):
+        return max(1, math.ceil(duration / intervals / h_max))
+
+    phases = [Phase(bang_intervals, rudder=a.sign * model.delta_max,
+                    substeps=sub(a.duration, bang_intervals)) if a.sign
+              else Phase(interior_intervals, substeps=sub(a.duration, interior_intervals))
+              for a in found]
     durations = [a.duration for a in found]
-    times = [np.linspace(a.start, a.end, ph.intervals + 1) for a, ph in zip(found, phases)]
+    times = [np.linspace(a.start, a.end, ph.intervals + 1)
+             for a, ph in zip(found, phases, strict=True)]
     band = direct.phases[1:]
     for p, ph in enumerate(band, start=1):
-        phases.append(ph)
+        phases.append(replace(ph, substeps=sub(direct.durations[p], ph.intervals)))
         t0 = direct.phase_start(p)
         durations.append(direct.durations[p])
         times.append(np.linspace(t0, t0 + direct.durations[p], ph.intervals + 1))
     nodes = np.concatenate([times[0]] + [tt[1:] for tt in times[1:]])
     rudder = np.concatenate([direct.u_at((tt[:-1] + tt[1:]) / 2.0) if ph.rudder is None
-                             else np.full(ph.intervals, ph.rudder) for tt, ph in zip(times, phases)])
+                             else np.full(ph.intervals, ph.rudder)
+                             for tt, ph in zip(times, phases, strict=True)])
     guess = Guess(np.array(durations), direct.x_at(nodes), rudder)
-    return solve(model, tuple(phases), guess, hit_target=not band, tol=tol)
+    return solve(model, tuple(phases), guess, hit_target=not band)
+
+
+def phase_arcs(traj: Trajectory) -> list[Arc]:
+    """The arcs of a refined trajectory's counted phases (one per phase)."""
+    out, t0 = [], 0.0
+    for ph, dur in zip(traj.phases, traj.durations, strict=True):
+        if ph.counted:
+            sign = float(np.sign(ph.rudder)) if ph.rudder is not None else 0.0
+            out.append(Arc(sign, t0, t0 + float(dur)))
+        t0 += float(dur)
+    return out

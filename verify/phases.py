@@ -6,7 +6,8 @@ intervals; on each interval the rudder is constant: a decision variable in
 arc: the switch-time refinement, where the arc durations are the switch times). The state at
 every node is a decision variable (multiple shooting) and each interval is integrated with
 classical RK4. A phase may carry the band path constraint |psi_e| <= band at its nodes (phase 2
-of the adjusting-time problem); only the durations of the *counted* phases enter the cost.
+of the adjusting-time problem, of fixed duration); only the durations of the *counted* phases
+enter the cost.
 
 Scaling: each duration is tau_p = tau_ref_p * s_p with s_p of order one, the states are divided
 by their largest magnitude on the initial guess, the rudder by delta_max; the cost stays in
@@ -30,14 +31,20 @@ import numpy as np
 from sptoc.errors import SolverFailed
 from verify.model import HeadingModel
 
+#: IPOPT tolerances: with every rudder fixed (bang arcs only) the NLP is regular and IPOPT
+#: converges quadratically to 1e-10; with free rudder intervals whose optimum sits on the bound
+#: with a vanishing multiplier (degenerate complementarity) IPOPT stalls below about 1e-8 once
+#: the barrier parameter drops to 1e-11, so those solves stop at 1e-8 (the direct method on a
+#: uniform grid uses 1e-6, see :mod:`verify.ocp`).
+TOL_FIXED = 1e-10
+TOL_FREE = 1e-8
+
 #: IPOPT statuses accepted as converged. Solved_To_Acceptable_Level is NOT accepted: an
 #: optimum that only met IPOPT's loose "acceptable" tolerances is reported as a failure.
 CONVERGED = ("Solve_Succeeded",)
 
 #: Upper bound of each scaled duration s_p = tau_p / tau_ref_p (a solution at it is rejected).
 DURATION_BOUND = 50.0
-import os
-EXPAND = os.environ.get("EXPAND","1")=="1"
 
 
 @dataclass(frozen=True)
@@ -47,8 +54,12 @@ class Phase:
     rudder: float | None = None
     #: |psi_e| <= band at every node of the phase (rad), or None
     band: float | None = None
+    #: |r| <= rate_band at every node of the phase (rad/s), or None
+    rate_band: float | None = None
     #: whether the phase's duration is part of the cost
     counted: bool = True
+    #: a fixed duration (s), or None for a free one
+    duration: float | None = None
     #: RK4 steps per interval
     substeps: int = 1
 
@@ -71,6 +82,7 @@ class Trajectory:
     u: np.ndarray          # rudder on each interval (n_intervals,)
     lam: np.ndarray        # costate at the right node of each interval (nx, n_intervals)
     phase_of: np.ndarray   # phase index of each interval (n_intervals,)
+    hit_target: bool       # psi_e = 0 at the end (rest-to-rest) or only the band (adjusting)
     cost: float
     status: str
     iterations: int
@@ -95,11 +107,12 @@ class Trajectory:
 
 
 def solve(model: HeadingModel, phases: tuple[Phase, ...], guess: Guess, hit_target: bool,
-          tol: float = 1e-10, max_iter: int = 1000) -> Trajectory:
+          tol: float | None = None, max_iter: int = 1000) -> Trajectory:
     """Solve the transcription; raises :class:`SolverFailed` unless IPOPT reports success.
 
     At the end the model's rest states are zero, and psi_e = 0 if ``hit_target`` (the
-    rest-to-rest problem); otherwise the last phase's band bounds psi_e.
+    rest-to-rest problem); otherwise the last phase's band bounds psi_e. ``tol`` defaults to
+    :data:`TOL_FIXED` or :data:`TOL_FREE` by whether any rudder interval is free.
     """
     t_build = time.perf_counter()
     nx, dm = model.nx, model.delta_max
@@ -110,9 +123,12 @@ def solve(model: HeadingModel, phases: tuple[Phase, ...], guess: Guess, hit_targ
     phase_of = np.repeat(np.arange(n_ph), sizes)
     free = np.array([phases[p].rudder is None for p in phase_of])
     n_free = int(free.sum())
+    if tol is None:
+        tol = TOL_FREE if n_free else TOL_FIXED
 
     scale = np.maximum(np.max(np.abs(guess.x), axis=1), 1e-3)
-    t_ref = np.maximum(np.asarray(guess.durations, dtype=float), 1e-3 * float(np.sum(guess.durations)))
+    durations0 = np.asarray(guess.durations, dtype=float)
+    t_ref = np.maximum(durations0, 1e-3 * float(np.sum(durations0)))
 
     S = ca.MX.sym("s", n_ph)
     Z = ca.MX.sym("z", nx, n_int + 1)
@@ -143,21 +159,29 @@ def solve(model: HeadingModel, phases: tuple[Phase, ...], guess: Guess, hit_targ
         lbz[i, -1] = ubz[i, -1] = 0.0
     hi_ = model.heading
     for p, ph in enumerate(phases):
+        nodes = slice(first[p], first[p + 1] + 1)
+        bounds = []
         if ph.band is not None:
-            lo, hi = model.heading_bounds(-ph.band, ph.band)
-            nodes = slice(first[p], first[p + 1] + 1)
-            lbz[hi_, nodes] = np.maximum(lbz[hi_, nodes], lo / scale[hi_])
-            ubz[hi_, nodes] = np.minimum(ubz[hi_, nodes], hi / scale[hi_])
+            bounds.append((hi_, *model.heading_bounds(-ph.band, ph.band)))
+        if ph.rate_band is not None:
+            bounds.append((model.rate, -ph.rate_band, ph.rate_band))
+        for i, lo, hi in bounds:
+            lbz[i, nodes] = np.maximum(lbz[i, nodes], lo / scale[i])
+            ubz[i, nodes] = np.minimum(ubz[i, nodes], hi / scale[i])
     if hit_target:
         lbz[hi_, -1] = ubz[hi_, -1] = model.heading_bounds(0.0, 0.0)[0] / scale[hi_]
 
+    lbs, ubs = np.zeros(n_ph), np.full(n_ph, DURATION_BOUND)
+    for p, ph in enumerate(phases):
+        if ph.duration is not None:
+            lbs[p] = ubs[p] = ph.duration / t_ref[p]
     w = ca.vertcat(S, ca.vec(Z), V)
-    lbx = np.concatenate([np.zeros(n_ph), lbz.ravel(order="F"), -np.ones(n_free)])
-    ubx = np.concatenate([np.full(n_ph, DURATION_BOUND), ubz.ravel(order="F"), np.ones(n_free)])
+    lbx = np.concatenate([lbs, lbz.ravel(order="F"), -np.ones(n_free)])
+    ubx = np.concatenate([ubs, ubz.ravel(order="F"), np.ones(n_free)])
     w0 = np.concatenate([guess.durations / t_ref, (guess.x / scale[:, None]).ravel(order="F"),
                          np.clip(guess.u[free] / dm, -1.0, 1.0)])
     w0 = np.clip(w0, lbx, ubx)
-    opts = {"expand": EXPAND, "print_time": False,
+    opts = {"expand": True, "print_time": False,
             "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter}}
     solver = ca.nlpsol("ocp", "ipopt", {"x": w, "f": cost, "g": g}, opts)
     build_s = time.perf_counter() - t_build
@@ -175,9 +199,9 @@ def solve(model: HeadingModel, phases: tuple[Phase, ...], guess: Guess, hit_targ
 
     wopt = np.asarray(sol["x"]).ravel()
     s = wopt[:n_ph]
-    if np.any(s >= 0.999 * DURATION_BOUND):
+    if np.any((s >= 0.999 * DURATION_BOUND) & (lbs < ubs)):
         raise SolverFailed("Duration_At_Bound",
-                           "a phase duration reached its upper bound: the initial guess is too short")
+                           "a phase duration reached its upper bound: the guess is too short")
     durations = s * t_ref
     x = wopt[n_ph:n_ph + nx * (n_int + 1)].reshape(n_int + 1, nx).T * scale[:, None]
     u = fixed.copy()
@@ -186,6 +210,12 @@ def solve(model: HeadingModel, phases: tuple[Phase, ...], guess: Guess, hit_targ
     lam = np.asarray(sol["lam_g"]).ravel().reshape(n_int, nx).T / scale[:, None]
     return Trajectory(
         phases=tuple(phases), durations=durations, t=np.concatenate([[0.0], np.cumsum(h)]),
-        x=x, u=u, lam=lam, phase_of=phase_of, cost=float(sol["f"]), status=status,
+        x=x, u=u, lam=lam, phase_of=phase_of, hit_target=hit_target, cost=float(sol["f"]),
+        status=status,
         iterations=int(stats.get("iter_count", -1)), build_s=build_s, solve_s=solve_s,
     )
+
+
+def resolve(model: HeadingModel, traj: Trajectory) -> Trajectory:
+    """The same transcription on another model (the smoothed twin), warm-started from ``traj``."""
+    return solve(model, traj.phases, Guess(traj.durations, traj.x, traj.u), traj.hit_target)

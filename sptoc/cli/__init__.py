@@ -31,11 +31,17 @@ def _parser(available: dict) -> argparse.ArgumentParser:
         epilog="Angles on the command line are in degrees, speeds in knots or m/s as named. "
         "Run 'sptoc COMMAND --help' for a command's options.",
     )
-    parser.add_argument("--version", action="version", version=f"sptoc {__import__('sptoc').__version__}")
+    parser.add_argument(
+        "--version", action="version", version=f"sptoc {__import__('sptoc').__version__}"
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name, mod in available.items():
-        p = sub.add_parser(name, help=COMMANDS[name], description=(mod.__doc__ or COMMANDS[name]).strip(),
-                           formatter_class=argparse.RawDescriptionHelpFormatter)
+        p = sub.add_parser(
+            name,
+            help=COMMANDS[name],
+            description=(mod.__doc__ or COMMANDS[name]).strip(),
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
         mod.add_arguments(p)
         p.set_defaults(_run=mod.run)
     return parser

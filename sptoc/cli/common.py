@@ -11,7 +11,9 @@ from sptoc.errors import InputError
 
 
 def add_json_arg(p):
-    p.add_argument("--json", metavar="FILE", help="write the result as JSON to FILE ('-' for stdout)")
+    p.add_argument(
+        "--json", metavar="FILE", help="write the result as JSON to FILE ('-' for stdout)"
+    )
 
 
 def _finite(obj, where="result"):
@@ -43,8 +45,12 @@ def write_json(obj, dest: str | None) -> None:
 
 
 def add_vehicle_arg(p):
-    p.add_argument("--vehicle", default="wl3", metavar="NAME|FILE",
-                   help="bundled vehicle name or path to a vehicle TOML file (default: wl3)")
+    p.add_argument(
+        "--vehicle",
+        default="wl3",
+        metavar="NAME|FILE",
+        help="bundled vehicle name or path to a vehicle TOML file (default: wl3)",
+    )
 
 
 def add_speed_args(p, required=False):
@@ -66,5 +72,7 @@ def speed_m_s(args, vehicle) -> float:
     else:
         return vehicle.u0
     if not math.isfinite(u) or u <= 0:
-        raise InputError(f"{where} must be a positive speed (the Nomoto time constant T is infinite at u <= 0)")
+        raise InputError(
+            f"{where} must be a positive speed (the Nomoto time constant T is infinite at u <= 0)"
+        )
     return u

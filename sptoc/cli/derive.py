@@ -11,8 +11,11 @@ from sptoc.cli.common import add_json_arg
 
 
 def add_arguments(p):
-    p.add_argument("--check", action="store_true",
-                   help="do not write; exit 1 with a diff if the committed generated files are stale")
+    p.add_argument(
+        "--check",
+        action="store_true",
+        help="do not write; exit 1 with a diff if the committed generated files are stale",
+    )
     add_json_arg(p)
 
 
@@ -29,12 +32,17 @@ def run(args) -> int:
         diff = build.check(files)
         if diff:
             sys.stderr.write(diff)
-            print("sptoc derive --check: generated files are stale; run 'sptoc derive' and commit",
-                  file=sys.stderr)
+            print(
+                "sptoc derive --check: generated files are stale; run 'sptoc derive' and commit",
+                file=sys.stderr,
+            )
             return 1
         print(f"sptoc derive --check: {len(files)} generated files up to date", file=sys.stderr)
         return 0
     changed = build.write(files)
-    print(f"sptoc derive: {len(files)} files, {len(changed)} changed"
-          + (f" ({', '.join(changed)})" if changed else ""), file=sys.stderr)
+    print(
+        f"sptoc derive: {len(files)} files, {len(changed)} changed"
+        + (f" ({', '.join(changed)})" if changed else ""),
+        file=sys.stderr,
+    )
     return 0

@@ -14,16 +14,35 @@ from sptoc.errors import InputError
 
 
 def add_arguments(p):
-    p.add_argument("--out", default="reproduction", metavar="DIR", help="output folder (default: reproduction)")
-    p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), metavar="N",
-                   help="worker processes for the simulations (default: min(2, cores))")
-    p.add_argument("--path", choices=("fast", "reference"), default="fast",
-                   help="simulation path: the compiled CasADi loop (default) or the reference Python loop")
-    p.add_argument("--no-sensitivity", action="store_true",
-                   help="skip re-running Table 8 under every alternative reading (faster, less report)")
-    p.add_argument("--no-optimum", action="store_true", help="skip the optimal-control problems (verify/)")
-    p.add_argument("--readme", metavar="README.md",
-                   help="also rewrite the generated Table 8 block of this README with the run's numbers")
+    p.add_argument(
+        "--out", default="reproduction", metavar="DIR", help="output folder (default: reproduction)"
+    )
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=min(2, os.cpu_count() or 1),
+        metavar="N",
+        help="worker processes for the simulations (default: min(2, cores))",
+    )
+    p.add_argument(
+        "--path",
+        choices=("fast", "reference"),
+        default="fast",
+        help="simulation path: the compiled CasADi loop (default) or the reference Python loop",
+    )
+    p.add_argument(
+        "--no-sensitivity",
+        action="store_true",
+        help="skip re-running Table 8 under every alternative reading (faster, less report)",
+    )
+    p.add_argument(
+        "--no-optimum", action="store_true", help="skip the optimal-control problems (verify/)"
+    )
+    p.add_argument(
+        "--readme",
+        metavar="README.md",
+        help="also rewrite the generated Table 8 block of this README with the run's numbers",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
 
 
@@ -37,8 +56,15 @@ def run(args) -> int:
     if not args.no_optimum:
         from verify.reproduction import optima as optimum
     out = Path(args.out)
-    data = reproduce(out, derivation_record=build.record(), optimum=optimum, jobs=args.jobs,
-                     path=args.path, quiet=args.quiet, sensitivity=not args.no_sensitivity)
+    data = reproduce(
+        out,
+        derivation_record=build.record(),
+        optimum=optimum,
+        jobs=args.jobs,
+        path=args.path,
+        quiet=args.quiet,
+        sensitivity=not args.no_sensitivity,
+    )
     if args.readme:
         from sptoc.report import update_readme
 
@@ -46,11 +72,18 @@ def run(args) -> int:
         # the front-page figure: Fig. 14 as reproduced in this run
         import shutil
 
-        shutil.copyfile(out / "fig14_sptoc_3v.png", Path(args.readme).parent / "docs" / "fig14_sptoc_3v.png")
+        shutil.copyfile(
+            out / "fig14_sptoc_3v.png", Path(args.readme).parent / "docs" / "fig14_sptoc_3v.png"
+        )
     bad = [c["claim"] for c in data["claims"] if not c["holds"]]
-    print(f"sptoc reproduce: wrote {out}/report.md, {out}/results.json and {len(data['figures'])} figure files",
-          file=sys.stderr)
+    print(
+        f"sptoc reproduce: wrote {out}/report.md, {out}/results.json and {len(data['figures'])} figure files",
+        file=sys.stderr,
+    )
     if bad:
-        print("sptoc reproduce: claims of the paper that this reproduction does not confirm: " + "; ".join(bad),
-              file=sys.stderr)
+        print(
+            "sptoc reproduce: claims of the paper that this reproduction does not confirm: "
+            + "; ".join(bad),
+            file=sys.stderr,
+        )
     return 0

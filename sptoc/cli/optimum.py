@@ -1,0 +1,72 @@
+"""Solve the true minimum-time heading change with CasADi/IPOPT on the plant the controllers are
+simulated on, and certify it by the maximum principle.
+
+The heading change is the scenario's step from its initial state (--scenario NAME with the
+same overrides as 'sptoc simulate', or --plant/--step/--volt ...; the controller and the
+disturbance of a scenario play no part, and a scenario's sweep is ignored). Metrics:
+rest (rest-to-rest minimum time: psi_e = 0, r = 0 and, on WL-3, v = 0; surge free), adjusting
+(the minimum achievable 2 % adjusting time, the paper's metric) and settle (the minimum time to
+enter and keep the rest box |psi_e| <= 2 % of the step, |r| <= 2 % of K delta_max).
+
+Method: direct multiple shooting (RK4, N uniform intervals, free final time), then the switch
+times as decision variables (multi-phase bang-bang, arcs from the direct solution). JSON keys:
+tf_s, switch_times_s, n_switches, arcs, method, converged, ipopt_status, solves (per solve:
+ipopt_status, iterations, build_s, solve_s), solve_s, the plant parameters (Nomoto: K in 1/s,
+T in s, delta_max_deg; WL-3: volt, u0_m_s, tau_u_N, delta_max_deg), closed_form (Nomoto),
+certificate (named checks, each {value, tolerance, ok, note}) and certificate_ok; with
+--convergence also convergence (tf_s and error_rel against N). Exit 1 if a check fails; a solve
+that does not converge exits 2 with IPOPT's status."""
+
+from __future__ import annotations
+
+import sys
+
+from sptoc.cli.common import add_json_arg, add_speed_args, add_vehicle_arg, write_json
+
+
+def add_arguments(p):
+    p.add_argument("--scenario", metavar="NAME",
+                   help="a named paper scenario (sptoc simulate --list)")
+    p.add_argument("--plant", metavar="{nomoto,wl3}", help="plant model (default wl3)")
+    p.add_argument("--step", type=float, metavar="DEG", help="heading step (deg; default 30)")
+    p.add_argument("--volt", type=float, metavar="V", help="propeller input voltage (default 3)")
+    add_speed_args(p)
+    p.add_argument("--psi0", type=float, metavar="DEG", help="initial heading (deg)")
+    p.add_argument("--reading", action="append", default=[], metavar="FIELD=VALUE",
+                   help="override a reading of sptoc/readings.py, e.g. rudder_surge=delta-squared")
+    add_vehicle_arg(p)
+    p.add_argument("--metric", default="rest", choices=("rest", "adjusting", "settle"),
+                   help="what is minimised (default rest)")
+    p.add_argument("--n", type=int, default=100, metavar="N",
+                   help="intervals of the direct method (default 100)")
+    p.add_argument("--convergence", action="store_true",
+                   help="also solve the direct method at N = 25, 50, 100, 200, 400")
+    add_json_arg(p)
+    p.add_argument("--plot", metavar="FILE.png",
+                   help="plot the optimum beside the controllers' trajectories")
+
+
+def run(args) -> int:
+    from sptoc.cli.simulate import scenario_from_args
+    from sptoc.errors import InputError
+    from verify.optimum import convergence, model_from_scenario, solve_optimum
+
+    if args.n < 10:
+        raise InputError(f"--n must be at least 10 (got {args.n})")
+    scenario = scenario_from_args(args)
+    model = model_from_scenario(scenario)
+    opt = solve_optimum(model, args.metric, args.n)
+    out = {"scenario": scenario.name, **opt.as_json()}
+    if args.convergence:
+        out["convergence"] = convergence(model, metric=args.metric)
+    if args.plot:
+        from verify.plots import plot_optimum
+
+        plot_optimum(opt, scenario, args.plot)
+    write_json(out, args.json)
+    failed = [k for k, c in opt.certificate.items() if not c.ok]
+    print(f"sptoc optimum: {model.plant} {args.metric} {out['step_deg']:g} deg: "
+          f"t = {opt.tf:.6f} s, {len(opt.switch_times)} switch(es), {opt.refined.status}, "
+          f"{opt.elapsed_s:.2f} s; certificate "
+          + ("ok" if not failed else "FAILED: " + ", ".join(failed)), file=sys.stderr)
+    return 1 if failed else 0

@@ -1,0 +1,204 @@
+"""The optimum of one heading change: direct method, switch-time refinement, certificate.
+
+:func:`solve_optimum` runs, for one :class:`~verify.model.HeadingModel` and one metric
+(``rest``, ``adjusting`` or ``settle``, see :mod:`verify.ocp`):
+
+1. the direct method on N uniform intervals (:func:`verify.ocp.solve_direct`);
+2. the refinement with the arcs of the direct solution as phases of free duration
+   (:func:`verify.multiphase.refine`): the reported optimum;
+3. when the plant's right-hand side has |.| (the r|r|, v|v|, |v|r terms of (3)), the same
+   refined problem on the twin with |x_i| smoothed at width :data:`SMOOTHING` times the largest
+   |x_i| of the optimum (relative: a 5 deg step at 1 V has rates ten times below a 30 deg step
+   at 3 V), warm-started from step 2. The maximum principle needs a differentiable right-hand
+   side, and at a kink RK4 and its discrete adjoint lose their order, so the certificate is
+   computed on the twin; ``smoothing_shift`` bounds how far its optimum is from the reported one;
+4. the certificate (:mod:`verify.certificate`) plus the checks that tie the steps together:
+   ``direct_vs_refined`` (the refinement is no worse than the direct solution, and the direct
+   solution's excess is within the O(h^2) of a switch smeared over one interval:
+   (1 + switches) h^2 / T with h = t_f / N and T the plant's Nomoto time constant),
+   ``closed_form_tf`` on the Nomoto plant (``rest``: ``toc_times``; ``adjusting``:
+   :func:`verify.adjusting.adjusting`), relative tolerance 1e-8 for ``rest`` (RK4 on bang arcs
+   with the switch placed exactly) and, for ``adjusting``, the O(h^2) of phase 2's grid
+   h_2^2 / T / t_a where it brakes to rest inside the band (relative, at least 1e-8).
+
+Every IPOPT status is kept; a solve that did not converge raises SolverFailed(status).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from sptoc.units import deg
+from verify import adjusting as closed
+from verify.certificate import Check, certify
+from verify.model import HeadingModel, nomoto_model, plant_model
+from verify.multiphase import Arc, phase_arcs, refine, switches
+from verify.ocp import solve_direct
+from verify.phases import Trajectory, resolve
+
+#: relative width of the |x| smoothing of the certificate's twin, and the relative tolerance of
+#: the twin's optimum against the reported one
+SMOOTHING = 1e-2
+SMOOTHING_TOL = 1e-4
+
+
+@dataclass(frozen=True)
+class Optimum:
+    model: HeadingModel
+    metric: str
+    n: int
+    direct: Trajectory
+    refined: Trajectory
+    certified: Trajectory
+    certificate: dict[str, Check]
+    closed_form: tuple[list[float], float] | None
+    elapsed_s: float
+
+    @property
+    def tf(self) -> float:
+        """The optimal time of the metric (s): t_f (rest) or t_a (adjusting, settle)."""
+        return float(self.refined.cost)
+
+    @property
+    def arcs(self) -> list[Arc]:
+        return phase_arcs(self.refined)
+
+    @property
+    def switch_times(self) -> list[float]:
+        return switches(self.arcs)
+
+    @property
+    def ok(self) -> bool:
+        return all(c.ok for c in self.certificate.values())
+
+    def method(self) -> str:
+        signs = "".join({1.0: "+", -1.0: "-", 0.0: "i"}[a.sign] for a in self.arcs)
+        bang = next((ph.intervals for ph in self.refined.phases if ph.rudder is not None), 0)
+        text = (f"direct multiple shooting, RK4, N={self.n} uniform intervals, free final time "
+                f"(IPOPT); then switch-time refinement: arcs {signs or '-'} (+/- full rudder, "
+                f"i interior) of free duration, {bang} RK4 intervals per bang arc")
+        if self.metric != "rest":
+            text += "; phase 2 (in the band until rest) on its own grid, not counted"
+        if self.certified is not self.refined:
+            text += (f"; certificate on the plant with |x_i| smoothed (x tanh(x/eps_i), eps_i = "
+                     f"{SMOOTHING:g} max |x_i|)")
+        return text
+
+    def as_json(self) -> dict:
+        solves = {"direct": self.direct, "refined": self.refined}
+        if self.certified is not self.refined:
+            solves["certified"] = self.certified
+        out = {
+            "plant": self.model.plant,
+            "metric": self.metric,
+            "step_deg": deg(self.model.step),
+            "tf_s": self.tf,
+            "switch_times_s": self.switch_times,
+            "n_switches": len(self.switch_times),
+            "arcs": [{"rudder_deg": None if a.sign == 0 else deg(a.sign * self.model.delta_max),
+                      "start_s": a.start, "end_s": a.end} for a in self.arcs],
+            "method": self.method(),
+            "converged": True,
+            "ipopt_status": self.refined.status,
+            "solves": {k: {"ipopt_status": v.status, "iterations": v.iterations,
+                           "build_s": v.build_s, "solve_s": v.solve_s, "cost_s": v.cost}
+                       for k, v in solves.items()},
+            "direct_tf_s": float(self.direct.cost),
+            "solve_s": self.elapsed_s,
+            **self.model.params,
+            "certificate": {k: c.as_json() for k, c in self.certificate.items()},
+            "certificate_ok": self.ok,
+        }
+        if self.closed_form is not None:
+            out["closed_form"] = {"tf_s": self.closed_form[1],
+                                  "switch_times_s": self.closed_form[0]}
+        return out
+
+
+def closed_form(model: HeadingModel, metric: str) -> tuple[list[float], float] | None:
+    """(switch times, optimal time) by the closed forms where they exist (Nomoto: rest,
+    adjusting)."""
+    if model.plant != "nomoto" or metric == "settle":
+        return None
+    if metric == "rest":
+        t_switch, t_f = closed.rest_to_rest(model)
+        return [t_switch], t_f
+    return closed.adjusting(model)
+
+
+def solve_optimum(model: HeadingModel, metric: str = "rest", n: int = 100,
+                  bang_intervals: int = 100) -> Optimum:
+    """Direct method, refinement, certificate (see the module docstring)."""
+    start = time.perf_counter()
+    direct = solve_direct(model, n, metric)
+    refined = refine(model, direct, bang_intervals=bang_intervals)
+    if model.smoothed is None:
+        twin, certified = model, refined
+    else:
+        twin = model.smoothed(SMOOTHING * np.maximum(np.max(np.abs(refined.x), axis=1), 1e-9))
+        certified = resolve(twin, refined)
+    checks = certify(twin, certified)
+    tf = float(refined.cost)
+    n_sw = len(switches(phase_arcs(refined)))
+    T = model.nomoto_KT[1]
+    excess = float(direct.cost) - tf
+    h = float(np.sum(direct.durations[:1])) / n
+    bound = (1 + n_sw) * h * h / T
+    checks["direct_vs_refined"] = Check(
+        excess, bound, bool(-1e-6 * tf <= excess <= bound),
+        "t_f(direct) - t_f(refined), s: >= 0 and <= (1 + switches) h^2 / T")
+    if certified is not refined:
+        shift = abs(float(certified.cost) - tf) / tf
+        checks["smoothing_shift"] = Check(shift, SMOOTHING_TOL, shift <= SMOOTHING_TOL,
+                                          "|t_f(smoothed twin) - t_f| / t_f")
+    cf = closed_form(model, metric)
+    if cf is not None:
+        err = abs(tf - cf[1]) / cf[1]
+        if metric == "rest":
+            tol = 1e-8
+        else:
+            band = refined.phases[-1]
+            h2 = float(refined.durations[-1]) / band.intervals
+            tol = max(1e-8, h2 * h2 / T / cf[1])
+        checks["closed_form_tf"] = Check(err, tol, err <= tol, "|t_f - closed form| / closed form")
+    return Optimum(model, metric, n, direct, refined, certified, checks, cf,
+                   time.perf_counter() - start)
+
+
+def convergence(model: HeadingModel, ns=(25, 50, 100, 200, 400), metric: str = "rest",
+                reference: float | None = None) -> list[dict]:
+    """t_f of the direct method against N, and its error against ``reference`` (default: the
+    closed form on the Nomoto plant, else the refined optimum at the largest N)."""
+    rows = []
+    for n in ns:
+        t0 = time.perf_counter()
+        d = solve_direct(model, n, metric)
+        rows.append({"n": n, "tf_s": float(d.cost), "ipopt_status": d.status,
+                     "solve_s": time.perf_counter() - t0})
+    if reference is None:
+        cf = closed_form(model, metric)
+        reference = cf[1] if cf is not None else solve_optimum(model, metric, max(ns)).tf
+    for row in rows:
+        row["error_rel"] = (row["tf_s"] - reference) / reference
+    return rows
+
+
+def model_from_scenario(scenario) -> HeadingModel:
+    """The OCP of a scenario's heading change, on the very plant its simulation builds."""
+    from sptoc.simulation import build
+
+    su = build(scenario.with_(sweep=()))
+    plant = su.plant
+    common = {"volt": float(scenario.volt), "speed_m_s": float(plant.speed),
+              "delta_max_deg": deg(plant.delta_max), "readings": scenario.to_dict()["readings"]}
+    if scenario.plant == "nomoto":
+        return nomoto_model(plant.K, plant.T, plant.delta_max, su.step, r0=su.r0,
+                            params={"K": plant.K, "T": plant.T, **common})
+    x0 = np.asarray(plant.initial_state(su.psi0, su.r0), dtype=float)
+    params = {"u0_m_s": float(plant.speed), "tau_u_N": float(plant.tau_u),
+              "K_guess": plant.K, "T_guess": plant.T, **common}
+    return plant_model(plant, su.step, (plant.K, plant.T), params, x0=x0)
+
