@@ -89,7 +89,8 @@ def test_adjusting_with_a_switch_before_the_band(model):
     assert opt.ok  # closed_form_tf within phase 2's O(h^2), and the certificate
     # phase 2 brakes to rest at -band on its uniform grid: the stop is smeared over one
     # interval h2, which moves the reversal by O(h2^2 / T)
-    h2 = opt.refined.durations[-1] / opt.refined.phases[-1].intervals
+    p = next(i for i, ph in enumerate(opt.refined.phases) if not ph.counted)
+    h2 = opt.refined.durations[p] / opt.refined.phases[p].intervals
     tol = h2**2 / m.nomoto_KT[1]
     assert opt.switch_times[0] == pytest.approx(opt.closed_form[0][0], abs=tol)
     assert opt.tf == pytest.approx(opt.closed_form[1], abs=tol)

@@ -9,7 +9,10 @@ certificate, and the optimality gap of the paper's controllers.
 - :mod:`verify.multiphase`: the bang-bang refinement with the switch times as unknowns.
 - :mod:`verify.adjusting`: the closed-form cross-checks on the Nomoto plant.
 - :mod:`verify.certificate`: costates, switching function, Hamiltonian, switches.
-- :mod:`verify.optimum`: the one call that does all of it; :mod:`verify.gap`, :mod:`verify.plots`.
+- :mod:`verify.optimum`: the one call that does all of it, and the convergence study in N.
+- :mod:`verify.gap`: each controller's time over the optimum of the same metric;
+  :mod:`verify.suite`: what ``sptoc verify`` runs; :mod:`verify.plots`: the optimum beside the
+  controllers.
 
 Imports ``sptoc`` (plants, laws, simulation); never imported by ``sptoc`` at module level.
 """

@@ -7,7 +7,7 @@ so that no equation is typed here. It also holds the initial state, how the head
 bound.
 
 - :func:`nomoto_model`: problem (8) on the first-order Nomoto model (4), state
-  ``x = (psi_e, r)`` from ``(step, 0)`` to the origin, with :func:`sptoc.laws.toc.nomoto_rhs`.
+  ``x = (psi_e, r)`` from ``(step, r0)`` to the origin, with :func:`sptoc.laws.toc.nomoto_rhs`.
 - :func:`plant_model`: any :class:`sptoc.plants.Plant` (the WL-3 model (3) in particular), with
   exactly the right-hand side the controllers are simulated on. States that no derivative
   depends on and that carry no end condition (the position x, y) are dropped.
@@ -24,10 +24,12 @@ import casadi as ca
 import numpy as np
 
 from sptoc.errors import InputError, SolverFailed
+from sptoc.metrics import BAND
 from sptoc.ops import FLOAT, casadi_ops
 
-#: Fraction of the step that defines the paper's adjusting time (2 % error bound).
-ADJUSTING_BAND = 0.02
+#: Fraction of the step that defines the paper's adjusting time (2 % error bound), the one the
+#: simulator's metrics use.
+ADJUSTING_BAND = BAND
 
 
 @dataclass(frozen=True)
@@ -126,8 +128,8 @@ class HeadingModel:
         return np.array(xs).T
 
 
-def _vector_function(names, exprs_of) -> tuple[ca.SX, ca.SX, ca.SX]:
-    x = ca.SX.sym("x", len(names))
+def _vector_function(nx: int, exprs_of) -> tuple[ca.SX, ca.SX, ca.SX]:
+    x = ca.SX.sym("x", nx)
     d = ca.SX.sym("delta")
     return x, d, ca.vertcat(*exprs_of(x, d))
 
@@ -149,7 +151,7 @@ def nomoto_model(K: float, T: float, delta_max: float, step: float, r0: float = 
         dpsi, dr = nomoto_rhs(ops, x[1], d, K, T)
         return -dpsi, dr
 
-    x, d, dx = _vector_function(("psi_e", "r"), rhs)
+    x, d, dx = _vector_function(2, rhs)
     return HeadingModel(
         plant="nomoto",
         state_names=("psi_e", "r"),

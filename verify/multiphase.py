@@ -1,15 +1,17 @@
 """Bang-bang refinement: the switch times become decision variables.
 
 A uniform grid cannot put the rudder reversal where it belongs, so the direct method's error
-decays slowly in N. Here the number of arcs and their signs are read from a direct solution
-(:func:`arcs`), and the problem is solved again with one bang arc per sign, each of free
-duration and fixed rudder +-delta_max, integrated by RK4 on its own fine uniform grid
-(``intervals`` nodes per arc). The switch times are the partial sums of the arc durations, so
+decays slowly in N. Here the arcs and their signs are read from a direct solution
+(:func:`arcs`), and the problem is solved again with one phase per arc, each of free duration:
+a bang arc has the fixed rudder +-delta_max, an interior arc (a smooth reversal, where the
+Hamiltonian is not linear in the rudder) a free rudder on its own grid. Each is integrated by
+RK4 on its own uniform grid. The switch times are the partial sums of the arc durations, so
 they are placed exactly; what is left is RK4's fourth-order error in the arc step. On the
 Nomoto plant this reproduces the closed form ``toc_times`` (tests: 1e-8 relative).
 
-For the adjusting-time problem only phase 1 (the counted one) is made bang-bang; phase 2, which
-keeps the heading in the band, stays a free-rudder phase as in the direct solution.
+For the adjusting-time (and settle) problem only phase 1 (the counted one) is split into arcs;
+phase 2, which keeps the heading in the band, stays a free-rudder phase as in the direct
+solution.
 """
 
 from __future__ import annotations

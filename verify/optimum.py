@@ -160,8 +160,8 @@ def solve_optimum(model: HeadingModel, metric: str = "rest", n: int = 100,
         if metric == "rest":
             tol = 1e-8
         else:
-            band = refined.phases[-1]
-            h2 = float(refined.durations[-1]) / band.intervals
+            p = next(i for i, ph in enumerate(refined.phases) if not ph.counted)
+            h2 = float(refined.durations[p]) / refined.phases[p].intervals
             tol = max(1e-8, h2 * h2 / T / cf[1])
         checks["closed_form_tf"] = Check(err, tol, err <= tol, "|t_f - closed form| / closed form")
     return Optimum(model, metric, n, direct, refined, certified, checks, cf,
