@@ -26,7 +26,7 @@ COLORS = {
     "mc-adrc": "#2471a3",
     "toc": "#117a65",
     "rtoc": "#7d3c98",
-    "optimum": "#000000",
+    "optimum": "#e67e22",
     "reference": "#7f8c8d",
 }
 plt.rcParams.update(

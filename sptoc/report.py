@@ -130,12 +130,14 @@ def collect(
                 ],
             }
         )
+    tables = parameter_tables(vehicle)
     runs = {
         k: {kk: vv for kk, vv in m.items() if kk != "undefined"} | {"undefined": m["undefined"]}
         for k, m in metrics.items()
     }
     return {
         "table8": table8,
+        "tables": parameter_tables(vehicle),
         "toc_nomoto": toc_row,
         "nomoto": nomoto,
         "vehicle": {
@@ -163,6 +165,57 @@ def collect(
             for v, o in optimum["table8"].items()
         },
     }
+
+
+def parameter_tables(vehicle) -> dict:
+    """Table 3 (rudder coefficients) and Tables 6-7 as used, with the gains (29) and r_max (36)
+    each controller actually runs with at 1, 3 and 5 V (from the generated laws)."""
+    from sptoc.controllers.observer import TABLE6
+    from sptoc.controllers.sptoc import TABLE7
+    from sptoc.laws import fuzzy, scaling
+    from sptoc.ops import FLOAT
+    from sptoc.plants import nominal_nomoto
+
+    K0, T0 = nominal_nomoto(vehicle)
+    b0, u0 = K0 / T0, vehicle.u0
+    scaled = []
+    for v in (1.0, 3.0, 5.0):
+        u = vehicle.propeller.speed(v)
+        row = {"volt": v, "u_m_s": u}
+        for name, table in (("mc-adrc", TABLE6), ("sptoc", TABLE7)):
+            b, T, kp, kd = scaling.self_tuning(FLOAT, b0, T0, u0, u, table["kp_bar"], table["kd_bar"])
+            row[name] = {"b": b, "T_s": T, "kp": kp, "kd": kd}
+        row["sptoc"]["r_max_deg_s"] = fuzzy.rmax_scaled(FLOAT, TABLE7["r_max0_deg_s"], u0, u)
+        scaled.append(row)
+    c = vehicle.coeffs
+    return {
+        "table3": {"X_delta": c["X_delta"], "Y_delta": c["Y_delta"], "N_delta": c["N_delta"],
+                   "delta_max_deg": deg(vehicle.delta_max)},
+        "table6": dict(TABLE6),
+        "table7": dict(TABLE7),
+        "b0": b0,
+        "T0_s": T0,
+        "scaled": scaled,
+    }
+
+
+def tables_markdown(t: dict) -> str:
+    t3, t6, t7 = t["table3"], t["table6"], t["table7"]
+    out = ["| Table 3 | X'_delta | Y'_delta | N'_delta | delta_max |", "|---|---|---|---|---|",
+           f"| WL-3 | {t3['X_delta']:.4g} | {t3['Y_delta']:.4g} | {t3['N_delta']:.4g} | "
+           f"{t3['delta_max_deg']:g} deg |", "",
+           "Table 6 (MC-ADRC, and the MC-RESO of SPTOC): "
+           + ", ".join(f"{k} = {v:g}" for k, v in t6.items()) + ".",
+           "Table 7 (SPTOC): " + ", ".join(f"{k} = {v:g}" for k, v in t7.items()) + ".",
+           f"b0 = K0/T0 = {t['b0']:.4f} 1/s^2, T0 = {t['T0_s']:.4f} s (38).", "",
+           "Scaled as used (29), (36) (the 3 V runs use u0; 1 V and 5 V self-tune on the measured speed):", "",
+           "| volt | u (m/s) | b~ | T~ (s) | MC-ADRC kp | kd | SPTOC kp | kd | r_max (deg/s) |",
+           "|---|---|---|---|---|---|---|---|---|"]
+    for r in t["scaled"]:
+        a, s = r["mc-adrc"], r["sptoc"]
+        out.append(f"| {r['volt']:g} V | {r['u_m_s']:.3f} | {a['b']:.4f} | {a['T_s']:.4f} | {a['kp']:.3f} | "
+                   f"{a['kd']:.3f} | {s['kp']:.3f} | {s['kd']:.3f} | {s['r_max_deg_s']:.3f} |")
+    return "\n".join(out)
 
 
 # --- figures ---------------------------------------------------------------------------------
@@ -356,6 +409,7 @@ def render(data: dict) -> str:
         f"| sway-yaw linearisation of (3) (T = T1 + T2 - T3) | {n['K_sway_yaw']:.5f} | {n['T_sway_yaw']:.4f} |",
         "",
     ]
+    out += ["## Tables 3, 6 and 7 as used", "", tables_markdown(data["tables"]), ""]
     out += [
         "## The paper's claims, measured",
         "",

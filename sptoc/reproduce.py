@@ -181,6 +181,10 @@ def estimate_settling(res, frac=0.1) -> float | None:
     return float(res.t[k0 + idx[-1] + 1] - res.t[k0]) if k0 + idx[-1] + 1 < f.size else None
 
 
+def _fmt(x) -> str:
+    return "n/a" if x is None else f"{x:.3f}"
+
+
 def claims(results: dict) -> list[dict]:
     """The paper's qualitative claims, each with the measured numbers and a verdict."""
     out = []
@@ -210,22 +214,22 @@ def claims(results: dict) -> list[dict]:
             "criterion": "adjusting times within 15 % of each other",
         }
     )
-    sp = {
-        k: results[k].metrics()["adjusting_time_s"]
-        for k in results
-        if k.startswith("sptoc-perturbed/")
-    }
-    nominal = sp.get("sptoc-perturbed/nominal")
-    worse = [
-        k for k, v in sp.items() if nominal is not None and v is not None and v > nominal * 1.001
-    ]
+    sp = {k: results[k].metrics() for k in results if k.startswith("sptoc-perturbed/")}
+    nominal = sp["sptoc-perturbed/nominal"]
+
+    def worse(m):  # slower, or more overshoot, than the nominal run
+        t, t0 = m["adjusting_time_s"], nominal["adjusting_time_s"]
+        return (t is None or t > t0 * 1.001) or m["overshoot_deg"] > nominal["overshoot_deg"] + 1e-3
+
     out.append(
         {
             "claim": "SPTOC worsens with parameter error (Fig. 15)",
-            "measured": sp,
-            "holds": len(worse) >= 1,
-            "criterion": "some perturbed run is slower than the nominal",
-            "slower_runs": worse,
+            "measured": {
+                k: f"{_fmt(m['adjusting_time_s'])} s, overshoot {m['overshoot_deg']:.3f} deg"
+                for k, m in sp.items()
+            },
+            "holds": all(worse(m) for k, m in sp.items() if k != "sptoc-perturbed/nominal"),
+            "criterion": "every perturbed run is slower or overshoots more than the nominal",
         }
     )
     est = estimate_settling(results["mcadrc-perturbed/nominal"])
@@ -269,7 +273,7 @@ def reproduce(
     alt_readings = list(RD.alternatives()) if sensitivity else []
     alt_vehicles = vehicle_alternatives(tmp) if sensitivity else {}
     n_sens = 6 * (len(alt_readings) + len(alt_vehicles))
-    prog = Progress(len(runs) + n_sens + (4 if optimum else 0) + 2, quiet=quiet)
+    prog = Progress(len(runs) + n_sens + (8 if optimum else 0) + 2, quiet=quiet)
 
     results = run_many(runs, jobs, path, prog)
     opt = optimum(prog) if optimum else None
