@@ -134,7 +134,8 @@ def record(secs: list[Section] | None = None) -> dict:
     }
 
 
-def write(files: dict[str, str], root: Path = REPO) -> list[str]:
+def write(files: dict[str, str], root: Path | None = None) -> list[str]:
+    root = REPO if root is None else root
     changed = []
     for rel, text in files.items():
         path = root / rel
@@ -145,8 +146,9 @@ def write(files: dict[str, str], root: Path = REPO) -> list[str]:
     return changed
 
 
-def check(files: dict[str, str], root: Path = REPO) -> str:
+def check(files: dict[str, str], root: Path | None = None) -> str:
     """Unified diff between the committed generated files and freshly generated ones ('' if equal)."""
+    root = REPO if root is None else root
     diffs = []
     for rel, text in files.items():
         path = root / rel

@@ -45,6 +45,9 @@ plt.rcParams.update(
 )
 
 
+#: stem -> :func:`describe` of every figure :func:`save` wrote in this process
+MANIFEST: dict[str, dict] = {}
+
 #: Samples drawn per line at most: a 1 ms run has 200 000; drawing them all makes 30 s of SVG.
 MAX_POINTS = 4000
 
@@ -66,10 +69,25 @@ def _line(ax, x, y, *args, **kw):
     return ax.plot(x, y, *args, **kw)
 
 
+def describe(fig) -> dict:
+    """What a figure shows, for the manifest in results.json (and the tests): each visible
+    panel's title and axis labels."""
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    return {
+        "title": fig._suptitle.get_text() if fig._suptitle else "",
+        "panels": [
+            {"title": ax.get_title(loc="left") or ax.get_title(), "xlabel": ax.get_xlabel(),
+             "ylabel": ax.get_ylabel()}
+            for ax in axes
+        ],
+    }
+
+
 def save(fig, out_dir: Path, stem: str) -> list[Path]:
     """Write ``stem.png`` (150 dpi) and ``stem.svg``; returns the paths."""
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = [out_dir / f"{stem}.png", out_dir / f"{stem}.svg"]
+    MANIFEST[stem] = describe(fig)
     fig.savefig(paths[0], dpi=DPI, bbox_inches="tight", metadata={"Software": None})
     fig.savefig(paths[1], bbox_inches="tight", metadata={"Date": None, "Creator": None})
     plt.close(fig)
@@ -228,8 +246,8 @@ def fig09_10_memberships(peaks_psi, peaks_r, shoulder: bool):
         mus = fuzzy.memberships(O.NUMPY, x, p1, p2, 1.0 if shoulder else 0.0)
         for name, mu in zip(names, mus, strict=True):
             ax.plot(x, np.broadcast_to(mu, x.shape), lw=1.4, label=name)
-        ax.set_xlabel(f"${var}$ (normalised)")
-        ax.set_ylabel("membership")
+        ax.set_xlabel(f"${var}$ (normalised, -)")
+        ax.set_ylabel("membership degree (-)")
         _label(ax, i, f"Input ${var.split('/')[0]}$")
         ax.legend(ncol=5, loc="lower center", bbox_to_anchor=(0.5, 1.08), frameon=False)
     ax = axes[2]
@@ -238,8 +256,8 @@ def fig09_10_memberships(peaks_psi, peaks_r, shoulder: bool):
         ax.annotate(name, (c, 1.03), ha="center")
     ax.set_xlim(-0.1, 1.1)
     ax.set_ylim(0, 1.15)
-    ax.set_xlabel("$\\omega_{PD}$, $\\omega_{RT}$")
-    ax.set_ylabel("membership")
+    ax.set_xlabel("strength coefficient $\\omega_{PD}$, $\\omega_{RT}$ (-)")
+    ax.set_ylabel("membership degree (-)")
     _label(ax, 2, "Output singletons (Fig. 10)")
     return fig
 

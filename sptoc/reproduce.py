@@ -306,6 +306,9 @@ def reproduce(
     figs = report.figures(results, opt, vehicle, out_dir)
     prog("figures")
     data["figures"] = [p.name for p in figs]
+    from sptoc.figures import MANIFEST
+
+    data["figure_panels"] = {p.stem: MANIFEST[p.stem] for p in figs if p.suffix == ".png"}
     report.write(data, out_dir)
     prog("report.md and results.json")
     return data

@@ -61,14 +61,18 @@ def test_every_file_is_written(repro):
 
 @pytest.mark.parametrize("stem", sorted(PANELS))
 def test_figures_are_readable_plots_with_the_papers_panels(repro, stem):
-    out, _ = repro
+    out, data = repro
     img = mpimg.imread(out / f"{stem}.png")
     assert img.ndim == 3 and img.shape[0] >= 400 and img.shape[1] >= 600  # 150 dpi, a real figure
     assert img[..., :3].std() > 0.05  # not a blank canvas
-    texts = [t.text or "" for t in ET.parse(out / f"{stem}.svg").iter() if t.tag.endswith("text")]
-    labels = {t[:3] for t in texts if len(t) > 3 and t[0] == "(" and t[2] == ")" and t[1].isalpha()}
-    assert len(labels) == PANELS[stem]
-    assert any("(deg" in t or "deg)" in t or "(s)" in t for t in texts)  # units on the axes
+    ET.parse(out / f"{stem}.svg")  # a well-formed SVG
+    panels = data["figure_panels"][stem]["panels"]
+    labelled = [p["title"][:3] for p in panels if p["title"][:1] == "(" and p["title"][2:3] == ")"]
+    assert labelled == ["(a)", "(b)", "(c)", "(d)"][: PANELS[stem]]
+    assert len(panels) == max(1, PANELS[stem])
+    for p in panels:  # units on every axis: "name (unit)", "(-)" for a pure number
+        for label in (p["xlabel"], p["ylabel"]):
+            assert label.endswith(")"), label
 
 
 def test_results_json_table8_keys_and_paper_values(repro):

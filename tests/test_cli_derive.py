@@ -1,0 +1,59 @@
+"""`sptoc derive`: --check passes on the committed files and fails (exit 1, with a diff) after an
+edit to a generated file; --json lists every equation named in issue 2 with its verdict."""
+
+import json
+import shutil
+
+import pytest
+
+from derivations import build
+from sptoc.cli import main
+
+#: the equations issue 2 (part 2) asks the derivations to check, by the paper's number
+REQUIRED = {"1-2", "3", "4", "5", "6", "7", "38", "8", "9", "10", "11", "12", "13", "14", "15",
+            "16", "17", "19", "20", "21", "22", "24", "26", "27", "28", "29", "30", "31", "32",
+            "33", "35", "36", "37", "39"}
+
+
+@pytest.fixture(scope="module")
+def cached_sections():
+    return build.sections()
+
+
+@pytest.fixture
+def fast_build(monkeypatch, cached_sections):
+    monkeypatch.setattr(build, "sections", lambda: cached_sections)
+
+
+def test_check_passes_on_the_committed_files(fast_build, capsys):
+    assert main(["derive", "--check"]) == 0
+
+
+def test_check_fails_after_an_edit_to_a_generated_file(fast_build, monkeypatch, tmp_path, capsys):
+    for rel in build.outputs():
+        (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(build.REPO / rel, tmp_path / rel)
+    law = tmp_path / "sptoc/laws/toc.py"
+    law.write_text(law.read_text().replace("return", "return  ", 1))
+    monkeypatch.setattr(build, "REPO", tmp_path)
+    assert main(["derive", "--check"]) == 1
+    err = capsys.readouterr().err
+    assert "committed/sptoc/laws/toc.py" in err and "stale" in err
+
+
+def test_regeneration_is_byte_stable(cached_sections):
+    # the same derivations printed twice give the same bytes (cse order='canonical', repr floats)
+    assert build.outputs(cached_sections) == build.outputs(cached_sections)
+    assert build.check(build.outputs(cached_sections)) == ""
+
+
+def test_json_record_has_every_equation(fast_build, tmp_path):
+    out = tmp_path / "derive.json"
+    assert main(["derive", "--check", "--json", str(out)]) == 0
+    doc = json.loads(out.read_text())
+    numbers = {e["equation"] for e in doc["equations"]}
+    assert REQUIRED <= numbers, sorted(REQUIRED - numbers)
+    for e in doc["equations"]:
+        assert set(e) >= {"equation", "verdict", "printed", "derived", "note"}
+        assert e["verdict"] in ("confirmed", "erratum", "ambiguous")
+        assert e["printed"] and e["derived"] and e["note"]
