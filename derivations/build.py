@@ -147,7 +147,7 @@ def write(files: dict[str, str], root: Path | None = None) -> list[str]:
 
 
 def check(files: dict[str, str], root: Path | None = None) -> str:
-    """Unified diff between the committed generated files and freshly generated ones ('' if equal)."""
+    """Unified diff of the committed generated files against fresh ones ('' if equal)."""
     root = REPO if root is None else root
     diffs = []
     for rel, text in files.items():

@@ -136,7 +136,7 @@ class Law:
         return list(self.outputs) if isinstance(self.outputs, tuple) else [self.outputs]
 
     def lambdify_reference(self):
-        """A plain SymPy->NumPy evaluation of the same expression, for tests (no CSE, no printer)."""
+        """A plain SymPy->NumPy evaluation of the same expression (no CSE, no printer): tests."""
         mods = [{"log1p": __import__("numpy").log1p}, "numpy"]
         return sp.lambdify(self.args, self.outputs, modules=mods)
 

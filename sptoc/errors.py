@@ -2,7 +2,7 @@
 
 
 class InputError(ValueError):
-    """Bad user input (vehicle file, scenario, option value). The message says what and how to fix."""
+    """Bad user input (vehicle file, scenario, option value); the message says how to fix it."""
 
 
 class CheckFailed(RuntimeError):

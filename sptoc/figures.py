@@ -241,7 +241,7 @@ def fig09_10_memberships(peaks_psi, peaks_r, shoulder: bool):
     fig, axes = _grid(3, "Figs. 9-10  Fuzzy membership functions", ncols=3, size=(11.0, 3.0))
     names = ("NB", "NS", "Z", "PS", "PB")
     for i, (ax, (p1, p2), var) in enumerate(
-        zip(axes, (peaks_psi, peaks_r), ("\\psi_e/\\psi_{e0}", "\\hat r/r_{max}"))
+        zip(axes, (peaks_psi, peaks_r), ("\\psi_e/\\psi_{e0}", "\\hat r/r_{max}"), strict=False)
     ):
         mus = fuzzy.memberships(O.NUMPY, x, p1, p2, 1.0 if shoulder else 0.0)
         for name, mu in zip(names, mus, strict=True):

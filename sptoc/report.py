@@ -1,4 +1,4 @@
-"""The reproduction's report: ``results.json`` (every number) and ``report.md`` (a readable account).
+"""The reproduction's report: ``results.json`` (every number) and ``report.md`` (readable).
 
 :func:`collect` turns the run's results into one JSON-ready dict; :func:`write` renders it.
 The Markdown is written only from that dict, so ``report.md`` and ``results.json`` cannot
@@ -130,7 +130,6 @@ def collect(
                 ],
             }
         )
-    tables = parameter_tables(vehicle)
     runs = {
         k: {kk: vv for kk, vv in m.items() if kk != "undefined"} | {"undefined": m["undefined"]}
         for k, m in metrics.items()
@@ -183,7 +182,9 @@ def parameter_tables(vehicle) -> dict:
         u = vehicle.propeller.speed(v)
         row = {"volt": v, "u_m_s": u}
         for name, table in (("mc-adrc", TABLE6), ("sptoc", TABLE7)):
-            b, T, kp, kd = scaling.self_tuning(FLOAT, b0, T0, u0, u, table["kp_bar"], table["kd_bar"])
+            b, T, kp, kd = scaling.self_tuning(
+                FLOAT, b0, T0, u0, u, table["kp_bar"], table["kd_bar"]
+            )
             row[name] = {"b": b, "T_s": T, "kp": kp, "kd": kd}
         row["sptoc"]["r_max_deg_s"] = fuzzy.rmax_scaled(FLOAT, TABLE7["r_max0_deg_s"], u0, u)
         scaled.append(row)
@@ -208,12 +209,14 @@ def tables_markdown(t: dict) -> str:
            + ", ".join(f"{k} = {v:g}" for k, v in t6.items()) + ".",
            "Table 7 (SPTOC): " + ", ".join(f"{k} = {v:g}" for k, v in t7.items()) + ".",
            f"b0 = K0/T0 = {t['b0']:.4f} 1/s^2, T0 = {t['T0_s']:.4f} s (38).", "",
-           "Scaled as used (29), (36) (the 3 V runs use u0; 1 V and 5 V self-tune on the measured speed):", "",
+           "Scaled as used (29), (36) (the 3 V runs use u0; 1 V and 5 V self-tune on the "
+           "measured speed):", "",
            "| volt | u (m/s) | b~ | T~ (s) | MC-ADRC kp | kd | SPTOC kp | kd | r_max (deg/s) |",
            "|---|---|---|---|---|---|---|---|---|"]
     for r in t["scaled"]:
         a, s = r["mc-adrc"], r["sptoc"]
-        out.append(f"| {r['volt']:g} V | {r['u_m_s']:.3f} | {a['b']:.4f} | {a['T_s']:.4f} | {a['kp']:.3f} | "
+        out.append(f"| {r['volt']:g} V | {r['u_m_s']:.3f} | {a['b']:.4f} | {a['T_s']:.4f} | "
+                   f"{a['kp']:.3f} | "
                    f"{a['kd']:.3f} | {s['kp']:.3f} | {s['kd']:.3f} | {s['r_max_deg_s']:.3f} |")
     return "\n".join(out)
 
@@ -377,7 +380,8 @@ def render(data: dict) -> str:
         table8_markdown(t8),
         "",
         "Reproduced: the WL-3 model (3) with the readings of the register below; in brackets the "
-        "difference to the paper. Optimum: the minimum achievable 2 % adjusting time on the same plant "
+        "difference to the paper. Optimum: the minimum achievable 2 % adjusting time on the same "
+        "plant "
         "(CasADi/IPOPT, `sptoc optimum --metric adjusting`).",
         "",
     ]
@@ -396,7 +400,8 @@ def render(data: dict) -> str:
         o = toc["optimum"]
         out += [
             f"Optimum of the same case: rest-to-rest {_f(o.get('rest_s'), 4)} s "
-            f"(switch at {_f(o.get('switch_s'), 4)} s), minimum 2 % adjusting time {_f(o.get('adjusting_s'), 4)} s.",
+            f"(switch at {_f(o.get('switch_s'), 4)} s), minimum 2 % adjusting time "
+            f"{_f(o.get('adjusting_s'), 4)} s.",
             "",
         ]
     n = data["nomoto"]
@@ -405,8 +410,10 @@ def render(data: dict) -> str:
         "",
         "| model | K (1/s) | T (s) |",
         "|---|---|---|",
-        f"| simplified (38), as the controllers use (paper: 0.194, 0.695) | {n['K_simplified']:.5f} | {n['T_simplified']:.4f} |",
-        f"| sway-yaw linearisation of (3) (T = T1 + T2 - T3) | {n['K_sway_yaw']:.5f} | {n['T_sway_yaw']:.4f} |",
+        f"| simplified (38), as the controllers use (paper: 0.194, 0.695) | "
+        f"{n['K_simplified']:.5f} | {n['T_simplified']:.4f} |",
+        f"| sway-yaw linearisation of (3) (T = T1 + T2 - T3) | {n['K_sway_yaw']:.5f} | "
+        f"{n['T_sway_yaw']:.4f} |",
         "",
     ]
     out += ["## Tables 3, 6 and 7 as used", "", tables_markdown(data["tables"]), ""]
@@ -428,7 +435,8 @@ def render(data: dict) -> str:
         "",
         "## Errata and ambiguities found by the derivations",
         "",
-        f"{data['verdict_counts']['confirmed']} equations confirmed, {data['verdict_counts']['erratum']} errata, "
+        f"{data['verdict_counts']['confirmed']} equations confirmed, "
+        f"{data['verdict_counts']['erratum']} errata, "
         f"{data['verdict_counts']['ambiguous']} ambiguous (details: `docs/derivations.md`).",
         "",
         "| eq. | verdict | what |",
@@ -443,7 +451,8 @@ def render(data: dict) -> str:
         "## Assumptions register",
         "",
         "Every interpretation the paper leaves open, the reading taken, the evidence, and how much "
-        "Table 8 moves under each alternative (max |change| over the six cases, measured in this run).",
+        "Table 8 moves under each alternative (max |change| over the six cases, measured in "
+        "this run).",
         "",
     ]
     for a in data["assumptions"]:

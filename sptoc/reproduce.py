@@ -97,7 +97,8 @@ def run_many(scenarios: dict, jobs: int, path: str, progress=None) -> dict:
     out = {}
     if jobs > 1 and len(keys) > 1:
         with ProcessPoolExecutor(max_workers=jobs) as pool:
-            for k, res in zip(keys, pool.map(_simulate, [(scenarios[k], path) for k in keys]), strict=True):
+            done = pool.map(_simulate, [(scenarios[k], path) for k in keys])
+            for k, res in zip(keys, done, strict=True):
                 out[k] = res
                 if progress:
                     progress(f"simulated {k}")
@@ -112,14 +113,15 @@ def run_many(scenarios: dict, jobs: int, path: str, progress=None) -> dict:
 # --- vehicle-file assumptions ----------------------------------------------------------------
 
 
-def _vehicle_variant(tmp: Path, name: str, pattern: str, replacement: str) -> str:
-    """A copy of wl3.toml with one value replaced (exactly one match), as a file path."""
+def _vehicle_variant(tmp: Path, name: str, *subs: tuple[str, str]) -> str:
+    """A copy of wl3.toml with values replaced (each pattern matching exactly once), as a path."""
     text = (resources.files("sptoc.vehicles") / "wl3.toml").read_text(encoding="utf-8")
-    new, count = re.subn(pattern, replacement, text, flags=re.M)
-    if count != 1:
-        raise RuntimeError(f"vehicle variant {name}: pattern matched {count} times")
+    for pattern, replacement in subs:
+        text, count = re.subn(pattern, replacement, text, flags=re.M)
+        if count != 1:
+            raise RuntimeError(f"vehicle variant {name}: {pattern!r} matched {count} times")
     path = tmp / f"wl3-{name}.toml"
-    path.write_text(new, encoding="utf-8")
+    path.write_text(text, encoding="utf-8")
     return str(path)
 
 
@@ -134,26 +136,29 @@ def vehicle_alternatives(tmp: Path) -> dict[str, dict]:
             "chosen": "1025 kg/m^3 (sea water)",
             "alternative": "1000 kg/m^3 (fresh water)",
             "vehicle": _vehicle_variant(
-                tmp, "rho1000", r"^rho = \{ value = 1025\.0", "rho = { value = 1000.0"
+                tmp, "rho1000", (r"^rho = \{ value = 1025\.0", "rho = { value = 1000.0")
             ),
         },
         "knot": {
             "paper": "'2 kn' cruising speed at 3 V.",
             "chosen": "2 kn = 1.04 m/s (1 kn = 0.52 m/s)",
-            "alternative": f"the exact knot: 2 kn = {2 * knot:.4f} m/s (propeller table scaled alike)",
+            "alternative": f"the exact knot: 2 kn = {2 * knot:.4f} m/s, and the propeller "
+            "table in exact knots (1, 2, 4 kn)",
             "vehicle": _vehicle_variant(
                 tmp,
                 "exact-knot",
-                r"^u0 = \{ value = 1\.04,(.*)$",
-                rf"u0 = {{ value = {2 * knot!r},\1",
+                (r"^u0 = \{ value = 1\.04,(.*)$", rf"u0 = {{ value = {2 * knot!r},\1"),
+                (r"^speed_m_s = \[0\.52, 1\.04, 2\.08\]",
+                 f"speed_m_s = [{knot!r}, {2 * knot!r}, {4 * knot!r}]"),
             ),
         },
         "propeller_1v": {
             "paper": "Speed at 1 V not stated.",
             "chosen": "1 V -> 1 kn = 0.52 m/s (from Table 8's time ratios)",
-            "alternative": f"power law through the stated points, u ~ V^{power:.3f}: 1 V -> {u1:.3f} m/s",
+            "alternative": f"power law through the stated points, u ~ V^{power:.3f}: "
+            f"1 V -> {u1:.3f} m/s",
             "vehicle": _vehicle_variant(
-                tmp, "power-law-1v", r"^speed_m_s = \[0\.52,", f"speed_m_s = [{u1!r},"
+                tmp, "power-law-1v", (r"^speed_m_s = \[0\.52,", f"speed_m_s = [{u1!r},")
             ),
         },
     }
@@ -207,7 +212,8 @@ def claims(results: dict) -> list[dict]:
     spread = (max(vals) - min(vals)) / min(vals) if len(vals) == len(mp) and vals else None
     out.append(
         {
-            "claim": "MC-ADRC is scarcely influenced by +-30 % error in b~ and T~ (Fig. 12, 3 deg step)",
+            "claim": "MC-ADRC is scarcely influenced by +-30 % error in b~ and T~ "
+            "(Fig. 12, 3 deg step)",
             "measured": {k: v for k, v in mp.items()},
             "spread": spread,
             "holds": spread is not None and spread < 0.15,

@@ -19,7 +19,6 @@ from sptoc.errors import InputError
 from sptoc.laws import toc as toc_laws
 from sptoc.plants import nominal_nomoto
 from sptoc.readings import PAPER
-
 from sptoc.scenarios import PAPER_TOC, SCENARIOS, Scenario, table8_scenario
 from sptoc.simulation import build, simulate
 from sptoc.units import deg, rad

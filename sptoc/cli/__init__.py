@@ -15,7 +15,7 @@ import sys
 #: subcommand -> one-line help. Each has a module sptoc/cli/<name>.py.
 COMMANDS = {
     "derive": "re-derive the paper's equations, write the generated laws and docs/derivations.md",
-    "nomoto": "Nomoto K and T of a vehicle at a speed, from (38) and from the sway-yaw linearisation",
+    "nomoto": "Nomoto K and T of a vehicle at a speed, from (38) and the sway-yaw linearisation",
     "simulate": "simulate one closed-loop run (a named paper scenario or plant/controller options)",
     "optimum": "solve the true minimum-time heading change (CasADi/IPOPT) with its PMP certificate",
     "verify": "optimality gap of every controller against the optimum, with pass/fail checks",
@@ -27,7 +27,8 @@ COMMANDS = {
 def _parser(available: dict) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="sptoc",
-        description="Derive, simulate and verify the SPTOC heading controller of the WL-3 AUV paper.",
+        description="Derive, simulate and verify the SPTOC heading controller of the WL-3 AUV "
+        "paper.",
         epilog="Angles on the command line are in degrees, speeds in knots or m/s as named. "
         "Run 'sptoc COMMAND --help' for a command's options.",
     )

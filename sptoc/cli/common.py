@@ -33,7 +33,7 @@ def dumps(obj) -> str:
 
 
 def write_json(obj, dest: str | None) -> None:
-    """Write ``obj`` as JSON to ``dest`` ('-' = stdout); NaN or infinity is refused, never written."""
+    """Write ``obj`` as JSON to ``dest`` ('-' = stdout); NaN or infinity is refused."""
     if not dest:
         return
     text = dumps(obj)
@@ -60,7 +60,7 @@ def add_speed_args(p, required=False):
 
 
 def speed_m_s(args, vehicle) -> float:
-    """The surge speed from --speed-kn / --speed-m-s, in m/s; the paper's knot is u0/2 (see wl3.toml)."""
+    """The surge speed from --speed-kn / --speed-m-s, in m/s (the paper's knot: u0/2, wl3.toml)."""
     from sptoc.units import knots_to_m_s
 
     if getattr(args, "speed_m_s", None) is not None:

@@ -77,7 +77,8 @@ def run(args) -> int:
         )
     bad = [c["claim"] for c in data["claims"] if not c["holds"]]
     print(
-        f"sptoc reproduce: wrote {out}/report.md, {out}/results.json and {len(data['figures'])} figure files",
+        f"sptoc reproduce: wrote {out}/report.md, {out}/results.json and "
+        f"{len(data['figures'])} figure files",
         file=sys.stderr,
     )
     if bad:
