@@ -16,6 +16,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 from sptoc import ops as O  # noqa: E402
 from sptoc.units import deg  # noqa: E402
@@ -139,7 +140,30 @@ def _heading_panel(ax, runs, window, i=0):
     _plot_runs(ax, runs, "psi", str, window=window)
     ax.set_ylabel("heading $\\psi$ (deg)")
     _label(ax, i, "Heading angle response")
-    ax.legend()
+    ax.legend(loc="lower left", bbox_to_anchor=(0.06, 0.02))
+    _band_inset(ax, runs, target, band)
+
+
+def _band_inset(ax, runs, target, band):
+    """A zoom on the entry into the 2 % band, where the controllers differ (and the metric is)."""
+    first = next(iter(runs.values()))
+    t_step = first.scenario.t_step
+    times = [r.metrics()["adjusting_time_s"] for r in runs.values()]
+    times = [t for t in times if t is not None]
+    if not times:
+        return
+    t0, t1 = t_step + 0.6 * min(times), t_step + 1.3 * max(times)
+    ins = ax.inset_axes([0.5, 0.1, 0.47, 0.5])
+    ins.axhspan(target - band, target + band, color="#abebc6", alpha=0.5, lw=0)
+    for name, res in runs.items():
+        m = (res.t >= t0) & (res.t <= t1)
+        _line(ins, res.t[m], deg(res.psi[m]), color=COLORS.get(name), lw=1.2)
+    ins.axhline(target, color="k", ls="--", lw=0.8)
+    ins.set_xlim(t0, t1)
+    ins.set_ylim(target - 6 * band, target + 2 * band)
+    ins.tick_params(labelsize=7)
+    ins.xaxis.set_major_locator(MaxNLocator(4))
+    ins.set_title("entry into the 2 % band", fontsize=7)
 
 
 def _rudder_panel(ax, runs, window, i=1):
