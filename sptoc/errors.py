@@ -5,10 +5,6 @@ class InputError(ValueError):
     """Bad user input (vehicle file, scenario, option value); the message says how to fix it."""
 
 
-class CheckFailed(RuntimeError):
-    """A verification check failed (CLI exit code 1)."""
-
-
 class SolverFailed(RuntimeError):
     """An optimisation did not converge; carries the solver's status, never a number."""
 

@@ -25,14 +25,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from sptoc.units import wrap_pi
+from sptoc import ops as O
+from sptoc.units import wrap
 
 BAND = 0.02
 
 
 def heading_error(psi, psi_d) -> np.ndarray:
     """psi - psi_d wrapped to (-pi, pi] (rad)."""
-    return np.asarray(wrap_pi(np.asarray(psi) - np.asarray(psi_d)), dtype=float)
+    return np.asarray(wrap(O.NUMPY, np.asarray(psi) - np.asarray(psi_d)), dtype=float)
 
 
 def _last_out(inside: np.ndarray) -> int | None:

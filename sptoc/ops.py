@@ -91,8 +91,3 @@ def casadi_ops() -> SimpleNamespace:
             logic_or=ca.logic_or,
         )
     return _CASADI
-
-
-def all_backends() -> dict[str, SimpleNamespace]:
-    """Name -> namespace, for tests that run a law in every backend."""
-    return {"float": FLOAT, "numpy": NUMPY, "casadi": casadi_ops()}

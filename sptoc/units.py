@@ -23,13 +23,10 @@ def rad(x_deg):
     return x_deg * (math.pi / 180.0)
 
 
-def wrap_pi(x_rad):
-    """Wrap an angle to (-pi, pi]: a 350 deg command from 0 deg is a -10 deg turn."""
-    import numpy as np
-
-    y = np.mod(np.asarray(x_rad, dtype=float) + math.pi, 2.0 * math.pi) - math.pi
-    y = np.where(y == -math.pi, math.pi, y)
-    return float(y) if np.ndim(y) == 0 else y
+def wrap(ops, x_rad):
+    """An angle wrapped to (-pi, pi] (ops-generic, see :mod:`sptoc.ops`): a 350 deg command
+    from 0 deg is a -10 deg turn. The controllers call it on their inputs, the metrics on arrays."""
+    return ops.atan2(ops.sin(x_rad), ops.cos(x_rad))
 
 
 #: The paper states speeds in knots; its cruising speed "2 kn" is the vehicle file's u0.

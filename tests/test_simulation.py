@@ -99,7 +99,7 @@ def test_sptoc_mirror_breaks_exactly_at_the_asymmetric_cell():
     # With rows = r_hat, Table 4 gives omega_PD = 1 at (r_hat NB, psi_e Z) but its mirror cell
     # (PB, Z) is empty: a negative step follows the mirror of a positive one exactly until the
     # first sample at which (NB, Z) fires.
-    from sptoc.units import wrap_pi
+    from sptoc.units import wrap
 
     base = table8_scenario("sptoc", 3.0).with_(t_step=0.5, duration=8.5, disturbance=False,
                                                readings=SYMMETRIC)
@@ -107,7 +107,7 @@ def test_sptoc_mirror_breaks_exactly_at_the_asymmetric_cell():
     b = simulate(neg)
     differ = np.flatnonzero(np.abs(a.delta + b.delta) > 0)
     ctrl = build(neg).controller
-    x_psi = np.clip(wrap_pi(b.psi_d - b.psi) / abs(b.step), -1, 1)
+    x_psi = np.clip(wrap(O.NUMPY, b.psi_d - b.psi) / abs(b.step), -1, 1)
     x_r = np.clip(b.signals["r_hat"] / ctrl.r_max0, -1, 1)
     fires = np.flatnonzero(ctrl.switch.firing(O.NUMPY, x_psi, x_r)[("NB", "Z")] > 0)
     assert differ.size and fires.size and differ[0] == fires[0]

@@ -60,7 +60,7 @@ def _available() -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from sptoc.errors import CheckFailed, InputError, SolverFailed
+    from sptoc.errors import InputError, SolverFailed
 
     args = _parser(_available()).parse_args(argv)
     try:
@@ -71,9 +71,6 @@ def main(argv: list[str] | None = None) -> int:
     except SolverFailed as exc:
         print(f"sptoc {args.command}: error: {exc}", file=sys.stderr)
         return 2
-    except CheckFailed as exc:
-        print(f"sptoc {args.command}: check failed: {exc}", file=sys.stderr)
-        return 1
     except BrokenPipeError:
         return 0
     return int(code or 0)

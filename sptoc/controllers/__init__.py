@@ -8,7 +8,7 @@
 
 from __future__ import annotations
 
-from sptoc.controllers.base import Controller, Design, wrap
+from sptoc.controllers.base import Controller, Design
 from sptoc.controllers.mcadrc import MCADRC
 from sptoc.controllers.rtoc import RTOC
 from sptoc.controllers.sptoc import SPTOC
@@ -29,4 +29,4 @@ def make_controller(name: str, design: Design) -> Controller:
 
 
 __all__ = ["CONTROLLERS", "Controller", "Design", "MCADRC", "RTOC", "SPTOC", "TOC",
-           "make_controller", "wrap"]
+           "make_controller"]

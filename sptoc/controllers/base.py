@@ -25,11 +25,6 @@ from sptoc.readings import PAPER, Readings, validate
 DEG_PER_RAD = 180.0 / math.pi
 
 
-def wrap(ops, x):
-    """Angle wrapped to (-pi, pi] (ops-generic): a 350 deg command from 0 deg is a -10 deg error."""
-    return ops.atan2(ops.sin(x), ops.cos(x))
-
-
 @dataclass(frozen=True)
 class Design:
     """What a controller is built from: its model of the plant and its sampling.

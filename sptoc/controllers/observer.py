@@ -21,9 +21,10 @@ RTOC (30), the soft switch (37)) and compensates the disturbance (23)/(33)/(34):
 from __future__ import annotations
 
 from sptoc import ops as O
-from sptoc.controllers.base import Controller, Design, wrap
+from sptoc.controllers.base import Controller, Design
 from sptoc.laws import observer as observer_laws
 from sptoc.laws import scaling
+from sptoc.units import wrap
 
 #: Table 6: MC-ADRC parameters (the observer's are shared by SPTOC, Sec. IV-C).
 TABLE6 = {"kp_bar": 2.97, "kd_bar": 4.17, "beta01": 6.0, "beta02": 1.5,

@@ -13,6 +13,7 @@ heading is the PD's region.
 
 from __future__ import annotations
 
+from sptoc import ops as O
 from sptoc.controllers.base import Design
 from sptoc.controllers.observer import ObserverController
 from sptoc.controllers.rtoc import GAMMA
@@ -38,9 +39,13 @@ class SPTOC(ObserverController):
         self.gamma = float(gamma)
         self.r_max0 = rad(r_max0_deg_s) * self.scale
         self.switch = SoftSwitch(design.readings)
+        # r_max (36) at u0, computed once unless it is scheduled on the measured speed
+        self._r_max_fixed = None if design.self_tuning else fuzzy_laws.rmax_scaled(
+            O.FLOAT, self.r_max0, design.u0, design.u0)
 
     def command(self, ops, psi_e, r_hat, b, T, kp, kd, u, psi_e0):
-        r_max = fuzzy_laws.rmax_scaled(ops, self.r_max0, self.design.u0, u)
+        r_max = (self._r_max_fixed if self._r_max_fixed is not None
+                 else fuzzy_laws.rmax_scaled(ops, self.r_max0, self.design.u0, u))
         w_pd, w_rt = self.switch.weights(ops, normalised(ops, psi_e, psi_e0),
                                          normalised(ops, r_hat, r_max))
         u_pd = scaling.pd_u(ops, psi_e, r_hat, kp, kd)

@@ -10,10 +10,10 @@ observer): Section IV-A runs it on the Nomoto model with its true state.
 
 from __future__ import annotations
 
-from sptoc.controllers.base import Controller, Design, wrap
+from sptoc.controllers.base import Controller, Design
 from sptoc.laws import nomoto as nomoto_laws
 from sptoc.laws import toc as toc_laws
-from sptoc.units import rad
+from sptoc.units import rad, wrap
 
 #: The relaxed stop of (39), as printed (degrees, degrees per second).
 PSI_TOL_DEG = 5e-3
