@@ -9,28 +9,42 @@ from __future__ import annotations
 
 import difflib
 import importlib
+import importlib.util
 import json
 from pathlib import Path
 
 import sympy as sp
 
-from derivations.codegen import render_module
-from derivations.record import Section
+from sptoc.derivations.codegen import render_module
+from sptoc.derivations.record import Section
 
 #: Derivation modules, in the order of the paper.
 MODULES = ("kinematics", "wl3_model", "nomoto", "toc", "rtoc", "observer", "scaling", "fuzzy")
 
-REPO = Path(__file__).resolve().parent.parent
 DOC = "docs/derivations.md"
+
+
+def _root() -> Path:
+    """Where ``sptoc/laws/`` lives: the source checkout (editable install) or site-packages
+    (a wheel). Found from the package itself, not from this file: in the repository this
+    package sits in ``derivations/``, in a wheel in ``sptoc/derivations/``."""
+    spec = importlib.util.find_spec("sptoc.laws")
+    return Path(spec.submodule_search_locations[0]).resolve().parent.parent
+
+
+REPO = _root()
+#: A source checkout holds docs/ (the generated docs/derivations.md); an installed wheel only
+#: the laws, so there ``derive`` writes and checks the laws alone.
+SOURCE_TREE = (REPO / "pyproject.toml").is_file()
 
 
 def sections() -> list[Section]:
     out = []
     for name in MODULES:
         try:
-            mod = importlib.import_module(f"derivations.{name}")
+            mod = importlib.import_module(f"sptoc.derivations.{name}")
         except ModuleNotFoundError as exc:
-            if exc.name == f"derivations.{name}":
+            if exc.name == f"sptoc.derivations.{name}":
                 continue  # module not written yet
             raise
         sec = mod.build()
@@ -111,7 +125,8 @@ def outputs(secs: list[Section] | None = None) -> dict[str, str]:
         for s in secs
         if s.laws
     }
-    files[DOC] = _render_doc(secs)
+    if SOURCE_TREE:
+        files[DOC] = _render_doc(secs)
     return files
 
 

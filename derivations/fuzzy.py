@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derivations.codegen import Law
-from derivations.record import Equation, Section, verdict_of
+from sptoc.derivations.codegen import Law
+from sptoc.derivations.record import Equation, Section, verdict_of
 
 x, psi_d, psi_s0 = sp.symbols("x psi_d psi_s0", real=True)
 p1, p2, shoulder = sp.symbols("p1 p2 shoulder", positive=True)

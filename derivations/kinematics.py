@@ -16,7 +16,7 @@ from __future__ import annotations
 import sympy as sp
 from sympy.physics.vector import ReferenceFrame
 
-from derivations.record import Equation, Section, is_zero
+from sptoc.derivations.record import Equation, Section, is_zero
 
 psi = sp.Symbol("psi", real=True)
 

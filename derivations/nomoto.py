@@ -18,10 +18,10 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derivations import wl3_model as W
-from derivations.codegen import Law
-from derivations.record import Equation, Section
-from derivations.wl3_model import C, Iz, L, delta, dist_r, m, r, rdot, rho, u, v, vdot
+from sptoc.derivations import wl3_model as W
+from sptoc.derivations.codegen import Law
+from sptoc.derivations.record import Equation, Section
+from sptoc.derivations.wl3_model import C, Iz, L, delta, dist_r, m, r, rdot, rho, u, v, vdot
 
 s = sp.Symbol("s")
 u0, K0, T0 = sp.symbols("u0 K0 T0", positive=True)

@@ -11,8 +11,8 @@ import math
 
 import sympy as sp
 
-from derivations.codegen import Law
-from derivations.record import Equation, Section, is_zero
+from sptoc.derivations.codegen import Law
+from sptoc.derivations.record import Equation, Section, is_zero
 
 e, r_hat, f_hat, r_tilde, delta, sign_e = sp.symbols("e r_hat f_hat r_tilde delta sign_e",
                                                       real=True)

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from derivations.codegen import Law
+from sptoc.derivations.codegen import Law
 
 VERDICTS = ("confirmed", "erratum", "ambiguous")
 

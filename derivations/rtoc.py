@@ -1,6 +1,6 @@
 """TOC with an unsaturated region (RTOC): Sec. III-B, eqs. (30)-(33).
 
-f_s (31) is related to f_T of (17) (derived in :mod:`derivations.toc`) through b = K/T; the
+f_s (31) is related to f_T of (17) (derived in :mod:`sptoc.derivations.toc`) through b = K/T; the
 regions (32) are where the sat of (30) saturates; the law (30) is continuous except at r = 0,
 where the offset y_s of (31) jumps.
 """
@@ -11,9 +11,9 @@ import math
 
 import sympy as sp
 
-from derivations.codegen import Law
-from derivations.record import Equation, Section, is_zero
-from derivations.toc import f_T_of, to_log1p
+from sptoc.derivations.codegen import Law
+from sptoc.derivations.record import Equation, Section, is_zero
+from sptoc.derivations.toc import f_T_of, to_log1p
 
 r, psi_e, x = sp.symbols("r psi_e x", real=True)
 b, T, dmax, gamma = sp.symbols("b T delta_max gamma", positive=True)

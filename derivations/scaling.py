@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derivations.codegen import Law
-from derivations.record import Equation, Section, is_zero, verdict_of
+from sptoc.derivations.codegen import Law
+from sptoc.derivations.record import Equation, Section, is_zero, verdict_of
 
 u, u0, K0, T0, b0 = sp.symbols("u u0 K0 T0 b0", positive=True)
 b, T, kp, kd, kp_bar, kd_bar = sp.symbols("b T kp kd kp_bar kd_bar", positive=True)

@@ -13,8 +13,8 @@ import math
 
 import sympy as sp
 
-from derivations.codegen import Law, log1p
-from derivations.record import Equation, Section, is_zero, verdict_of
+from sptoc.derivations.codegen import Law, log1p
+from sptoc.derivations.record import Equation, Section, is_zero, verdict_of
 
 t = sp.Symbol("t", real=True)
 K, T, dmax = sp.symbols("K T delta_max", positive=True)
@@ -440,8 +440,8 @@ def _numbers_table(times) -> str:
         f"closed form differs from the paper by {dt * 1e3:.1f} ms in the switch time, "
         f"{dr:.4f} deg/s in the rate, {dadj * 1e3:.1f} ms in the adjusting time and {dpsi:.4f} deg "
         f"in the heading error at the switch; the last is {dpsi / last[2] * 1e3:.1f} ms of travel "
-        f"at {last[2]:.3f} deg/s, i.e. about one sample of the paper's $T_s = 1$ ms (issue 3 "
-        "allows 0.01 s and 0.02 deg).",
+        f"at {last[2]:.3f} deg/s, i.e. about one sample of the paper's $T_s = 1$ ms (the "
+        "reproduction allows 0.01 s and 0.02 deg).",
     ])
 
 

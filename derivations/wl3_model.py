@@ -13,7 +13,7 @@ it, each recorded as ``ambiguous`` with the evidence:
 Surge is decoupled; sway and yaw are coupled through the 2x2 added-mass matrix, which is
 inverted symbolically (adjugate over determinant, not simplified). The solve is checked by
 substituting back into (3) with exact rational values. The corrected kinematics (1)-(2) of
-:mod:`derivations.kinematics` complete the right-hand side.
+:mod:`sptoc.derivations.kinematics` complete the right-hand side.
 """
 
 from __future__ import annotations
@@ -23,9 +23,9 @@ import random
 
 import sympy as sp
 
-from derivations.codegen import Law
-from derivations.kinematics import psi, rotation
-from derivations.record import Equation, Section
+from sptoc.derivations.codegen import Law
+from sptoc.derivations.kinematics import psi, rotation
+from sptoc.derivations.record import Equation, Section
 
 # --- symbols -------------------------------------------------------------------------------
 L, m, Iz, rho = sp.symbols("L m Iz rho", positive=True)

@@ -1,6 +1,6 @@
 """sptoc: the SPTOC heading-control paper, derived, simulated and verified.
 
-Layers (see README.md and ../shared/DESIGN.md):
+Layers (see README.md and docs/architecture.md):
 
 - ``derivations/`` (SymPy) re-derives every equation of Sections II-III and writes the
   generated, ops-generic laws in :mod:`sptoc.laws`.

@@ -1,6 +1,6 @@
 """The one place where every interpretation the paper leaves open is decided.
 
-The paper (see ``shared/paper/READING-NOTES.md``) does not say, among other things, which unit
+The paper (its OCR readings are in ``docs/reproduction.md``) does not say, among other things, which unit
 the controllers compute in, which variable indexes the rows of Tables 4-5, what an empty cell
 means, or how the sea disturbance enters model (3). Each such choice is a field of
 :class:`Readings` with its default (the reading this suite takes), and an entry of

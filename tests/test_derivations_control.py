@@ -14,11 +14,11 @@ from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from derivations import fuzzy as d_fuzzy
-from derivations import observer as d_observer
-from derivations import rtoc as d_rtoc
-from derivations import scaling as d_scaling
-from derivations import toc as d_toc
+from sptoc.derivations import fuzzy as d_fuzzy
+from sptoc.derivations import observer as d_observer
+from sptoc.derivations import rtoc as d_rtoc
+from sptoc.derivations import scaling as d_scaling
+from sptoc.derivations import toc as d_toc
 from sptoc import ops as O
 from sptoc.laws import fuzzy, observer, rtoc, scaling, toc
 
@@ -145,7 +145,7 @@ def test_toc_times_equal_from_state_at_rest_and_mirror(a):
 
 def test_section_iv_a_numbers_against_paper():
     # paper, Sec. IV-A: reversal at 6.927 s at (0.997 deg, 4.654 deg/s), adjusting time 7.026 s.
-    # Tolerances of issue 3: 0.01 s and 0.02 deg (0.01 deg/s for the rate).
+    # Tolerances of the reproduction: 0.01 s and 0.02 deg (0.01 deg/s for the rate).
     a = math.radians(30.0)
     t1, tf = toc.toc_times(F, a, K0, T0, DMAX)
     ps, rs = toc.toc_switch_state(F, a, 0.0, K0, T0, DMAX)

@@ -1,7 +1,7 @@
 """Every generated law equals its SymPy expression, in every backend.
 
 The expected values come from an independent evaluation: ``sympy.lambdify`` of the derivation's
-own expression (no CSE, no custom printer). Tolerance 1e-12 relative (issue 2), at >= 1000
+own expression (no CSE, no custom printer). Tolerance 1e-12 relative (the codegen's contract), at >= 1000
 random points drawn from each law's declared domain.
 """
 
@@ -10,7 +10,7 @@ import importlib
 import numpy as np
 import pytest
 
-from derivations import build
+from sptoc.derivations import build
 from sptoc import ops as O
 
 SECTIONS = build.sections()

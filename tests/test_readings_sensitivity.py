@@ -1,4 +1,4 @@
-"""How much Table 8 moves under each alternative reading of sptoc/readings.py (issue 3).
+"""How much Table 8 moves under each alternative reading of sptoc/readings.py.
 
 Each alternative is run on the six Table 8 cases (30 deg steps at 1, 3, 5 V, MC-ADRC and SPTOC,
 full resolution, compiled path) and compared with the paper's readings. The bounds are the

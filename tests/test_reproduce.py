@@ -13,11 +13,11 @@ from pathlib import Path
 import matplotlib.image as mpimg
 import pytest
 
-from derivations import build
+from sptoc.derivations import build
 from sptoc import report
 from sptoc.reproduce import reproduce, run_many, table8_runs
 from sptoc.scenarios import PAPER_TABLE8
-from verify.reproduction import optima
+from sptoc.verify.reproduction import optima
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -83,7 +83,7 @@ def test_results_json_table8_keys_and_paper_values(repro):
     for r in rows:
         assert set(r) >= {"volt", "controller", "paper_s", "reproduced_s", "optimal_s"}
         assert r["paper_s"] == PAPER_TABLE8[(r["controller"], r["volt"])]  # the paper's Table 8
-        # issue 3: within 15 % of the paper; issue 4: no controller beats the optimum
+        # within 15 % of the paper, and no controller beats the optimum
         assert r["reproduced_s"] == pytest.approx(r["paper_s"], rel=0.15)
         assert r["optimal_s"] is not None and r["reproduced_s"] >= r["optimal_s"]
     assert doc == json.loads(json.dumps(data, default=report._json_default))

@@ -1,7 +1,7 @@
 """The vehicle loader: the bundled WL-3 against Tables 1-3, and every kind of bad entry.
 
 Expected numbers are the paper's (Tables 1-3, Section IV) converted to SI by hand; each error
-test checks that the message names the offending key, as issue 2 asks.
+test checks that the message names the offending key, as the loader's contract says.
 """
 
 import copy
@@ -41,7 +41,7 @@ def test_bundled_wl3_matches_tables_1_to_3():
     # Table 1: l = 2550 mm, m = 183 kg, I_z = 94.55 kg m^2; Section IV: delta_max = 24 deg.
     assert v.coeffs["L"] == 2.55 and v.coeffs["m"] == 183.0 and v.coeffs["Iz"] == 94.55
     assert v.delta_max == pytest.approx(24.0 * math.pi / 180.0, rel=1e-15)
-    # Table 2 and 3 (a few entries, including the OCR readings of READING-NOTES).
+    # Table 2 and 3 (a few entries, including the OCR readings).
     assert v.coeffs["X_udot"] == -1.578e-3 and v.coeffs["N_vdot"] == 1.060e-3
     assert v.coeffs["N_vv"] == 6.91e-3 and v.coeffs["N_delta"] == 5.554e-3
     # The file's readings: rho = 1025 kg/m^3, u0 = 2 x 0.52 m/s.

@@ -17,10 +17,10 @@ from scipy.optimize import brentq
 from sptoc.errors import InputError, SolverFailed
 from sptoc.ops import FLOAT
 from sptoc.scenarios import Scenario
-from verify.model import bang_bang
-from verify.ocp import solve_direct
-from verify.optimum import model_from_scenario, solve_optimum
-from verify.phases import Guess, Phase, solve
+from sptoc.verify.model import bang_bang
+from sptoc.verify.ocp import solve_direct
+from sptoc.verify.optimum import model_from_scenario, solve_optimum
+from sptoc.verify.phases import Guess, Phase, solve
 
 STEP = 30.0
 
@@ -130,7 +130,7 @@ def test_the_hamiltonian_is_the_papers_9(model, rest):
     # generated toc.hamiltonian, at every node of the refined optimum
     from sptoc.laws.toc import hamiltonian
     from sptoc.ops import NUMPY
-    from verify.certificate import Evaluated
+    from sptoc.verify.certificate import Evaluated
 
     tr = rest.refined
     K, T = model.nomoto_KT

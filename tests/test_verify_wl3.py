@@ -16,7 +16,7 @@ from sptoc.cli import main
 from sptoc.readings import PAPER
 from sptoc.scenarios import Scenario, table8_scenario
 from sptoc.simulation import simulate
-from verify.optimum import model_from_scenario, solve_optimum
+from sptoc.verify.optimum import model_from_scenario, solve_optimum
 
 
 @pytest.fixture(scope="module")

@@ -28,7 +28,7 @@ from scipy.optimize import brentq
 
 from sptoc.errors import InputError
 from sptoc.ops import FLOAT
-from verify.model import HeadingModel
+from sptoc.verify.model import HeadingModel
 
 
 def rest_to_rest(model: HeadingModel) -> tuple[float, float]:

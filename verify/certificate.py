@@ -3,7 +3,7 @@
 With H = c + lambda . f(x, delta) (c = 1 on the counted phases: min t_f is min integral of 1)
 the maximum principle for the free-final-time, autonomous problem says: the costate obeys
 lambda' = -dH/dx, the rudder minimises H over [-delta_max, delta_max] at every instant, and H
-is constant and equal to zero. The costates are the NLP multipliers (see :mod:`verify.phases`).
+is constant and equal to zero. The costates are the NLP multipliers (see :mod:`sptoc.verify.phases`).
 Each check is a number with a tolerance and a verdict:
 
 - ``hamiltonian_zero``: |mean H| on the counted phases. Stationarity of the NLP in each arc
@@ -37,8 +37,8 @@ import casadi as ca
 import numpy as np
 
 from sptoc.ops import NUMPY
-from verify.model import HeadingModel
-from verify.phases import Trajectory
+from sptoc.verify.model import HeadingModel
+from sptoc.verify.phases import Trajectory
 
 
 @dataclass(frozen=True)

@@ -173,7 +173,7 @@ def plant_model(plant, step: float, nomoto_KT: tuple[float, float], params: dict
     ``initial_state(0)``); at the end the yaw rate and, if the plant has one, the sway velocity
     are zero. ``nomoto_KT`` is only used for the initial guess. When the right-hand side has
     |.| (the r|r|, v|v|, |v|r terms of (3)), :attr:`HeadingModel.smoothed` builds the twin with
-    |x| replaced by x tanh(x / eps) for the Pontryagin certificate (see :mod:`verify.optimum`).
+    |x| replaced by x tanh(x / eps) for the Pontryagin certificate (see :mod:`sptoc.verify.optimum`).
     """
     _check_step(step)
     names = tuple(plant.state_names)

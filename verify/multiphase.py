@@ -21,8 +21,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from verify.model import HeadingModel
-from verify.phases import Guess, Phase, Trajectory, solve
+from sptoc.verify.model import HeadingModel
+from sptoc.verify.phases import Guess, Phase, Trajectory, solve
 
 #: An interval is on a bang arc when |rudder| >= SATURATED * delta_max (IPOPT's tolerance).
 SATURATED = 0.999

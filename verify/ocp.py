@@ -20,13 +20,13 @@ metric it is measured by):
   never reached by an asymptotic controller; the exact rest-to-rest time ``rest`` is no lower
   bound for entering a box).
 
-Initial guess: the one-switch bang-bang manoeuvre of the plant (:func:`verify.model.bang_bang`),
+Initial guess: the one-switch bang-bang manoeuvre of the plant (:func:`sptoc.verify.model.bang_bang`),
 then the rudder amidships for phase 2.
 
 IPOPT runs to tol 1e-6 here: a uniform grid on a bang-bang optimum has a control-degenerate
 KKT system near the switch (the rudder at its bound with a vanishing multiplier) on which
 IPOPT stalls below about 1e-8; 1e-6 is far below the grid's own O(1/N^2) error in t_f. The
-switch-time refinement (:mod:`verify.multiphase`) is then solved to 1e-10, or 1e-8 where free
+switch-time refinement (:mod:`sptoc.verify.multiphase`) is then solved to 1e-10, or 1e-8 where free
 rudder intervals remain (:data:`verify.phases.TOL_FIXED`, :data:`verify.phases.TOL_FREE`).
 """
 
@@ -35,8 +35,8 @@ from __future__ import annotations
 import numpy as np
 
 from sptoc.errors import InputError
-from verify.model import HeadingModel, bang_bang
-from verify.phases import Guess, Phase, Trajectory, solve
+from sptoc.verify.model import HeadingModel, bang_bang
+from sptoc.verify.phases import Guess, Phase, Trajectory, solve
 
 METRICS = ("rest", "adjusting", "settle")
 DIRECT_TOL = 1e-6

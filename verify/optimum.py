@@ -1,23 +1,23 @@
 """The optimum of one heading change: direct method, switch-time refinement, certificate.
 
-:func:`solve_optimum` runs, for one :class:`~verify.model.HeadingModel` and one metric
-(``rest``, ``adjusting`` or ``settle``, see :mod:`verify.ocp`):
+:func:`solve_optimum` runs, for one :class:`~sptoc.verify.model.HeadingModel` and one metric
+(``rest``, ``adjusting`` or ``settle``, see :mod:`sptoc.verify.ocp`):
 
-1. the direct method on N uniform intervals (:func:`verify.ocp.solve_direct`);
+1. the direct method on N uniform intervals (:func:`sptoc.verify.ocp.solve_direct`);
 2. the refinement with the arcs of the direct solution as phases of free duration
-   (:func:`verify.multiphase.refine`): the reported optimum;
+   (:func:`sptoc.verify.multiphase.refine`): the reported optimum;
 3. when the plant's right-hand side has |.| (the r|r|, v|v|, |v|r terms of (3)), the same
    refined problem on the twin with |x_i| smoothed at width :data:`SMOOTHING` times the largest
    |x_i| of the optimum (relative: a 5 deg step at 1 V has rates ten times below a 30 deg step
    at 3 V), warm-started from step 2. The maximum principle needs a differentiable right-hand
    side, and at a kink RK4 and its discrete adjoint lose their order, so the certificate is
    computed on the twin; ``smoothing_shift`` bounds how far its optimum is from the reported one;
-4. the certificate (:mod:`verify.certificate`) plus the checks that tie the steps together:
+4. the certificate (:mod:`sptoc.verify.certificate`) plus the checks that tie the steps together:
    ``direct_vs_refined`` (the refinement is no worse than the direct solution, and the direct
    solution's excess is within the O(h^2) of a switch smeared over one interval:
    (1 + switches) h^2 / T with h = t_f / N and T the plant's Nomoto time constant),
    ``closed_form_tf`` on the Nomoto plant (``rest``: ``toc_times``; ``adjusting``:
-   :func:`verify.adjusting.adjusting`), relative tolerance 1e-8 for ``rest`` (RK4 on bang arcs
+   :func:`sptoc.verify.adjusting.adjusting`), relative tolerance 1e-8 for ``rest`` (RK4 on bang arcs
    with the switch placed exactly) and, for ``adjusting``, the O(h^2) of phase 2's grid
    h_2^2 / T / t_a where it brakes to rest inside the band (relative, at least 1e-8).
 
@@ -32,12 +32,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from sptoc.units import deg
-from verify import adjusting as closed
-from verify.certificate import Check, certify
-from verify.model import HeadingModel, nomoto_model, plant_model
-from verify.multiphase import Arc, phase_arcs, refine, switches
-from verify.ocp import solve_direct
-from verify.phases import Trajectory, resolve
+from sptoc.verify import adjusting as closed
+from sptoc.verify.certificate import Check, certify
+from sptoc.verify.model import HeadingModel, nomoto_model, plant_model
+from sptoc.verify.multiphase import Arc, phase_arcs, refine, switches
+from sptoc.verify.ocp import solve_direct
+from sptoc.verify.phases import Trajectory, resolve
 
 #: relative width of the |x| smoothing of the certificate's twin, and the relative tolerance of
 #: the twin's optimum against the reported one

@@ -12,7 +12,7 @@ enter the cost.
 Scaling: each duration is tau_p = tau_ref_p * s_p with s_p of order one, the states are divided
 by their largest magnitude on the initial guess, the rudder by delta_max; the cost stays in
 seconds, so the NLP multipliers divided by the state scales are the costates lambda(t) of the
-Pontryagin Hamiltonian H = 1 + lambda . f (see :mod:`verify.certificate`).
+Pontryagin Hamiltonian H = 1 + lambda . f (see :mod:`sptoc.verify.certificate`).
 
 Costates: with the dynamics written g_i = F(x_i, u_i, h_i) - x_{i+1} = 0 and CasADi's
 Lagrangian f + lam_g . g, stationarity in x_{i+1} gives lam_g_i = (dF_{i+1}/dx)^T lam_g_{i+1},
@@ -29,13 +29,13 @@ import casadi as ca
 import numpy as np
 
 from sptoc.errors import SolverFailed
-from verify.model import HeadingModel
+from sptoc.verify.model import HeadingModel
 
 #: IPOPT tolerances: with every rudder fixed (bang arcs only) the NLP is regular and IPOPT
 #: converges quadratically to 1e-10; with free rudder intervals whose optimum sits on the bound
 #: with a vanishing multiplier (degenerate complementarity) IPOPT stalls below about 1e-8 once
 #: the barrier parameter drops to 1e-11, so those solves stop at 1e-8 (the direct method on a
-#: uniform grid uses 1e-6, see :mod:`verify.ocp`).
+#: uniform grid uses 1e-6, see :mod:`sptoc.verify.ocp`).
 TOL_FIXED = 1e-10
 TOL_FREE = 1e-8
 

@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from sptoc.units import deg
-from verify.gap import CONTROLLERS
-from verify.optimum import Optimum
+from sptoc.verify.gap import CONTROLLERS
+from sptoc.verify.optimum import Optimum
 
 
 def plot_optimum(opt: Optimum, scenario, path: str, controllers=CONTROLLERS) -> None:

@@ -16,7 +16,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from sptoc.scenarios import SCENARIOS, table8_scenario
-from verify.optimum import model_from_scenario, solve_optimum
+from sptoc.verify.optimum import model_from_scenario, solve_optimum
 
 VOLTS = (1.0, 3.0, 5.0)
 

@@ -1,6 +1,6 @@
 """``sptoc verify``: the gap table plus the checks on the optimum itself.
 
-- the gap (:mod:`verify.gap`) over the given cases, with every optimum's certificate;
+- the gap (:mod:`sptoc.verify.gap`) over the given cases, with every optimum's certificate;
 - ``closed_form_rest``: on every Nomoto case, the rest-to-rest optimum (refined) against the
   closed form ``toc_times``, relative tolerance 1e-8;
 - ``convergence``: the direct method on the Nomoto plant, 30 deg at 3 V, for N = 25 ... 400
@@ -12,8 +12,8 @@
 
 from __future__ import annotations
 
-from verify.gap import Case, gap
-from verify.optimum import convergence, model_from_scenario, solve_optimum
+from sptoc.verify.gap import Case, gap
+from sptoc.verify.optimum import convergence, model_from_scenario, solve_optimum
 
 
 def verify(cases, n: int = 100, quick: bool = False, progress=None) -> dict:

@@ -20,7 +20,7 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from derivations import build
+    from sptoc.derivations import build
 
     secs = build.sections()
     files = build.outputs(secs)

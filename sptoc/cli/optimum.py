@@ -49,7 +49,7 @@ def add_arguments(p):
 def run(args) -> int:
     from sptoc.cli.simulate import scenario_from_args
     from sptoc.errors import InputError
-    from verify.optimum import convergence, model_from_scenario, solve_optimum
+    from sptoc.verify.optimum import convergence, model_from_scenario, solve_optimum
 
     if args.n < 10:
         raise InputError(f"--n must be at least 10 (got {args.n})")
@@ -60,7 +60,7 @@ def run(args) -> int:
     if args.convergence:
         out["convergence"] = convergence(model, metric=args.metric)
     if args.plot:
-        from verify.plots import plot_optimum
+        from sptoc.verify.plots import plot_optimum
 
         plot_optimum(opt, scenario, args.plot)
     write_json(out, args.json)

@@ -47,14 +47,14 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from derivations import build
+    from sptoc.derivations import build
     from sptoc.reproduce import reproduce
 
     if args.jobs < 1:
         raise InputError(f"--jobs must be >= 1, got {args.jobs}")
     optimum = None
     if not args.no_optimum:
-        from verify.reproduction import optima as optimum
+        from sptoc.verify.reproduction import optima as optimum
     out = Path(args.out)
     data = reproduce(
         out,

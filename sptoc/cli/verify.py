@@ -32,8 +32,8 @@ def add_arguments(p):
 
 def run(args) -> int:
     from sptoc.errors import InputError
-    from verify.gap import PAPER_CASES, QUICK_CASES, SWEEP_CASES, stderr_progress
-    from verify.suite import verify
+    from sptoc.verify.gap import PAPER_CASES, QUICK_CASES, SWEEP_CASES, stderr_progress
+    from sptoc.verify.suite import verify
 
     if args.n < 10:
         raise InputError(f"--n must be at least 10 (got {args.n})")

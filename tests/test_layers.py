@@ -1,0 +1,157 @@
+"""The package's shape: one import name (``sptoc``), and the layers as an import contract.
+
+Layers, top to bottom (a module may import its own layer and the layers below it, never above):
+
+    cli > reproduction > verify > simulation (plants, controllers, simulator, metrics, ...)
+        > laws (generated) > data (vehicle and paper data, readings, ops, units, errors)
+
+and ``sptoc.derivations`` (SymPy, run by ``sptoc derive``, never at simulation time) may read the
+data layer only. Every import in every module counts, also those inside functions: the CLI's
+lazy imports are still arrows of the graph.
+"""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+import tomllib
+import zipfile
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+#: import prefix -> folder of the repository (pyproject's package-dir)
+FOLDERS = {"sptoc": "sptoc", "sptoc.derivations": "derivations", "sptoc.verify": "verify"}
+
+#: (layer, module prefixes), top to bottom; a module belongs to the layer of its longest prefix.
+LAYERS = (
+    ("cli", ("sptoc.cli",)),
+    ("reproduction", ("sptoc.reproduction",)),
+    ("verify", ("sptoc.verify",)),
+    ("simulation", ("sptoc",)),
+    ("laws", ("sptoc.laws",)),
+    ("data", ("sptoc.vehicle", "sptoc.vehicles", "sptoc.paper", "sptoc.readings", "sptoc.ops",
+              "sptoc.units", "sptoc.errors", "sptoc.__init__")),
+)
+RANK = {name: len(LAYERS) - i for i, (name, _) in enumerate(LAYERS)}
+DERIVATIONS = "sptoc.derivations"
+
+
+def layer_of(module: str) -> str:
+    best, name = -1, None
+    for layer, prefixes in LAYERS:
+        for p in prefixes:
+            if (module == p or module.startswith(p + ".")) and len(p) > best:
+                best, name = len(p), layer
+    if module.startswith(DERIVATIONS):
+        return "derivations"
+    return name
+
+
+def modules() -> dict[str, Path]:
+    """Every module of the installed package: dotted name -> file."""
+    out = {}
+    for prefix, folder in FOLDERS.items():
+        root = REPO / folder
+        for path in root.rglob("*.py"):
+            rel = path.relative_to(root).with_suffix("")
+            parts = [p for p in rel.parts if p != "__init__"]
+            name = ".".join([prefix, *parts])
+            if prefix == "sptoc" and parts and parts[0] in ("derivations", "verify"):
+                continue
+            out[name if parts or prefix != "sptoc" else "sptoc.__init__"] = path
+    return out
+
+
+def imports(name: str, path: Path) -> set[str]:
+    """The sptoc modules ``path`` imports (absolute and relative, at any depth of the file)."""
+    is_pkg = path.name == "__init__.py"
+    package = name if is_pkg else name.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            found.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                up = package.split(".")[: len(package.split(".")) - (node.level - 1)]
+                base = ".".join([*up, base]) if base else ".".join(up)
+            found.add(base)
+            found.update(f"{base}.{a.name}" for a in node.names)
+    return {m for m in found if m == "sptoc" or m.startswith("sptoc.")}
+
+
+def _existing(mods: dict[str, Path], target: str) -> str | None:
+    """The module ``target`` names (``from sptoc.x import y`` may name a function y)."""
+    if target == "sptoc":
+        return "sptoc.__init__"
+    while target and target not in mods:
+        target = target.rpartition(".")[0]
+    return target or None
+
+
+def test_every_import_respects_the_layers():
+    mods = modules()
+    bad = []
+    for name, path in sorted(mods.items()):
+        src = layer_of(name)
+        for target in sorted(imports(name, path)):
+            tgt_mod = _existing(mods, target)
+            if tgt_mod is None or tgt_mod == name:
+                continue
+            dst = layer_of(tgt_mod)
+            if src == "derivations":
+                ok = dst in ("derivations", "data")
+            elif dst == "derivations":
+                ok = src == "cli" or src == "reproduction"
+            else:
+                ok = RANK[dst] <= RANK[src]
+            if not ok:
+                bad.append(f"{name} ({src}) imports {tgt_mod} ({dst})")
+    assert not bad, "layer violations:\n" + "\n".join(bad)
+
+
+def test_no_module_imports_the_old_top_level_names():
+    """``derivations`` and ``verify`` exist only as ``sptoc.derivations`` and ``sptoc.verify``."""
+    bad = []
+    for folder in ("sptoc", "derivations", "verify", "tests"):
+        for path in (REPO / folder).rglob("*.py"):
+            for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+                names = []
+                if isinstance(node, ast.Import):
+                    names = [a.name for a in node.names]
+                elif isinstance(node, ast.ImportFrom) and not node.level:
+                    names = [node.module or ""]
+                bad += [f"{path.relative_to(REPO)}: {n}" for n in names
+                        if n.split(".")[0] in ("derivations", "verify")]
+    assert not bad, bad
+
+
+def test_pyproject_lists_every_package_folder():
+    conf = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["setuptools"]
+    assert conf["package-dir"] == FOLDERS
+    found = {n for n, p in modules().items() if p.name == "__init__.py"}
+    found = {"sptoc" if n == "sptoc.__init__" else n for n in found}
+    assert set(conf["packages"]) == found
+
+
+def test_only_sptoc_is_importable_from_outside_the_repository(tmp_path):
+    code = ("import importlib.util as u; import sptoc.derivations.build as b, sptoc.verify.gap; "
+            "print(u.find_spec('derivations') is None, u.find_spec('verify') is None, b.REPO)")
+    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
+                         text=True, check=True).stdout.split()
+    assert out[:2] == ["True", "True"]
+    assert Path(out[2]) == REPO  # derive writes into this checkout (editable install)
+
+
+def test_the_wheel_holds_one_import_name(tmp_path):
+    proc = subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w",
+                           str(tmp_path), str(REPO)], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    (wheel,) = tmp_path.glob("sptoc-*.whl")
+    names = zipfile.ZipFile(wheel).namelist()
+    top = {n.split("/")[0] for n in names}
+    assert {t for t in top if not t.endswith(".dist-info")} == {"sptoc"}
+    for must in ("sptoc/derivations/build.py", "sptoc/verify/optimum.py",
+                 "sptoc/laws/toc.py", "sptoc/vehicles/wl3.toml"):
+        assert must in names, must
