@@ -14,7 +14,6 @@ import json
 from pathlib import Path
 
 import sympy as sp
-
 from sptoc.derivations.codegen import render_module
 from sptoc.derivations.record import Section
 

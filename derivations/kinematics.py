@@ -14,9 +14,8 @@ This module generates no law: :func:`rotation` is used by ``derivations/wl3_mode
 from __future__ import annotations
 
 import sympy as sp
-from sympy.physics.vector import ReferenceFrame
-
 from sptoc.derivations.record import Equation, Section, is_zero
+from sympy.physics.vector import ReferenceFrame
 
 psi = sp.Symbol("psi", real=True)
 

@@ -17,7 +17,6 @@ b = K/T follows from it.
 from __future__ import annotations
 
 import sympy as sp
-
 from sptoc.derivations import wl3_model as W
 from sptoc.derivations.codegen import Law
 from sptoc.derivations.record import Equation, Section
@@ -28,7 +27,7 @@ u0, K0, T0 = sp.symbols("u0 K0 T0", positive=True)
 mp, Izp = sp.symbols("m_p Iz_p", real=True)
 K_, T_, T1_, T2_, T3_ = sp.symbols("K T T1 T2 T3", real=True)
 q = rho / 2
-PRIMED = {m: mp * q * L**3, Iz: Izp * q * L**5}       # m = m' rho/2 l^3, Iz = I'z rho/2 l^5
+PRIMED = {m: mp * q * L**3, Iz: Izp * q * L**5}  # m = m' rho/2 l^3, Iz = I'z rho/2 l^5
 UNPRIMED = {mp: m / (q * L**3), Izp: Iz / (q * L**5)}
 EXTRA_LATEX = {mp: "m'", Izp: "I'_z", u0: "u_0", K0: "K_0", T0: "T_0"}
 
@@ -74,12 +73,16 @@ def sway_yaw() -> dict:
     res = W.residuals()[1:, :]
     M, A, B = linearise(res, [v, r], [vdot, rdot])
     sMA = s * M - A
-    num = sp.Poly(sp.expand((sMA.adjugate() * B)[1]), s)   # r(s)/delta(s) numerator
+    num = sp.Poly(sp.expand((sMA.adjugate() * B)[1]), s)  # r(s)/delta(s) numerator
     den = sp.Poly(sp.expand(sMA.det()), s)
     n0, n1 = num.coeff_monomial(1), num.coeff_monomial(s)
     d0, d1, d2 = den.coeff_monomial(1), den.coeff_monomial(s), den.coeff_monomial(s**2)
-    out = {"K": primed(n0 / d0), "T3": primed(n1 / n0), "sum": primed(d1 / d0),
-           "prod": primed(d2 / d0)}
+    out = {
+        "K": primed(n0 / d0),
+        "T3": primed(n1 / n0),
+        "sum": primed(d1 / d0),
+        "prod": primed(d2 / d0),
+    }
     disc = out["sum"] ** 2 - 4 * out["prod"]
     out["T1"] = (out["sum"] + sp.sqrt(disc)) / 2
     out["T2"] = (out["sum"] - sp.sqrt(disc)) / 2
@@ -98,7 +101,7 @@ def yaw_only() -> dict:
     return {"K": sp.cancel(B[0] / -A[0]), "T": sp.cancel(M[0] / -A[0])}
 
 
-CH = Nr * Yv + Nv * (mp - Yr)   # (5) as printed
+CH = Nr * Yv + Nv * (mp - Yr)  # (5) as printed
 CN = Yd * Nv - Nd * Yv
 
 
@@ -111,8 +114,12 @@ def printed_forms() -> dict:
     """(5), (7) and (38) as printed, in the primed coefficients."""
     T5 = -(L / u) * (((Izp - Nr) * Yv + (Nr - Nd) * (mp - Yv)) / CH + (mp - Yv) * Nd / CN)
     return {
-        "K5": (u / L) * CN / CH, "T5": T5, "K7": (u0 / L) * CN / CH, "T7": printed_T7(),
-        "T38": (Nr - Izp) * L / (Nr * u0), "K38": -Nd * u0 / (Nr * L),
+        "K5": (u / L) * CN / CH,
+        "T5": T5,
+        "K7": (u0 / L) * CN / CH,
+        "T7": printed_T7(),
+        "T38": (Nr - Izp) * L / (Nr * u0),
+        "K38": -Nd * u0 / (Nr * L),
     }
 
 
@@ -128,8 +135,10 @@ def presented() -> dict:
 
 def corrected_T() -> sp.Expr:
     """The derived T = T1 + T2 - T3 laid out as (5)/(7) (checked equal to the derivation)."""
-    return -(L / u) * (((Izp - Nrd) * Yv + Nr * (mp - Yvd) + Nv * Yrd - Nvd * (mp - Yr)) / CH
-                       + ((mp - Yvd) * Nd + Nvd * Yd) / CN)
+    return -(L / u) * (
+        ((Izp - Nrd) * Yv + Nr * (mp - Yvd) + Nv * Yrd - Nvd * (mp - Yr)) / CH
+        + ((mp - Yvd) * Nd + Nvd * Yd) / CN
+    )
 
 
 def _latex(obj) -> str:
@@ -177,10 +186,11 @@ def build() -> Section:
 
     eqs = [
         Equation(
-            number="4", title="first-order Nomoto model",
+            number="4",
+            title="first-order Nomoto model",
             printed=sp.Eq(T_ * rdot + r, K_ * delta),
             derived=r"\frac{r}{\delta}(s) = \frac{K(1 + T_3 s)}{(1 + T_1 s)(1 + T_2 s)}"
-                    r" = \frac{K}{1 + (T_1 + T_2 - T_3)s} + O(s^2)",
+            r" = \frac{K}{1 + (T_1 + T_2 - T_3)s} + O(s^2)",
             verdict="confirmed",
             note=r"""
 The linearised sway-yaw dynamics of (3) have the second-order transfer function above; (4),
@@ -190,8 +200,10 @@ has the form (4) exactly.
 """,
         ),
         Equation(
-            number="5", title="K, C_H, C_N",
-            printed=sp.Eq(K_, pf["K5"]), derived=sp.Eq(K_, sy["K"]),
+            number="5",
+            title="K, C_H, C_N",
+            printed=sp.Eq(K_, pf["K5"]),
+            derived=sp.Eq(K_, sy["K"]),
             verdict=verdict(pf["K5"], sy["K"]),
             note=r"""
 The DC gain of the linearised sway-yaw dynamics is $K = (u/l)\, C_N / C_H$ with
@@ -202,9 +214,12 @@ is stable only if $C_H > 0$ (straight-line stability).
 """,
         ),
         Equation(
-            number="5", title="T (first-order reduction)",
-            printed=sp.Eq(T_, pf["T5"]), derived=sp.Eq(T_, T_corr),
-            verdict=verdict(pf["T5"], sy["T"]), corrected=sp.Eq(T_, T_corr),
+            number="5",
+            title="T (first-order reduction)",
+            printed=sp.Eq(T_, pf["T5"]),
+            derived=sp.Eq(T_, T_corr),
+            verdict=verdict(pf["T5"], sy["T"]),
+            corrected=sp.Eq(T_, T_corr),
             note=r"""
 Derived $T = T_1 + T_2 - T_3$ of the transfer function, shown laid out as (5) (the layout is
 checked equal to the normalised rational function of the derivation). The print
@@ -217,7 +232,8 @@ $N'_{\dot v} Y'_\delta$ (their effect on the WL-3's $T$ is in the table below).
 """,
         ),
         Equation(
-            number="6", title="speed scaling of T and K",
+            number="6",
+            title="speed scaling of T and K",
             printed=sp.Eq(sp.Tuple(T_, K_), sp.Tuple(T0 * u0 / u, K0 * u / u0)),
             derived=sp.Eq(sp.Tuple(T_, K_), sp.Tuple(T_scaled, K_scaled)),
             verdict=verdict(sp.Tuple(T0 * u0 / u, K0 * u / u0), sp.Tuple(T_scaled, K_scaled)),
@@ -231,14 +247,18 @@ $b_0$ in (19) is examined in the scaling section.
 """,
         ),
         Equation(
-            number="7", title="K0",
-            printed=sp.Eq(K0, pf["K7"]), derived=sp.Eq(K0, sy["K"].subs(at_u0)),
+            number="7",
+            title="K0",
+            printed=sp.Eq(K0, pf["K7"]),
+            derived=sp.Eq(K0, sy["K"].subs(at_u0)),
             verdict=verdict(pf["K7"], sy["K"].subs(at_u0)),
             note="(7)'s $K_0$ is (5)'s $K$ at $u = u_0$: confirmed as (5).",
         ),
         Equation(
-            number="7", title="T0",
-            printed=sp.Eq(T0, pf["T7"]), derived=sp.Eq(T0, T_corr.subs(at_u0)),
+            number="7",
+            title="T0",
+            printed=sp.Eq(T0, pf["T7"]),
+            derived=sp.Eq(T0, T_corr.subs(at_u0)),
             verdict=verdict(pf["T7"], sy["T"].subs(at_u0)),
             corrected=sp.Eq(T0, T_corr.subs(at_u0)),
             note=r"""
@@ -250,8 +270,10 @@ equals the derived $T_0$ with the cross added masses $N'_{\dot v}$, $Y'_{\dot r}
 """,
         ),
         Equation(
-            number="38", title="K0 (yaw only)",
-            printed=sp.Eq(K0, pf["K38"]), derived=sp.Eq(K0, K38.subs(at_u0)),
+            number="38",
+            title="K0 (yaw only)",
+            printed=sp.Eq(K0, pf["K38"]),
+            derived=sp.Eq(K0, K38.subs(at_u0)),
             verdict=verdict(pf["K38"], K38.subs(at_u0)),
             note=r"""
 Dropping the sway coupling from the yaw equation of (3) ($v = \dot v = 0$) and linearising
@@ -261,8 +283,10 @@ $K = -N'_\delta u/(N'_r l)$. $K_0$ is as printed.
 """,
         ),
         Equation(
-            number="38", title="T0 (yaw only)",
-            printed=sp.Eq(T0, pf["T38"]), derived=sp.Eq(T0, T38.subs(at_u0)),
+            number="38",
+            title="T0 (yaw only)",
+            printed=sp.Eq(T0, pf["T38"]),
+            derived=sp.Eq(T0, T38.subs(at_u0)),
             verdict=verdict(pf["T38"], T38.subs(at_u0)),
             corrected=sp.Eq(T0, T38.subs(at_u0)),
             note=r"""
@@ -287,8 +311,10 @@ with the correct form, and the typo is in the print only (table below).
     lawdom = (("u", 0.2, 3.0),)
     laws = [
         Law(
-            name="nomoto_simplified", args=(u, L, Iz, rho, Nrd, Nr, Nd),
-            outputs=(yo["K"], yo["T"]), equation="(38)",
+            name="nomoto_simplified",
+            args=(u, L, Iz, rho, Nrd, Nr, Nd),
+            outputs=(yo["K"], yo["T"]),
+            equation="(38)",
             doc="""Yaw-only Nomoto K (1/s) and T (s) at surge speed u: (38), corrected (N'_rdot).
 
 K = -N'_delta u/(N'_r l), T = (I'z - N'_rdot) l/(-N'_r u), I'z = Iz/(rho/2 l^5).""",
@@ -304,18 +330,38 @@ K = -N'_delta u/(N'_r l), T = (I'z - N'_rdot) l/(-N'_r u), I'z = Iz/(rho/2 l^5).
 Returns (K, T1, T2, T3, T): r/delta = K (1 + T3 s)/((1 + T1 s)(1 + T2 s)), T1 >= T2, and the
 first-order reduction T = T1 + T2 - T3. K in 1/s, times in s. Real only when the poles are real
 (discriminant of the characteristic polynomial > 0).""",
-            domain=lawdom + W.wl3_domain("L", "m", "Iz", "rho", "Y_vdot", "Y_rdot", "Y_r", "Y_v",
-                                         "Y_delta", "N_rdot", "N_vdot", "N_r", "N_v", "N_delta",
-                                         spread=0.1),
+            domain=lawdom
+            + W.wl3_domain(
+                "L",
+                "m",
+                "Iz",
+                "rho",
+                "Y_vdot",
+                "Y_rdot",
+                "Y_r",
+                "Y_v",
+                "Y_delta",
+                "N_rdot",
+                "N_vdot",
+                "N_r",
+                "N_v",
+                "N_delta",
+                spread=0.1,
+            ),
         ),
         Law(
-            name="nomoto_scaled", args=(K0, T0, u0, u), outputs=(K_scaled, T_scaled),
+            name="nomoto_scaled",
+            args=(K0, T0, u0, u),
+            outputs=(K_scaled, T_scaled),
             equation="(6)",
             doc="""K and T at surge speed u from K0, T0 at u0: K = K0 u/u0, T = T0 u0/u.""",
             domain=(("K0", 0.05, 1.0), ("T0", 0.1, 5.0), ("u0", 0.2, 3.0), ("u", 0.2, 3.0)),
         ),
         Law(
-            name="control_gain", args=(K0, T0, u0, u), outputs=b_scaled, equation="(19)",
+            name="control_gain",
+            args=(K0, T0, u0, u),
+            outputs=b_scaled,
+            equation="(19)",
             doc="""Control gain b = K/T (rad/s^2 per rad) at surge speed u: (u/u0)^2 K0/T0.""",
             domain=(("K0", 0.05, 1.0), ("T0", 0.1, 5.0), ("u0", 0.2, 3.0), ("u", 0.2, 3.0)),
         ),
@@ -330,13 +376,14 @@ $r(s)/\delta(s) = [0\ 1](sM - A)^{-1}B$ is read off the adjugate and normalised 
 $K(1 + T_3 s)/((1 + T_1 s)(1 + T_2 s))$. Closed forms are in the primed coefficients,
 $m' = m/(\frac{\rho}{2} l^3)$ and $I'_z = I_z/(\frac{\rho}{2} l^5)$. The simplified form (38)
 drops the sway coupling from the yaw equation.
-""" + "\n\nDerived (exact, from the transfer function):\n\n"
+"""
+        + "\n\nDerived (exact, from the transfer function):\n\n"
         + f"$$ K = {tex(shown['K'])}, \\qquad T_3 = {tex(shown['T3'])} $$\n\n"
         + f"$$ T_1 + T_2 = {tex(shown['sum'])} $$\n\n"
         + f"$$ T_1 T_2 = {tex(shown['prod'])} $$\n\n"
         + f"$$ C_H = {tex(CH)}, \\qquad C_N = {tex(CN)} $$\n\n"
         + "$T_{1,2} = \\tfrac12\\left((T_1 + T_2) \\pm \\sqrt{(T_1 + T_2)^2 - 4 T_1 T_2}\\right)$, "
-          "$T_1 \\ge T_2$.",
+        "$T_1 \\ge T_2$.",
         equations=eqs,
         laws=laws,
         extra_md=_tables(sy, yo, pf, T7_fixed),
@@ -357,12 +404,21 @@ def _tables(sy, yo, pf, T7_fixed) -> str:
     def values(rho_v, u_v):
         """Numbers for every symbol: the vehicle's, with rho and u (= u0) as given."""
         q_v = rho_v / 2
-        return {**base, rho: rho_v, u: u_v, u0: u_v,
-                mp: base[m] / (q_v * base[L] ** 3), Izp: base[Iz] / (q_v * base[L] ** 5)}
+        return {
+            **base,
+            rho: rho_v,
+            u: u_v,
+            u0: u_v,
+            mp: base[m] / (q_v * base[L] ** 3),
+            Izp: base[Iz] / (q_v * base[L] ** 5),
+        }
 
     K38, T38 = primed(yo["K"]), primed(yo["T"])
-    rows = ["| rho (kg/m^3) | u0 (m/s) | K0 (1/s), derived (38) | T0 (s), derived (38) "
-            "| T0 (s), (38) as printed |", "|---|---|---|---|---|"]
+    rows = [
+        "| rho (kg/m^3) | u0 (m/s) | K0 (1/s), derived (38) | T0 (s), derived (38) "
+        "| T0 (s), (38) as printed |",
+        "|---|---|---|---|---|",
+    ]
     matches = []
     for rho_v in (1000.0, 1025.0):
         for u_v in (2 * KNOT_EXACT_M_S, veh.u0):
@@ -372,15 +428,19 @@ def _tables(sy, yo, pf, T7_fixed) -> str:
                 matches.append(f"rho = {rho_v:g} kg/m^3 with u0 = {u_v:.4f} m/s")
     verdict_rounding = (
         f"Rounding to the paper's three digits, {' and '.join(matches)} gives both printed values"
-        if matches else "No combination rounds to both printed values")
+        if matches
+        else "No combination rounds to both printed values"
+    )
 
     at = values(base[rho], veh.u0)
     n = _numbers({k: sy[k] for k in ("K", "T1", "T2", "T3", "T", "b_hf")}, at)
-    n.update(_numbers({"K38": K38, "T38": T38, "T5": pf["T5"], "T7": pf["T7"], "T7f": T7_fixed},
-                      at))
+    n.update(
+        _numbers({"K38": K38, "T38": T38, "T5": pf["T5"], "T7": pf["T7"], "T7f": T7_fixed}, at)
+    )
     b0 = n["K38"] / n["T38"]
     cmp_rows = [
-        "| T at u0 | value (s) |", "|---|---|",
+        "| T at u0 | value (s) |",
+        "|---|---|",
         f"| derived $T_1 + T_2 - T_3$ | {_fmt(n['T'])} |",
         f"| (5) as printed | {_fmt(n['T5'])} |",
         f"| (7) as printed | {_fmt(n['T7'])} |",
@@ -395,31 +455,33 @@ def _tables(sy, yo, pf, T7_fixed) -> str:
         f"| sway-yaw linearisation | {_fmt(n['K'])} | {_fmt(n['T'])} | {_fmt(n['T1'])} "
         f"| {_fmt(n['T2'])} | {_fmt(n['T3'])} | {_fmt(n['K'] / n['T'])} | {_fmt(n['b_hf'])} |",
     ]
-    return "\n".join([
-        f"**WL-3 numbers** (vehicle file: rho = {base[rho]:g} kg/m^3, u0 = {veh.u0:g} m/s, the "
-        "paper's 2 kn). The paper's $K_0 = 0.194$, $T_0 = 0.695$ (Section IV, from (38)):",
-        "",
-        *rows,
-        "",
-        f"{verdict_rounding}. The printed (38) gives T0 of about 2.8 s in every case, so the "
-        "paper's numbers come from the corrected form; what remains is the print's rounding.",
-        "",
-        "Which T is right, numerically (all at u0 = 2 kn):",
-        "",
-        *cmp_rows,
-        "",
-        "Simplified against full sway-yaw dynamics at 2 kn:",
-        "",
-        *sy_rows,
-        "",
-        f"The sway-yaw linearisation has a DC gain {n['K'] / n['K38']:.2f} times the yaw-only "
-        f"$K_0$ and an equivalent time constant {n['T'] / n['T38']:.2f} times $T_0$: letting the "
-        "vehicle drift sideways in the turn makes the steady turn rate per rudder angle larger and "
-        "slower to build up (a slow pole $T_1$, partly cancelled by the zero $T_3$). The "
-        "initial yaw acceleration per rudder angle $K T_3/(T_1 T_2)$, what a bang-bang manoeuvre "
-        f"feels first, is within {abs(n['b_hf'] / b0 - 1) * 100:.0f} % of the yaw-only "
-        "$b_0 = K_0/T_0$. The controllers use the simplified $K_0$, $T_0$ as the paper does, "
-        "while the WL-3 plant integrates the full model (3): the TOC switching curve (15) is then "
-        "computed for a plant that is not the one it steers, and in MC-ADRC and SPTOC the "
-        "MC-RESO has to absorb the difference as part of the total disturbance $f_1$.",
-    ])
+    return "\n".join(
+        [
+            f"**WL-3 numbers** (vehicle file: rho = {base[rho]:g} kg/m^3, u0 = {veh.u0:g} m/s, the "
+            "paper's 2 kn). The paper's $K_0 = 0.194$, $T_0 = 0.695$ (Section IV, from (38)):",
+            "",
+            *rows,
+            "",
+            f"{verdict_rounding}. The printed (38) gives T0 of about 2.8 s in every case, so the "
+            "paper's numbers come from the corrected form; what remains is the print's rounding.",
+            "",
+            "Which T is right, numerically (all at u0 = 2 kn):",
+            "",
+            *cmp_rows,
+            "",
+            "Simplified against full sway-yaw dynamics at 2 kn:",
+            "",
+            *sy_rows,
+            "",
+            f"The sway-yaw linearisation has a DC gain {n['K'] / n['K38']:.2f} times the yaw-only "
+            f"$K_0$ and an equivalent time constant {n['T'] / n['T38']:.2f} times $T_0$: letting the "
+            "vehicle drift sideways in the turn makes the steady turn rate per rudder angle larger and "
+            "slower to build up (a slow pole $T_1$, partly cancelled by the zero $T_3$). The "
+            "initial yaw acceleration per rudder angle $K T_3/(T_1 T_2)$, what a bang-bang manoeuvre "
+            f"feels first, is within {abs(n['b_hf'] / b0 - 1) * 100:.0f} % of the yaw-only "
+            "$b_0 = K_0/T_0$. The controllers use the simplified $K_0$, $T_0$ as the paper does, "
+            "while the WL-3 plant integrates the full model (3): the TOC switching curve (15) is then "
+            "computed for a plant that is not the one it steers, and in MC-ADRC and SPTOC the "
+            "MC-RESO has to absorb the difference as part of the total disturbance $f_1$.",
+        ]
+    )

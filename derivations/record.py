@@ -14,7 +14,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import sympy as sp
-
 from sptoc.derivations.codegen import Law
 
 VERDICTS = ("confirmed", "erratum", "ambiguous")

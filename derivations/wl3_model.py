@@ -22,7 +22,6 @@ import functools
 import random
 
 import sympy as sp
-
 from sptoc.derivations.codegen import Law
 from sptoc.derivations.kinematics import psi, rotation
 from sptoc.derivations.record import Equation, Section
@@ -30,27 +29,64 @@ from sptoc.derivations.record import Equation, Section
 # --- symbols -------------------------------------------------------------------------------
 L, m, Iz, rho = sp.symbols("L m Iz rho", positive=True)
 u, v, r, delta, delta_surge, tau_u, dist_r = sp.symbols(
-    "u v r delta delta_surge tau_u dist_r", real=True)
+    "u v r delta delta_surge tau_u dist_r", real=True
+)
 udot, vdot, rdot = sp.symbols("udot vdot rdot", real=True)
 
 #: The primed coefficients of (3), Tables 2-3, by the vehicle file's keys.
 COEFF_NAMES = (
-    "X_udot", "X_uu", "X_vr", "X_rr", "X_delta",
-    "Y_vdot", "Y_rdot", "Y_vv", "Y_rr", "Y_r", "Y_v", "Y_delta",
-    "N_rdot", "N_vdot", "N_vv", "N_rr", "N_r", "N_v", "N_vr", "N_delta",
+    "X_udot",
+    "X_uu",
+    "X_vr",
+    "X_rr",
+    "X_delta",
+    "Y_vdot",
+    "Y_rdot",
+    "Y_vv",
+    "Y_rr",
+    "Y_r",
+    "Y_v",
+    "Y_delta",
+    "N_rdot",
+    "N_vdot",
+    "N_vv",
+    "N_rr",
+    "N_r",
+    "N_v",
+    "N_vr",
+    "N_delta",
 )
 C = {name: sp.Symbol(name, real=True) for name in COEFF_NAMES}
 
 #: LaTeX for the symbols, as the paper writes them.
 LATEX_NAMES = {
-    L: "l", Iz: "I_z", udot: r"\dot u", vdot: r"\dot v", rdot: r"\dot r",
-    delta_surge: r"\delta_s", tau_u: r"\tau_u", dist_r: "d_r",
-    C["X_udot"]: r"X'_{\dot u}", C["X_uu"]: "X'_{u|u|}", C["X_vr"]: "X'_{vr}",
-    C["X_rr"]: "X'_{rr}", C["X_delta"]: r"X'_{\delta}",
-    C["Y_vdot"]: r"Y'_{\dot v}", C["Y_rdot"]: r"Y'_{\dot r}", C["Y_vv"]: "Y'_{v|v|}",
-    C["Y_rr"]: "Y'_{r|r|}", C["Y_r"]: "Y'_r", C["Y_v"]: "Y'_v", C["Y_delta"]: r"Y'_{\delta}",
-    C["N_rdot"]: r"N'_{\dot r}", C["N_vdot"]: r"N'_{\dot v}", C["N_vv"]: "N'_{v|v|}",
-    C["N_rr"]: "N'_{r|r|}", C["N_r"]: "N'_r", C["N_v"]: "N'_v", C["N_vr"]: "N'_{|v|r}",
+    L: "l",
+    Iz: "I_z",
+    udot: r"\dot u",
+    vdot: r"\dot v",
+    rdot: r"\dot r",
+    delta_surge: r"\delta_s",
+    tau_u: r"\tau_u",
+    dist_r: "d_r",
+    C["X_udot"]: r"X'_{\dot u}",
+    C["X_uu"]: "X'_{u|u|}",
+    C["X_vr"]: "X'_{vr}",
+    C["X_rr"]: "X'_{rr}",
+    C["X_delta"]: r"X'_{\delta}",
+    C["Y_vdot"]: r"Y'_{\dot v}",
+    C["Y_rdot"]: r"Y'_{\dot r}",
+    C["Y_vv"]: "Y'_{v|v|}",
+    C["Y_rr"]: "Y'_{r|r|}",
+    C["Y_r"]: "Y'_r",
+    C["Y_v"]: "Y'_v",
+    C["Y_delta"]: r"Y'_{\delta}",
+    C["N_rdot"]: r"N'_{\dot r}",
+    C["N_vdot"]: r"N'_{\dot v}",
+    C["N_vv"]: "N'_{v|v|}",
+    C["N_rr"]: "N'_{r|r|}",
+    C["N_r"]: "N'_r",
+    C["N_v"]: "N'_v",
+    C["N_vr"]: "N'_{|v|r}",
     C["N_delta"]: r"N'_{\delta}",
 }
 
@@ -77,21 +113,26 @@ def equations(uu=u**2, surge_rudder=delta, yaw_moment=0) -> tuple[sp.Eq, sp.Eq, 
     ``uu`` is what X'_uu multiplies (printed u^2), ``surge_rudder`` what X'_delta u^2 multiplies
     (printed delta), ``yaw_moment`` an extra yaw moment (printed: none).
     """
-    surge = sp.Eq(m * (udot - v * r),
-                  q * L**4 * C["X_rr"] * r**2
-                  + q * L**3 * (C["X_udot"] * udot + C["X_vr"] * v * r)
-                  + q * L**2 * (C["X_uu"] * uu + C["X_delta"] * u**2 * surge_rudder) + tau_u)
-    sway = sp.Eq(m * (vdot + u * r),
-                 q * L**4 * (C["Y_rdot"] * rdot + C["Y_rr"] * r * sp.Abs(r))
-                 + q * L**3 * (C["Y_vdot"] * vdot + C["Y_r"] * u * r)
-                 + q * L**2 * (C["Y_v"] * u * v + C["Y_vv"] * v * sp.Abs(v)
-                               + C["Y_delta"] * u**2 * delta))
-    yaw = sp.Eq(Iz * rdot,
-                q * L**5 * (C["N_rdot"] * rdot + C["N_rr"] * r * sp.Abs(r))
-                + q * L**4 * (C["N_vdot"] * vdot + C["N_r"] * u * r + C["N_vr"] * sp.Abs(v) * r)
-                + q * L**3 * (C["N_v"] * u * v + C["N_vv"] * v * sp.Abs(v)
-                              + C["N_delta"] * u**2 * delta)
-                + yaw_moment)
+    surge = sp.Eq(
+        m * (udot - v * r),
+        q * L**4 * C["X_rr"] * r**2
+        + q * L**3 * (C["X_udot"] * udot + C["X_vr"] * v * r)
+        + q * L**2 * (C["X_uu"] * uu + C["X_delta"] * u**2 * surge_rudder)
+        + tau_u,
+    )
+    sway = sp.Eq(
+        m * (vdot + u * r),
+        q * L**4 * (C["Y_rdot"] * rdot + C["Y_rr"] * r * sp.Abs(r))
+        + q * L**3 * (C["Y_vdot"] * vdot + C["Y_r"] * u * r)
+        + q * L**2 * (C["Y_v"] * u * v + C["Y_vv"] * v * sp.Abs(v) + C["Y_delta"] * u**2 * delta),
+    )
+    yaw = sp.Eq(
+        Iz * rdot,
+        q * L**5 * (C["N_rdot"] * rdot + C["N_rr"] * r * sp.Abs(r))
+        + q * L**4 * (C["N_vdot"] * vdot + C["N_r"] * u * r + C["N_vr"] * sp.Abs(v) * r)
+        + q * L**3 * (C["N_v"] * u * v + C["N_vv"] * v * sp.Abs(v) + C["N_delta"] * u**2 * delta)
+        + yaw_moment,
+    )
     return surge, sway, yaw
 
 
@@ -117,7 +158,7 @@ def solve_accelerations(eqs=MODEL) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     res = residuals(eqs)
     du = -res[0].subs(udot, 0) / sp.diff(res[0], udot)
     M = added_mass_matrix(eqs)
-    f = -res[1:, :].subs({vdot: 0, rdot: 0})     # forces and moment without the accelerations
+    f = -res[1:, :].subs({vdot: 0, rdot: 0})  # forces and moment without the accelerations
     dv, dr = M.adjugate() * f / M.det()
     return du, dv, dr
 
@@ -128,9 +169,12 @@ def _check_by_substitution(eqs, acc, n=3, seed=3) -> bool:
     res = residuals(eqs).subs({udot: acc[0], vdot: acc[1], rdot: acc[2]})
     syms = sorted(set().union(*(e.free_symbols for e in res)), key=lambda s: s.name)
     for _ in range(n):
-        point = {s: sp.Rational(rng.randint(1, 97), rng.randint(1, 13)) * rng.choice((1, -1))
-                 if not s.is_positive else sp.Rational(rng.randint(1, 97), rng.randint(1, 13))
-                 for s in syms}
+        point = {
+            s: sp.Rational(rng.randint(1, 97), rng.randint(1, 13)) * rng.choice((1, -1))
+            if not s.is_positive
+            else sp.Rational(rng.randint(1, 97), rng.randint(1, 13))
+            for s in syms
+        }
         if any(e.subs(point) != 0 for e in res):
             return False
     return True
@@ -147,9 +191,23 @@ def _dimension_check(eqs) -> bool:
     """Every additive term of each equation of (3) has the dimension of the first one."""
     M_, L_, T_ = sp.symbols("M_ L_ T_", positive=True)
     base = {M_, L_, T_}
-    dims = {L: L_, m: M_, Iz: M_ * L_**2, rho: M_ / L_**3, u: L_ / T_, v: L_ / T_, r: 1 / T_,
-            udot: L_ / T_**2, vdot: L_ / T_**2, rdot: 1 / T_**2, delta: 1, delta_surge: 1,
-            tau_u: M_ * L_ / T_**2, dist_r: 1 / T_**2, **{c: 1 for c in C.values()}}
+    dims = {
+        L: L_,
+        m: M_,
+        Iz: M_ * L_**2,
+        rho: M_ / L_**3,
+        u: L_ / T_,
+        v: L_ / T_,
+        r: 1 / T_,
+        udot: L_ / T_**2,
+        vdot: L_ / T_**2,
+        rdot: 1 / T_**2,
+        delta: 1,
+        delta_surge: 1,
+        tau_u: M_ * L_ / T_**2,
+        dist_r: 1 / T_**2,
+        **{c: 1 for c in C.values()},
+    }
     for e in eqs:
         terms = [t.subs(dims) for t in sp.Add.make_args(sp.expand(e.lhs - e.rhs))]
         if any(sp.powsimp(t / terms[0]).free_symbols & base for t in terms):
@@ -187,9 +245,16 @@ def wl3_domain(*names: str, spread: float = 0.2) -> tuple[tuple[str, float, floa
     return tuple(out)
 
 
-STATE_DOMAIN = (("psi", -3.2, 3.2), ("u", 0.2, 3.0), ("v", -0.5, 0.5), ("r", -0.5, 0.5),
-                ("delta", -0.45, 0.45), ("delta_surge", -0.45, 0.45), ("tau_u", 0.0, 200.0),
-                ("dist_r", -0.1, 0.1))
+STATE_DOMAIN = (
+    ("psi", -3.2, 3.2),
+    ("u", 0.2, 3.0),
+    ("v", -0.5, 0.5),
+    ("r", -0.5, 0.5),
+    ("delta", -0.45, 0.45),
+    ("delta_surge", -0.45, 0.45),
+    ("tau_u", 0.0, 200.0),
+    ("dist_r", -0.1, 0.1),
+)
 PHYSICAL = ("L", "m", "Iz", "rho")
 
 
@@ -200,11 +265,13 @@ def _surge_rudder_numbers() -> str:
     force = float((q * L**2 * C["X_delta"] * u**2).subs(vals))
     drag = float((q * L**2 * C["X_uu"] * u**2).subs(vals))
     dm = veh.delta_max
-    return (f"At $u_0$ = {veh.u0:g} m/s and $\\delta_{{max}}$ = {dm:.4f} rad (WL-3 values): "
-            f"$\\rho/2\\, l^2 X'_\\delta u^2 \\delta$ = {force * dm:+.3f} N at $+\\delta_{{max}}$ "
-            f"and {-force * dm:+.3f} N at $-\\delta_{{max}}$ as printed; "
-            f"$\\rho/2\\, l^2 X'_\\delta u^2 \\delta^2$ = {force * dm**2:+.3f} N for either sign; "
-            f"the hull drag $\\rho/2\\, l^2 X'_{{u|u|}} u^2$ is {drag:+.3f} N.")
+    return (
+        f"At $u_0$ = {veh.u0:g} m/s and $\\delta_{{max}}$ = {dm:.4f} rad (WL-3 values): "
+        f"$\\rho/2\\, l^2 X'_\\delta u^2 \\delta$ = {force * dm:+.3f} N at $+\\delta_{{max}}$ "
+        f"and {-force * dm:+.3f} N at $-\\delta_{{max}}$ as printed; "
+        f"$\\rho/2\\, l^2 X'_\\delta u^2 \\delta^2$ = {force * dm**2:+.3f} N for either sign; "
+        f"the hull drag $\\rho/2\\, l^2 X'_{{u|u|}} u^2$ is {drag:+.3f} N."
+    )
 
 
 def build() -> Section:
@@ -221,8 +288,10 @@ def build() -> Section:
     surge_d, _, yaw_d = MODEL
     eqs = [
         Equation(
-            number="3", title="WL-3 model: dimensional homogeneity",
-            printed=latex_system(PRINTED), derived=latex_system(PRINTED),
+            number="3",
+            title="WL-3 model: dimensional homogeneity",
+            printed=latex_system(PRINTED),
+            derived=latex_system(PRINTED),
             verdict="confirmed",
             note=r"""
 Every additive term of the surge and sway equations has the dimension of a force
@@ -235,8 +304,10 @@ there are no $m x_G$ terms.
 """,
         ),
         Equation(
-            number="3", title="surge drag X'_uu u^2",
-            printed=latex(surge_p.rhs), derived=latex(surge_d.rhs.subs(delta_surge, delta)),
+            number="3",
+            title="surge drag X'_uu u^2",
+            printed=latex(surge_p.rhs),
+            derived=latex(surge_d.rhs.subs(delta_surge, delta)),
             verdict="ambiguous",
             note=r"""
 (3) prints $X'_{uu} u^2$, Table 2 names the coefficient $X'_{u|u|}$. Reading taken: $u|u|$
@@ -246,7 +317,8 @@ physical if it is ever run astern.
 """,
         ),
         Equation(
-            number="3", title="surge rudder term X'_delta u^2 delta",
+            number="3",
+            title="surge rudder term X'_delta u^2 delta",
             printed=latex(C["X_delta"] * u**2 * delta),
             derived=latex(C["X_delta"] * u**2 * delta**2),
             verdict="ambiguous",
@@ -261,10 +333,12 @@ are within 15 % case by case, see the assumptions register of `sptoc reproduce`)
 vehicle, or physical studies, choose `Readings.rudder_surge = "delta-squared"`. The generated
 `wl3_rhs` takes the factor as the argument `delta_surge` $=\delta_s$; the runtime passes $\delta$
 ("printed", the default) or $\delta^2$ ("delta-squared").
-""" + _surge_rudder_numbers(),
+"""
+            + _surge_rudder_numbers(),
         ),
         Equation(
-            number="3", title="sea disturbance in (3)",
+            number="3",
+            title="sea disturbance in (3)",
             printed=latex(sp.Eq(yaw_p.lhs, yaw_p.rhs)),
             derived=latex(sp.Eq(yaw_d.lhs, yaw_d.rhs)),
             verdict="ambiguous",
@@ -298,7 +372,10 @@ offset to $\delta$ and passes $d_r = 0$.
     )
     laws = [
         Law(
-            name="wl3_rhs", args=args, outputs=outputs, equation="(1)-(3)",
+            name="wl3_rhs",
+            args=args,
+            outputs=outputs,
+            equation="(1)-(3)",
             doc="""WL-3 3-DOF model (3) with the corrected kinematics (1)-(2): state derivative.
 
 Returns (dx, dy, dpsi, du, dv, dr) in {I} (x north, y east, psi clockwise from north) and {B}.
@@ -309,7 +386,10 @@ is not clipped here (the plant clips it). SI units, radians; coefficients are th
             domain=domain,
         ),
         Law(
-            name="straight_thrust", args=(u, L, rho, C["X_uu"]), outputs=thrust, equation="(3)",
+            name="straight_thrust",
+            args=(u, L, rho, C["X_uu"]),
+            outputs=thrust,
+            equation="(3)",
             doc="""Thrust tau_u (N) that holds surge speed u (m/s) in straight running.
 
 The surge equation of (3) at v = r = delta = 0, udot = 0: the hull drag -rho/2 L^2 X'_uu u|u|.""",

@@ -47,11 +47,19 @@ def _best_rate(fn, samples: int, repeats: int) -> float:
     return samples / best
 
 
-def bench(scenario: str = "sptoc-3v", steps: int = 250_000, reference_steps: int = 20_000,
-          repeats: int = 3, jit: bool = True) -> dict:
+def bench(
+    scenario: str = "sptoc-3v",
+    steps: int = 250_000,
+    reference_steps: int = 20_000,
+    repeats: int = 3,
+    jit: bool = True,
+) -> dict:
     """Measure both paths; the keys are those of ``sptoc bench --json`` (see the module doc)."""
-    for name, val, low in (("steps", steps, 1000), ("reference_steps", reference_steps, 1000),
-                           ("repeats", repeats, 1)):
+    for name, val, low in (
+        ("steps", steps, 1000),
+        ("reference_steps", reference_steps, 1000),
+        ("repeats", repeats, 1),
+    ):
         if not (isinstance(val, int) and val >= low):
             raise InputError(f"{name} must be an integer >= {low}, got {val!r}")
     su_ref, su_fast = build(_run(scenario, reference_steps)), build(_run(scenario, steps))
@@ -79,37 +87,53 @@ def bench(scenario: str = "sptoc-3v", steps: int = 250_000, reference_steps: int
         "n_instructions": int(built.sample.n_instructions()),
         "n_parameters": int(tr.p.size),
         "nproc": os.cpu_count(),
-        "machine": {"nproc": os.cpu_count(), "arch": platform.machine(),
-                    "python": platform.python_version(), "compiler": fastpath.compiler()},
+        "machine": {
+            "nproc": os.cpu_count(),
+            "arch": platform.machine(),
+            "python": platform.python_version(),
+            "compiler": fastpath.compiler(),
+        },
     }
     if built.jit:
         vm = fastpath.compiled(tr, False, fresh=True)
         out["vm_build_s"] = vm.build_s
-        out["vm_steps_per_s"] = _best_rate(lambda: fastpath.run_fast(su_fast, jit=False), n_fast,
-                                           repeats)
+        out["vm_steps_per_s"] = _best_rate(
+            lambda: fastpath.run_fast(su_fast, jit=False), n_fast, repeats
+        )
     fast_short = fastpath.run_fast(su_ref, jit=jit)
     out["paths_max_heading_diff_rad"] = float(np.max(np.abs(fast_short.psi - ref.psi)))
     out["target"] = dict(TARGET)
-    out["target_met"] = bool(fast_rate >= TARGET["fast_steps_per_s"]
-                             and out["ratio"] >= TARGET["ratio"])
+    out["target_met"] = bool(
+        fast_rate >= TARGET["fast_steps_per_s"] and out["ratio"] >= TARGET["ratio"]
+    )
     return out
 
 
 def table(res: dict) -> str:
     """The measurement as a small human-readable table."""
-    rows = [("reference (Python floats)", f"{res['reference_steps']:,}",
-             res["reference_steps_per_s"]),
-            (f"fast ({'JIT, C' if res['jit'] else 'CasADi VM'})", f"{res['steps']:,}",
-             res["fast_steps_per_s"])]
+    rows = [
+        ("reference (Python floats)", f"{res['reference_steps']:,}", res["reference_steps_per_s"]),
+        (
+            f"fast ({'JIT, C' if res['jit'] else 'CasADi VM'})",
+            f"{res['steps']:,}",
+            res["fast_steps_per_s"],
+        ),
+    ]
     if "vm_steps_per_s" in res:
         rows.append(("fast (CasADi VM)", f"{res['steps']:,}", res["vm_steps_per_s"]))
-    lines = [f"sptoc bench: {res['scenario']}, best of {res['repeats']}, {res['nproc']} CPUs",
-             f"  {'path':<28}{'samples':>10}{'steps/s':>14}"]
+    lines = [
+        f"sptoc bench: {res['scenario']}, best of {res['repeats']}, {res['nproc']} CPUs",
+        f"  {'path':<28}{'samples':>10}{'steps/s':>14}",
+    ]
     lines += [f"  {name:<28}{n:>10}{rate:>14,.0f}" for name, n, rate in rows]
-    lines.append(f"  ratio fast/reference {res['ratio']:.1f}x   build {res['build_s']:.2f} s   "
-                 f"trace {res['trace_s'] * 1e3:.0f} ms   "
-                 f"{res['n_instructions']} instructions/sample")
+    lines.append(
+        f"  ratio fast/reference {res['ratio']:.1f}x   build {res['build_s']:.2f} s   "
+        f"trace {res['trace_s'] * 1e3:.0f} ms   "
+        f"{res['n_instructions']} instructions/sample"
+    )
     t = res["target"]
-    lines.append(f"  target >= {t['fast_steps_per_s']:,.0f} steps/s and >= {t['ratio']:g}x: "
-                 f"{'met' if res['target_met'] else 'NOT met'}")
+    lines.append(
+        f"  target >= {t['fast_steps_per_s']:,.0f} steps/s and >= {t['ratio']:g}x: "
+        f"{'met' if res['target_met'] else 'NOT met'}"
+    )
     return "\n".join(lines)

@@ -71,21 +71,21 @@ LIFTED_TYPES = (Plant, Controller, MCRESO, Design)
 class Traced:
     """A run's sample on symbols: ``step(z, p) -> (z_next, log)``, the numbers to call it with."""
 
-    step: object        # casadi.Function, SX
+    step: object  # casadi.Function, SX
     p: np.ndarray
     z0: np.ndarray
-    key: str            # sha256 of the C source of ``step``
+    key: str  # sha256 of the C source of ``step``
 
 
 @dataclass(frozen=True)
 class Compiled:
     """The rollout of one sample program, shared by every run with the same ``Traced.key``."""
 
-    hoist: object       # casadi.Function p -> q, the parameter-only parts of the sample
-    sample: object      # casadi.Function (z, q) -> (z_next, log), SX: the sample rolled out
-    roll: object        # casadi.Function (z0, q over CHUNK samples) -> (Z, LOG)
-    jit: bool           # compiled C (True) or the CasADi VM (False)
-    build_s: float      # time to build it (hoisting, mapaccum and the C compilation)
+    hoist: object  # casadi.Function p -> q, the parameter-only parts of the sample
+    sample: object  # casadi.Function (z, q) -> (z_next, log), SX: the sample rolled out
+    roll: object  # casadi.Function (z0, q over CHUNK samples) -> (Z, LOG)
+    jit: bool  # compiled C (True) or the CasADi VM (False)
+    build_s: float  # time to build it (hoisting, mapaccum and the C compilation)
 
 
 _CACHE: dict[tuple[str, bool], Compiled] = {}
@@ -128,7 +128,8 @@ def trace(su) -> Traced:
     plant, ctrl = par.lift(su.plant), par.lift(su.controller)
     k_dist = su.n + 1 if su.k_dist is None else su.k_dist
     k_step, k_dist, psi0, psi_target, dist_on, ts = (
-        par(v) for v in (su.k_step, k_dist, su.psi0, su.psi_target, su.dist_r, su.ts))
+        par(v) for v in (su.k_step, k_dist, su.psi0, su.psi_target, su.dist_r, su.ts)
+    )
     rate = None if su.rate_step is None else par(su.rate_step)
 
     x0 = su.plant.initial_state(su.psi0, su.r0)
@@ -138,10 +139,24 @@ def trace(su) -> Traced:
     x, cs = tuple(z[i] for i in range(nx)), tuple(z[nx + i] for i in range(nc))
     rudder, psi_s0_prev, k = z[nx + nc], z[nx + nc + 1], z[nx + nc + 2]
 
-    psi_d, psi_s0, dist = schedule(C, k, k_step, k_dist, psi0, psi_target, x[plant.HEADING],
-                                   psi_s0_prev, dist_on)
-    x1, cs1, d, sig = sample(C, plant, ctrl, x, cs, rudder, k * ts, psi_d, psi_s0, dist, rate,
-                             ts / su.substeps, su.substeps)
+    psi_d, psi_s0, dist = schedule(
+        C, k, k_step, k_dist, psi0, psi_target, x[plant.HEADING], psi_s0_prev, dist_on
+    )
+    x1, cs1, d, sig = sample(
+        C,
+        plant,
+        ctrl,
+        x,
+        cs,
+        rudder,
+        k * ts,
+        psi_d,
+        psi_s0,
+        dist,
+        rate,
+        ts / su.substeps,
+        su.substeps,
+    )
     z1 = ca.vertcat(*x1, *cs1, d, psi_s0, k + 1)
     log = ca.vertcat(x[plant.HEADING], x[plant.RATE], d, plant.surge(x), psi_d, *sig)
     if log.numel() != len(LOG_ROWS) + len(ctrl.signal_names):
@@ -189,8 +204,9 @@ def compiled(tr: Traced, jit: bool = True, fresh: bool = False) -> Compiled:
         return hit
     start = time.perf_counter()
     z, p = ca.SX.sym("z", tr.z0.size), ca.SX.sym("p", tr.p.size)
-    (z1, log), qs, q_of_p = ca.extract_parametric(ca.cse(list(tr.step(z, p))), p,
-                                                  {"extract_trivial": True})
+    (z1, log), qs, q_of_p = ca.extract_parametric(
+        ca.cse(list(tr.step(z, p))), p, {"extract_trivial": True}
+    )
     q = ca.vertcat(*qs)
     hoist = ca.Function("sptoc_hoist", [p], [ca.vertcat(*q_of_p)])
     sample_q = ca.Function("sptoc_sample_q", [z, q], [z1, log])
@@ -202,8 +218,11 @@ def compiled(tr: Traced, jit: bool = True, fresh: bool = False) -> Compiled:
                 roll = _compile(roll, Path(tmp))
             used_jit = True
         except (OSError, RuntimeError) as exc:
-            warnings.warn(f"sptoc fast path: JIT compilation failed ({exc}); running the CasADi VM",
-                          RuntimeWarning, stacklevel=2)
+            warnings.warn(
+                f"sptoc fast path: JIT compilation failed ({exc}); running the CasADi VM",
+                RuntimeWarning,
+                stacklevel=2,
+            )
     out = Compiled(hoist, sample_q, roll, used_jit, time.perf_counter() - start)
     _CACHE[(tr.key, jit)] = out
     return out
@@ -223,7 +242,7 @@ def rollout(tr: Traced, fn: Compiled, n1: int, progress=None) -> np.ndarray:
     buf.set_arg(1, memoryview(qb))
     buf.set_res(0, memoryview(Z))
     for c in range(chunks):
-        buf.set_res(1, memoryview(logs[c * CHUNK:(c + 1) * CHUNK]))
+        buf.set_res(1, memoryview(logs[c * CHUNK : (c + 1) * CHUNK]))
         call()
         zin[:] = Z[-1]
         if progress is not None:
@@ -239,11 +258,22 @@ def run_fast(su, progress=None, jit: bool = True) -> Result:
     rows = dict(zip(LOG_ROWS, log, strict=False))
     signals = {name: log[len(LOG_ROWS) + i] for i, name in enumerate(su.controller.signal_names)}
     return Result(
-        scenario=su.scenario, t=np.arange(su.n + 1) * su.ts, psi=rows["psi"], r=rows["r"],
-        delta=rows["delta"], u=rows["u"], psi_d=rows["psi_d"], signals=signals,
-        plant=dict(su.plant.describe(), controller=su.controller.name), step=su.step,
-        k_step=su.k_step, k_end=su.k_end, k_dist=su.k_dist, path="fast",
-        elapsed_s=time.perf_counter() - start)
+        scenario=su.scenario,
+        t=np.arange(su.n + 1) * su.ts,
+        psi=rows["psi"],
+        r=rows["r"],
+        delta=rows["delta"],
+        u=rows["u"],
+        psi_d=rows["psi_d"],
+        signals=signals,
+        plant=dict(su.plant.describe(), controller=su.controller.name),
+        step=su.step,
+        k_step=su.k_step,
+        k_end=su.k_end,
+        k_dist=su.k_dist,
+        path="fast",
+        elapsed_s=time.perf_counter() - start,
+    )
 
 
 def simulate_fast(scenario: Scenario, progress=None, jit: bool = True) -> Result:

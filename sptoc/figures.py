@@ -77,8 +77,11 @@ def describe(fig) -> dict:
     return {
         "title": fig._suptitle.get_text() if fig._suptitle else "",
         "panels": [
-            {"title": ax.get_title(loc="left") or ax.get_title(), "xlabel": ax.get_xlabel(),
-             "ylabel": ax.get_ylabel()}
+            {
+                "title": ax.get_title(loc="left") or ax.get_title(),
+                "xlabel": ax.get_xlabel(),
+                "ylabel": ax.get_ylabel(),
+            }
             for ax in axes
         ],
     }

@@ -26,8 +26,9 @@ def _coefficients(vehicle, law) -> dict[str, float]:
     names = list(inspect.signature(law).parameters)[2:]
     missing = [n for n in names if n not in vehicle.coeffs]
     if missing:
-        raise InputError(f"vehicle {vehicle.name!r} has no coefficient {missing[0]} "
-                         f"(needed by {law.__name__})")
+        raise InputError(
+            f"vehicle {vehicle.name!r} has no coefficient {missing[0]} (needed by {law.__name__})"
+        )
     out = {n: vehicle.coeffs[n] for n in names}
     for n, x in out.items():
         if not math.isfinite(x):
@@ -37,12 +38,14 @@ def _coefficients(vehicle, law) -> dict[str, float]:
 
 def _evaluate(law, vehicle, u, degenerate: str):
     """Call a generated law with the vehicle's coefficients; bad numbers become InputError."""
-    coeffs = _coefficients(vehicle, law)   # outside the try: InputError is a ValueError
+    coeffs = _coefficients(vehicle, law)  # outside the try: InputError is a ValueError
     try:
         return law(FLOAT, u, **coeffs)
     except ZeroDivisionError:
-        raise InputError(f"vehicle {vehicle.name!r}: {law.__name__} at u = {u:g} m/s is degenerate "
-                         f"({degenerate}); check the vehicle's coefficients") from None
+        raise InputError(
+            f"vehicle {vehicle.name!r}: {law.__name__} at u = {u:g} m/s is degenerate "
+            f"({degenerate}); check the vehicle's coefficients"
+        ) from None
     except ValueError:  # math.sqrt of a negative discriminant (nomoto_sway_yaw)
         raise InputError(
             f"vehicle {vehicle.name!r}: the sway-yaw linearisation at u = {u:g} m/s has complex "
@@ -52,8 +55,10 @@ def _evaluate(law, vehicle, u, degenerate: str):
 
 def check_speed(u) -> float:
     if isinstance(u, bool) or not isinstance(u, numbers.Real) or not math.isfinite(u) or u <= 0:
-        raise InputError(f"surge speed must be a positive finite number of m/s, got {u!r} "
-                         "(the Nomoto time constants are infinite at u <= 0)")
+        raise InputError(
+            f"surge speed must be a positive finite number of m/s, got {u!r} "
+            "(the Nomoto time constants are infinite at u <= 0)"
+        )
     return float(u)
 
 
@@ -65,12 +70,23 @@ def nomoto_params(vehicle, u: float) -> dict[str, float]:
     """
     u = check_speed(u)
     K_s, T_s = _evaluate(laws.nomoto_simplified, vehicle, u, "N'_r = 0: the yaw has no damping")
-    K, T1, T2, T3, T = _evaluate(laws.nomoto_sway_yaw, vehicle, u,
-                                 "C_H = 0 or C_N = 0 in (5): no static yaw-rate gain")
-    out = {"u_m_s": u, "K_simplified": K_s, "T_simplified": T_s, "K_sway_yaw": K,
-           "T_sway_yaw": T, "T1": T1, "T2": T2, "T3": T3}
+    K, T1, T2, T3, T = _evaluate(
+        laws.nomoto_sway_yaw, vehicle, u, "C_H = 0 or C_N = 0 in (5): no static yaw-rate gain"
+    )
+    out = {
+        "u_m_s": u,
+        "K_simplified": K_s,
+        "T_simplified": T_s,
+        "K_sway_yaw": K,
+        "T_sway_yaw": T,
+        "T1": T1,
+        "T2": T2,
+        "T3": T3,
+    }
     bad = [k for k, x in out.items() if not math.isfinite(x)]
     if bad:
-        raise InputError(f"vehicle {vehicle.name!r}: {bad[0]} is not finite at u = {u:g} m/s; "
-                         "check the vehicle's coefficients")
+        raise InputError(
+            f"vehicle {vehicle.name!r}: {bad[0]} is not finite at u = {u:g} m/s; "
+            "check the vehicle's coefficients"
+        )
     return out

@@ -148,12 +148,17 @@ def _record(cls, data: dict, name: str, sources: dict):
 def _rules(data: dict, name: str, sources: dict) -> RuleTable:
     section = data.get(name, {})
     cells = section.get("cells")
-    if not section.get("source") or not isinstance(cells, list) or len(cells) != 5 or any(
-            not isinstance(row, list) or len(row) != 5 for row in cells):
+    if (
+        not section.get("source")
+        or not isinstance(cells, list)
+        or len(cells) != 5
+        or any(not isinstance(row, list) or len(row) != 5 for row in cells)
+    ):
         raise PaperDataError(f"paper.toml: [{name}] needs a source and 5 x 5 cells")
     sources[f"[{name}] cells"] = section["source"]
-    return tuple(tuple(None if c == "" else _number(f"[{name}] cells", c) for c in row)
-                 for row in cells)
+    return tuple(
+        tuple(None if c == "" else _number(f"[{name}] cells", c) for c in row) for row in cells
+    )
 
 
 def parse(data: dict) -> Paper:
@@ -169,13 +174,19 @@ def parse(data: dict) -> Paper:
         table8.update({(controller, v): t for v, t in zip(cases.volts, times, strict=True)})
     fz = _record(Fuzzy, data, "fuzzy", src)
     return Paper(
-        title=data["paper"]["title"], cases=cases,
+        title=data["paper"]["title"],
+        cases=cases,
         nomoto38=_record(Nomoto38, data, "nomoto38", src),
         toc_nomoto=_record(TocNomoto, data, "toc_nomoto", src),
-        stop39=_record(Stop39, data, "stop39", src), fuzzy=fz,
-        table4_pd=_rules(data, "table4", src), table5_rt=_rules(data, "table5", src),
-        table6=_record(Table6, data, "table6", src), table7=_record(Table7, data, "table7", src),
-        table8=table8, sources=src)
+        stop39=_record(Stop39, data, "stop39", src),
+        fuzzy=fz,
+        table4_pd=_rules(data, "table4", src),
+        table5_rt=_rules(data, "table5", src),
+        table6=_record(Table6, data, "table6", src),
+        table7=_record(Table7, data, "table7", src),
+        table8=table8,
+        sources=src,
+    )
 
 
 @cache

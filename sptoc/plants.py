@@ -39,8 +39,9 @@ def nominal_nomoto(vehicle, u: float | None = None) -> tuple[float, float]:
     """(K, T) of the simplified Nomoto form (38) at speed ``u`` (default: the vehicle's u0)."""
     c = vehicle.coeffs
     u = vehicle.u0 if u is None else u
-    return nomoto_laws.nomoto_simplified(O.FLOAT, u, c["L"], c["Iz"], c["rho"], c["N_rdot"],
-                                         c["N_r"], c["N_delta"])
+    return nomoto_laws.nomoto_simplified(
+        O.FLOAT, u, c["L"], c["Iz"], c["rho"], c["N_rdot"], c["N_r"], c["N_delta"]
+    )
 
 
 class Plant:
@@ -94,8 +95,14 @@ class Plant:
 
     def describe(self) -> dict:
         """The plant's parameters, SI units (for a result's inputs)."""
-        return {"plant": self.name, "speed_m_s": self.speed, "K_1_s": self.K, "T_s": self.T,
-                "b_1_s2": self.b_nominal, "delta_max_rad": self.delta_max}
+        return {
+            "plant": self.name,
+            "speed_m_s": self.speed,
+            "K_1_s": self.K,
+            "T_s": self.T,
+            "b_1_s2": self.b_nominal,
+            "delta_max_rad": self.delta_max,
+        }
 
 
 class NomotoPlant(Plant):
@@ -109,8 +116,9 @@ class NomotoPlant(Plant):
     state_names = ("psi", "r")
     HEADING, RATE = 0, 1
 
-    def __init__(self, K: float, T: float, delta_max: float, speed: float = 1.0,
-                 readings: Readings = PAPER):
+    def __init__(
+        self, K: float, T: float, delta_max: float, speed: float = 1.0, readings: Readings = PAPER
+    ):
         super().__init__(readings)
         for what, val in (("K", K), ("T", T), ("delta_max", delta_max), ("speed", speed)):
             if not (math.isfinite(val) and val > 0):
@@ -141,8 +149,9 @@ class WL3Plant(Plant):
     state_names = ("x", "y", "psi", "u", "v", "r")
     HEADING, RATE = 2, 5
 
-    def __init__(self, vehicle, volt: float, readings: Readings = PAPER,
-                 speed: float | None = None):
+    def __init__(
+        self, vehicle, volt: float, readings: Readings = PAPER, speed: float | None = None
+    ):
         super().__init__(readings)
         if speed is None:
             speed = vehicle.propeller.speed(volt)  # InputError outside the propeller's range
@@ -158,9 +167,9 @@ class WL3Plant(Plant):
         # The coefficients are passed positionally after the state arguments, in the law's order.
         params = list(inspect.signature(wl3_model.wl3_rhs).parameters)[1:]
         state_args = ("psi", "u", "v", "r", "delta", "delta_surge", "tau_u", "dist_r")
-        if tuple(params[:len(state_args)]) != state_args:
-            raise RuntimeError(f"wl3_rhs arguments changed: {params[:len(state_args)]}")
-        self._coeffs = tuple(c[name] for name in params[len(state_args):])
+        if tuple(params[: len(state_args)]) != state_args:
+            raise RuntimeError(f"wl3_rhs arguments changed: {params[: len(state_args)]}")
+        self._coeffs = tuple(c[name] for name in params[len(state_args) :])
         self._squared = readings.rudder_surge == "delta-squared"
 
     def hold(self, ops, delta, dist_r):
@@ -178,12 +187,20 @@ class WL3Plant(Plant):
         return x[3]
 
     def describe(self) -> dict:
-        return dict(super().describe(), volt=self.volt, tau_u_N=self.tau_u,
-                    vehicle=self.vehicle.name)
+        return dict(
+            super().describe(), volt=self.volt, tau_u_N=self.tau_u, vehicle=self.vehicle.name
+        )
 
 
-def make_plant(name: str, vehicle, volt: float, readings: Readings = PAPER, K: float | None = None,
-               T: float | None = None, speed: float | None = None) -> Plant:
+def make_plant(
+    name: str,
+    vehicle,
+    volt: float,
+    readings: Readings = PAPER,
+    K: float | None = None,
+    T: float | None = None,
+    speed: float | None = None,
+) -> Plant:
     """A plant by name. Nomoto: K, T from (38) at ``speed`` (default: the propeller's speed at
     ``volt``) unless given. WL-3: the propeller at ``volt`` (or the steady ``speed``)."""
     if name == "nomoto":
@@ -192,11 +209,13 @@ def make_plant(name: str, vehicle, volt: float, readings: Readings = PAPER, K: f
         elif not (math.isfinite(speed) and speed > 0):
             raise InputError(f"Nomoto plant: the speed must be positive, got {speed!r} m/s")
         K_v, T_v = nominal_nomoto(vehicle, speed)
-        return NomotoPlant(K_v if K is None else K, T_v if T is None else T, vehicle.delta_max,
-                           speed, readings)
+        return NomotoPlant(
+            K_v if K is None else K, T_v if T is None else T, vehicle.delta_max, speed, readings
+        )
     if name == "wl3":
         if K is not None or T is not None:
-            raise InputError("the WL-3 plant takes its dynamics from the vehicle file; "
-                             "K and T are for 'nomoto'")
+            raise InputError(
+                "the WL-3 plant takes its dynamics from the vehicle file; K and T are for 'nomoto'"
+            )
         return WL3Plant(vehicle, volt, readings, speed)
     raise InputError(f"unknown plant {name!r}; choose one of: {', '.join(PLANTS)}")

@@ -190,8 +190,12 @@ def parameter_tables(vehicle) -> dict:
         scaled.append(row)
     c = vehicle.coeffs
     return {
-        "table3": {"X_delta": c["X_delta"], "Y_delta": c["Y_delta"], "N_delta": c["N_delta"],
-                   "delta_max_deg": deg(vehicle.delta_max)},
+        "table3": {
+            "X_delta": c["X_delta"],
+            "Y_delta": c["Y_delta"],
+            "N_delta": c["N_delta"],
+            "delta_max_deg": deg(vehicle.delta_max),
+        },
         "table6": dict(TABLE6),
         "table7": dict(TABLE7),
         "b0": b0,
@@ -202,22 +206,31 @@ def parameter_tables(vehicle) -> dict:
 
 def tables_markdown(t: dict) -> str:
     t3, t6, t7 = t["table3"], t["table6"], t["table7"]
-    out = ["| Table 3 | X'_delta | Y'_delta | N'_delta | delta_max |", "|---|---|---|---|---|",
-           f"| WL-3 | {t3['X_delta']:.4g} | {t3['Y_delta']:.4g} | {t3['N_delta']:.4g} | "
-           f"{t3['delta_max_deg']:g} deg |", "",
-           "Table 6 (MC-ADRC, and the MC-RESO of SPTOC): "
-           + ", ".join(f"{k} = {v:g}" for k, v in t6.items()) + ".",
-           "Table 7 (SPTOC): " + ", ".join(f"{k} = {v:g}" for k, v in t7.items()) + ".",
-           f"b0 = K0/T0 = {t['b0']:.4f} 1/s^2, T0 = {t['T0_s']:.4f} s (38).", "",
-           "Scaled as used (29), (36) (the 3 V runs use u0; 1 V and 5 V self-tune on the "
-           "measured speed):", "",
-           "| volt | u (m/s) | b~ | T~ (s) | MC-ADRC kp | kd | SPTOC kp | kd | r_max (deg/s) |",
-           "|---|---|---|---|---|---|---|---|---|"]
+    out = [
+        "| Table 3 | X'_delta | Y'_delta | N'_delta | delta_max |",
+        "|---|---|---|---|---|",
+        f"| WL-3 | {t3['X_delta']:.4g} | {t3['Y_delta']:.4g} | {t3['N_delta']:.4g} | "
+        f"{t3['delta_max_deg']:g} deg |",
+        "",
+        "Table 6 (MC-ADRC, and the MC-RESO of SPTOC): "
+        + ", ".join(f"{k} = {v:g}" for k, v in t6.items())
+        + ".",
+        "Table 7 (SPTOC): " + ", ".join(f"{k} = {v:g}" for k, v in t7.items()) + ".",
+        f"b0 = K0/T0 = {t['b0']:.4f} 1/s^2, T0 = {t['T0_s']:.4f} s (38).",
+        "",
+        "Scaled as used (29), (36) (the 3 V runs use u0; 1 V and 5 V self-tune on the "
+        "measured speed):",
+        "",
+        "| volt | u (m/s) | b~ | T~ (s) | MC-ADRC kp | kd | SPTOC kp | kd | r_max (deg/s) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in t["scaled"]:
         a, s = r["mc-adrc"], r["sptoc"]
-        out.append(f"| {r['volt']:g} V | {r['u_m_s']:.3f} | {a['b']:.4f} | {a['T_s']:.4f} | "
-                   f"{a['kp']:.3f} | "
-                   f"{a['kd']:.3f} | {s['kp']:.3f} | {s['kd']:.3f} | {s['r_max_deg_s']:.3f} |")
+        out.append(
+            f"| {r['volt']:g} V | {r['u_m_s']:.3f} | {a['b']:.4f} | {a['T_s']:.4f} | "
+            f"{a['kp']:.3f} | "
+            f"{a['kd']:.3f} | {s['kp']:.3f} | {s['kd']:.3f} | {s['r_max_deg_s']:.3f} |"
+        )
     return "\n".join(out)
 
 

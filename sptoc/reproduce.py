@@ -148,8 +148,10 @@ def vehicle_alternatives(tmp: Path) -> dict[str, dict]:
                 tmp,
                 "exact-knot",
                 (r"^u0 = \{ value = 1\.04,(.*)$", rf"u0 = {{ value = {2 * knot!r},\1"),
-                (r"^speed_m_s = \[0\.52, 1\.04, 2\.08\]",
-                 f"speed_m_s = [{knot!r}, {2 * knot!r}, {4 * knot!r}]"),
+                (
+                    r"^speed_m_s = \[0\.52, 1\.04, 2\.08\]",
+                    f"speed_m_s = [{knot!r}, {2 * knot!r}, {4 * knot!r}]",
+                ),
             ),
         },
         "propeller_1v": {

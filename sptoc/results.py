@@ -23,8 +23,12 @@ from sptoc.scenarios import Scenario
 from sptoc.units import deg
 
 #: Units of the controllers' signals: (CSV/JSON suffix, SI -> report conversion).
-SIGNAL_UNITS = {"r_hat": ("deg_s", deg), "f_hat": ("deg_s2", deg), "w_pd": ("", None),
-                "w_rt": ("", None)}
+SIGNAL_UNITS = {
+    "r_hat": ("deg_s", deg),
+    "f_hat": ("deg_s2", deg),
+    "w_pd": ("", None),
+    "w_rt": ("", None),
+}
 
 
 @dataclass
@@ -61,15 +65,19 @@ class Result:
         why = {}
         adj = M.adjusting_time(t, err, band, t_step)
         if adj is None:
-            why["adjusting_time_s"] = (f"|psi - psi_d| is above 2 % of the step at the end of "
-                                       f"the step window (t = {t_end:g} s): no settling in the run")
+            why["adjusting_time_s"] = (
+                f"|psi - psi_d| is above 2 % of the step at the end of "
+                f"the step window (t = {t_end:g} s): no settling in the run"
+            )
         rev_t, rev_k = M.first_reversal(t, d, t_step)
         if rev_t is None:
             why["first_reversal_s"] = "the rudder never changes sign after the step"
         rest = M.settle_to_rest(t, err, r, band, t_step)
         if rest is None:
-            why["settle_to_rest_s"] = (f"heading or yaw rate outside its 2 % band at the end of "
-                                       f"the step window (t = {t_end:g} s)")
+            why["settle_to_rest_s"] = (
+                f"heading or yaw rate outside its 2 % band at the end of "
+                f"the step window (t = {t_end:g} s)"
+            )
         out = {
             "adjusting_time_s": adj,
             "overshoot_deg": deg(M.overshoot(err, np.sign(step))),
@@ -85,7 +93,7 @@ class Result:
             for key in ("first_reversal_psi_e_deg", "first_reversal_r_deg_s"):
                 why[key] = why["first_reversal_s"]
         if self.k_dist is not None:
-            after = M.heading_error(self.psi[self.k_dist:], self.psi_d[self.k_dist:])
+            after = M.heading_error(self.psi[self.k_dist :], self.psi_d[self.k_dist :])
             out["disturbance_peak_deg"] = deg(M.disturbance_peak(after))
         else:
             why["disturbance_peak_deg"] = "no disturbance in the run"
@@ -108,8 +116,14 @@ class Result:
 
     def columns(self) -> dict[str, np.ndarray]:
         """Report columns (degrees), name -> array, in CSV order."""
-        cols = {"t_s": self.t, "psi_deg": deg(self.psi), "psi_d_deg": deg(self.psi_d),
-                "r_deg_s": deg(self.r), "delta_deg": deg(self.delta), "u_m_s": self.u}
+        cols = {
+            "t_s": self.t,
+            "psi_deg": deg(self.psi),
+            "psi_d_deg": deg(self.psi_d),
+            "r_deg_s": deg(self.r),
+            "delta_deg": deg(self.delta),
+            "u_m_s": self.u,
+        }
         for name, arr in self.signals.items():
             suffix, conv = SIGNAL_UNITS.get(name, ("", None))
             cols[f"{name}_{suffix}" if suffix else name] = conv(arr) if conv else arr
@@ -124,6 +138,14 @@ class Result:
     def to_npz(self, path) -> None:
         """SI arrays plus the JSON summary under ``meta``."""
         Path(path).parent.mkdir(parents=True, exist_ok=True)
-        np.savez_compressed(path, t=self.t, psi=self.psi, r=self.r, delta=self.delta, u=self.u,
-                            psi_d=self.psi_d, **{f"signal_{k}": v for k, v in self.signals.items()},
-                            meta=np.array(json.dumps(self.to_json_dict(), allow_nan=False)))
+        np.savez_compressed(
+            path,
+            t=self.t,
+            psi=self.psi,
+            r=self.r,
+            delta=self.delta,
+            u=self.u,
+            psi_d=self.psi_d,
+            **{f"signal_{k}": v for k, v in self.signals.items()},
+            meta=np.array(json.dumps(self.to_json_dict(), allow_nan=False)),
+        )

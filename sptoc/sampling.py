@@ -38,8 +38,12 @@ def rk4(ops, f, x, held, h):
     k3 = f(ops, [a + hh * b for a, b in zip(x, k2, strict=True)], held)
     k4 = f(ops, [a + h * b for a, b in zip(x, k3, strict=True)], held)
     h6 = h / 6.0
-    return tuple([a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
-                  for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4, strict=True)])
+    return tuple(
+        [
+            a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
+            for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4, strict=True)
+        ]
+    )
 
 
 def sample(ops, plant, controller, x, cs, rudder, t, psi_d, psi_s0, dist, rate_step, h, substeps):
@@ -50,8 +54,9 @@ def sample(ops, plant, controller, x, cs, rudder, t, psi_d, psi_s0, dist, rate_s
     sample (rad; None: no limit), ``h`` = Ts / substeps. ``delta`` is the rudder applied over
     [t_k, t_k+1) and ``signals`` the controller's signals at t_k.
     """
-    cs, d, sig = controller.step(ops, cs, t, x[plant.HEADING], plant.surge(x), psi_d, psi_s0,
-                                 x[plant.RATE])
+    cs, d, sig = controller.step(
+        ops, cs, t, x[plant.HEADING], plant.surge(x), psi_d, psi_s0, x[plant.RATE]
+    )
     if rate_step is not None:
         d = rudder + scaling.sat(ops, d - rudder, rate_step)
     d = scaling.sat(ops, d, plant.delta_max)

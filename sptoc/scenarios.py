@@ -31,28 +31,28 @@ PLANT_NAMES = ("nomoto", "wl3")
 @dataclass(frozen=True)
 class Scenario:
     name: str = "custom"
-    plant: str = "wl3"                 # "nomoto" | "wl3"
-    controller: str = "sptoc"          # "toc" | "rtoc" | "mc-adrc" | "sptoc"
-    vehicle: str = "wl3"               # bundled vehicle name or path to a vehicle TOML file
-    volt: float = 3.0                  # propeller input voltage (V)
-    speed_m_s: float | None = None     # overrides the propeller: steady surge speed (m/s)
-    step_deg: float = 30.0             # setpoint change psi_d - psi0 (deg), wrapped to (-180, 180]
-    t_step: float = 0.0                # time of the setpoint change (s)
-    psi0_deg: float = 0.0              # initial heading (deg)
-    r0_deg_s: float = 0.0              # initial yaw rate (deg/s); the paper's runs start at rest
-    duration: float = 30.0             # end of the run (s)
-    ts: float = 1e-3                   # controller sample time (s); the rudder is held over it
-    substeps: int = 1                  # RK4 steps of the plant per sample
-    disturbance: bool = False          # tau_rd = b (dist_deg) for t >= dist_t (Sec. IV)
+    plant: str = "wl3"  # "nomoto" | "wl3"
+    controller: str = "sptoc"  # "toc" | "rtoc" | "mc-adrc" | "sptoc"
+    vehicle: str = "wl3"  # bundled vehicle name or path to a vehicle TOML file
+    volt: float = 3.0  # propeller input voltage (V)
+    speed_m_s: float | None = None  # overrides the propeller: steady surge speed (m/s)
+    step_deg: float = 30.0  # setpoint change psi_d - psi0 (deg), wrapped to (-180, 180]
+    t_step: float = 0.0  # time of the setpoint change (s)
+    psi0_deg: float = 0.0  # initial heading (deg)
+    r0_deg_s: float = 0.0  # initial yaw rate (deg/s); the paper's runs start at rest
+    duration: float = 30.0  # end of the run (s)
+    ts: float = 1e-3  # controller sample time (s); the rudder is held over it
+    substeps: int = 1  # RK4 steps of the plant per sample
+    disturbance: bool = False  # tau_rd = b (dist_deg) for t >= dist_t (Sec. IV)
     dist_t: float = 150.0
     dist_deg: float = -5.0
-    b_scale: float = 1.0               # controller's b~ = b_scale b0 (perturbation, Sec. IV-B)
-    T_scale: float = 1.0               # controller's T~ = T_scale T0
-    self_tuning: bool = False          # schedule the controller on the measured speed (29), (36)
+    b_scale: float = 1.0  # controller's b~ = b_scale b0 (perturbation, Sec. IV-B)
+    T_scale: float = 1.0  # controller's T~ = T_scale T0
+    self_tuning: bool = False  # schedule the controller on the measured speed (29), (36)
     readings: Readings = PAPER
     rudder_rate_max_deg_s: float | None = None  # rudder rate limit (deg/s); None = none (paper)
-    sweep: tuple[dict, ...] = ()       # overrides, one dict per run of a multi-run case
-    label: str = ""                    # what distinguishes this run within its sweep
+    sweep: tuple[dict, ...] = ()  # overrides, one dict per run of a multi-run case
+    label: str = ""  # what distinguishes this run within its sweep
     description: str = ""
 
     def with_(self, **overrides) -> Scenario:
@@ -71,36 +71,58 @@ class Scenario:
         """Raise InputError on values no run can have (the plant-dependent checks are in
         :func:`sptoc.simulation.build`: the propeller's range and Ts against the plant's T)."""
         if self.plant not in PLANT_NAMES:
-            raise InputError(f"unknown plant {self.plant!r}; choose one of: "
-                             f"{', '.join(PLANT_NAMES)}")
+            raise InputError(
+                f"unknown plant {self.plant!r}; choose one of: {', '.join(PLANT_NAMES)}"
+            )
         if self.controller not in CONTROLLER_NAMES:
-            raise InputError(f"unknown controller {self.controller!r}; choose one of: "
-                             f"{', '.join(CONTROLLER_NAMES)}")
-        _finite(self, "volt", "step_deg", "t_step", "psi0_deg", "r0_deg_s", "duration", "ts",
-                "dist_t", "dist_deg", "b_scale", "T_scale")
+            raise InputError(
+                f"unknown controller {self.controller!r}; choose one of: "
+                f"{', '.join(CONTROLLER_NAMES)}"
+            )
+        _finite(
+            self,
+            "volt",
+            "step_deg",
+            "t_step",
+            "psi0_deg",
+            "r0_deg_s",
+            "duration",
+            "ts",
+            "dist_t",
+            "dist_deg",
+            "b_scale",
+            "T_scale",
+        )
         step = math.remainder(self.step_deg, 360.0)
         if step == 0.0:
-            raise InputError(f"the heading step must not be 0 deg (modulo 360), "
-                             f"got {self.step_deg!r}")
+            raise InputError(
+                f"the heading step must not be 0 deg (modulo 360), got {self.step_deg!r}"
+            )
         if self.ts <= 0:
             raise InputError(f"the sample time Ts must be positive, got {self.ts!r} s")
         if not (isinstance(self.substeps, int) and self.substeps >= 1):
             raise InputError(f"substeps must be an integer >= 1, got {self.substeps!r}")
         if self.t_step < 0 or self.duration <= self.t_step:
-            raise InputError(f"need 0 <= t_step < duration, got t_step={self.t_step!r} s, "
-                             f"duration={self.duration!r} s")
+            raise InputError(
+                f"need 0 <= t_step < duration, got t_step={self.t_step!r} s, "
+                f"duration={self.duration!r} s"
+            )
         if self.ts > self.duration - self.t_step:
             raise InputError(f"Ts = {self.ts!r} s is longer than the run after the step")
         if self.speed_m_s is not None and not (
-                math.isfinite(self.speed_m_s) and self.speed_m_s > 0):
+            math.isfinite(self.speed_m_s) and self.speed_m_s > 0
+        ):
             raise InputError(f"the speed must be positive, got {self.speed_m_s!r} m/s")
         if self.b_scale <= 0 or self.T_scale <= 0:
-            raise InputError("b_scale and T_scale must be positive "
-                             "(they scale the controller's b~, T~)")
+            raise InputError(
+                "b_scale and T_scale must be positive (they scale the controller's b~, T~)"
+            )
         if self.rudder_rate_max_deg_s is not None and not (
-                math.isfinite(self.rudder_rate_max_deg_s) and self.rudder_rate_max_deg_s > 0):
-            raise InputError(f"the rudder rate limit must be positive, "
-                             f"got {self.rudder_rate_max_deg_s!r} deg/s")
+            math.isfinite(self.rudder_rate_max_deg_s) and self.rudder_rate_max_deg_s > 0
+        ):
+            raise InputError(
+                f"the rudder rate limit must be positive, got {self.rudder_rate_max_deg_s!r} deg/s"
+            )
         return self
 
     def to_dict(self) -> dict:
@@ -126,8 +148,10 @@ def _label(overrides: dict) -> str:
 def _perturbations(*fractions: float) -> tuple[dict, ...]:
     out: list[dict] = [{}]
     for sign in (-1.0, 1.0):
-        out += [{"b_scale": round(1 + sign * f, 6), "T_scale": round(1 + sign * f, 6)}
-                for f in fractions]
+        out += [
+            {"b_scale": round(1 + sign * f, 6), "T_scale": round(1 + sign * f, 6)}
+            for f in fractions
+        ]
     return tuple(out)
 
 
@@ -135,42 +159,91 @@ _WL3 = Scenario(plant="wl3", t_step=100.0, duration=200.0, disturbance=True)
 _BESIDE_MCADRC = ({}, {"controller": "mc-adrc"})
 
 SCENARIOS: dict[str, Scenario] = {
-    s.name: s for s in (
-        Scenario(name="toc-nomoto", plant="nomoto", controller="toc", step_deg=30.0, t_step=50.0,
-                 duration=60.0, description="Sec. IV-A, Fig. 11: TOC (17)+(39) on the Nomoto model "
-                 "(K0, T0 from (38)), 0 -> 30 deg at 50 s, Ts = 1 ms"),
-        _WL3.with_(name="mcadrc-3v", controller="mc-adrc", step_deg=3.0,
-                   description="Sec. IV-B case 1, Fig. 12: MC-ADRC on WL-3 at 3 V, 3 deg at 100 s, "
-                   "disturbance from 150 s, b~ = b0, T~ = T0"),
-        _WL3.with_(name="mcadrc-perturbed", controller="mc-adrc", step_deg=3.0,
-                   sweep=({}, {"b_scale": 0.7, "T_scale": 0.7}, {"b_scale": 1.3, "T_scale": 1.3}),
-                   description="Sec. IV-B case 1, Fig. 12: as mcadrc-3v with b~, T~ scaled by "
-                   "0.7 and 1.3"),
-        _WL3.with_(name="mcadrc-selftuning", controller="mc-adrc", step_deg=3.0, volt=1.0,
-                   self_tuning=True, sweep=({"volt": 1.0}, {"volt": 5.0}),
-                   description="Sec. IV-B case 2, Fig. 13: self-tuning MC-ADRC (29) at 1 V and "
-                   "5 V, 3 deg step"),
-        _WL3.with_(name="sptoc-3v", controller="sptoc", sweep=_BESIDE_MCADRC,
-                   description="Sec. IV-C case 1, Fig. 14: SPTOC (MC-ADRC beside it) at 3 V, "
-                   "30 deg at 100 s, disturbance from 150 s"),
-        _WL3.with_(name="sptoc-perturbed", controller="sptoc", sweep=_perturbations(0.1, 0.2, 0.3),
-                   description="Sec. IV-C, Fig. 15: SPTOC at 3 V with b~, T~ perturbed by "
-                   "+-10/20/30 % (the paper does not give the sign: both are run)"),
-        _WL3.with_(name="sptoc-1v", controller="sptoc", volt=1.0, self_tuning=True,
-                   sweep=_BESIDE_MCADRC, description="Sec. IV-C case 2, Fig. 16: self-tuning "
-                   "SPTOC and MC-ADRC at 1 V, 30 deg"),
-        _WL3.with_(name="sptoc-5v", controller="sptoc", volt=5.0, self_tuning=True,
-                   sweep=_BESIDE_MCADRC, description="Sec. IV-C case 2, Fig. 17: self-tuning "
-                   "SPTOC and MC-ADRC at 5 V, 30 deg"),
+    s.name: s
+    for s in (
+        Scenario(
+            name="toc-nomoto",
+            plant="nomoto",
+            controller="toc",
+            step_deg=30.0,
+            t_step=50.0,
+            duration=60.0,
+            description="Sec. IV-A, Fig. 11: TOC (17)+(39) on the Nomoto model "
+            "(K0, T0 from (38)), 0 -> 30 deg at 50 s, Ts = 1 ms",
+        ),
+        _WL3.with_(
+            name="mcadrc-3v",
+            controller="mc-adrc",
+            step_deg=3.0,
+            description="Sec. IV-B case 1, Fig. 12: MC-ADRC on WL-3 at 3 V, 3 deg at 100 s, "
+            "disturbance from 150 s, b~ = b0, T~ = T0",
+        ),
+        _WL3.with_(
+            name="mcadrc-perturbed",
+            controller="mc-adrc",
+            step_deg=3.0,
+            sweep=({}, {"b_scale": 0.7, "T_scale": 0.7}, {"b_scale": 1.3, "T_scale": 1.3}),
+            description="Sec. IV-B case 1, Fig. 12: as mcadrc-3v with b~, T~ scaled by 0.7 and 1.3",
+        ),
+        _WL3.with_(
+            name="mcadrc-selftuning",
+            controller="mc-adrc",
+            step_deg=3.0,
+            volt=1.0,
+            self_tuning=True,
+            sweep=({"volt": 1.0}, {"volt": 5.0}),
+            description="Sec. IV-B case 2, Fig. 13: self-tuning MC-ADRC (29) at 1 V and "
+            "5 V, 3 deg step",
+        ),
+        _WL3.with_(
+            name="sptoc-3v",
+            controller="sptoc",
+            sweep=_BESIDE_MCADRC,
+            description="Sec. IV-C case 1, Fig. 14: SPTOC (MC-ADRC beside it) at 3 V, "
+            "30 deg at 100 s, disturbance from 150 s",
+        ),
+        _WL3.with_(
+            name="sptoc-perturbed",
+            controller="sptoc",
+            sweep=_perturbations(0.1, 0.2, 0.3),
+            description="Sec. IV-C, Fig. 15: SPTOC at 3 V with b~, T~ perturbed by "
+            "+-10/20/30 % (the paper does not give the sign: both are run)",
+        ),
+        _WL3.with_(
+            name="sptoc-1v",
+            controller="sptoc",
+            volt=1.0,
+            self_tuning=True,
+            sweep=_BESIDE_MCADRC,
+            description="Sec. IV-C case 2, Fig. 16: self-tuning SPTOC and MC-ADRC at 1 V, 30 deg",
+        ),
+        _WL3.with_(
+            name="sptoc-5v",
+            controller="sptoc",
+            volt=5.0,
+            self_tuning=True,
+            sweep=_BESIDE_MCADRC,
+            description="Sec. IV-C case 2, Fig. 17: self-tuning SPTOC and MC-ADRC at 5 V, 30 deg",
+        ),
     )
 }
 
 #: Table 8: adjusting time (s) of a 30 deg step at 100 s, by (controller, volt).
-PAPER_TABLE8 = {("mc-adrc", 1.0): 17.96, ("mc-adrc", 3.0): 8.84, ("mc-adrc", 5.0): 4.57,
-                ("sptoc", 1.0): 15.98, ("sptoc", 3.0): 7.7, ("sptoc", 5.0): 4.03}
+PAPER_TABLE8 = {
+    ("mc-adrc", 1.0): 17.96,
+    ("mc-adrc", 3.0): 8.84,
+    ("mc-adrc", 5.0): 4.57,
+    ("sptoc", 1.0): 15.98,
+    ("sptoc", 3.0): 7.7,
+    ("sptoc", 5.0): 4.03,
+}
 #: Sec. IV-A: the TOC run's adjusting time, reversal time and state at the reversal.
-PAPER_TOC = {"adjusting_time_s": 7.026, "first_reversal_s": 6.927, "psi_e_deg": 0.997,
-             "r_deg_s": 4.654}
+PAPER_TOC = {
+    "adjusting_time_s": 7.026,
+    "first_reversal_s": 6.927,
+    "psi_e_deg": 0.997,
+    "r_deg_s": 4.654,
+}
 
 
 def table8_scenario(controller: str, volt: float) -> Scenario:
@@ -178,17 +251,30 @@ def table8_scenario(controller: str, volt: float) -> Scenario:
     base = {1.0: "sptoc-1v", 3.0: "sptoc-3v", 5.0: "sptoc-5v"}.get(float(volt))
     if base is None:
         raise InputError(f"Table 8 has 1, 3 and 5 V, not {volt!r} V")
-    return SCENARIOS[base].with_(name=f"table8-{controller}-{volt:g}v", controller=controller,
-                                 sweep=(), label=f"{controller} {volt:g} V")
+    return SCENARIOS[base].with_(
+        name=f"table8-{controller}-{volt:g}v",
+        controller=controller,
+        sweep=(),
+        label=f"{controller} {volt:g} V",
+    )
 
 
 def get_scenario(name: str) -> Scenario:
     try:
         return SCENARIOS[name]
     except KeyError:
-        raise InputError(f"unknown scenario {name!r}; choose one of: "
-                         f"{', '.join(SCENARIOS)}") from None
+        raise InputError(
+            f"unknown scenario {name!r}; choose one of: {', '.join(SCENARIOS)}"
+        ) from None
 
 
-__all__ = ["CONTROLLER_NAMES", "PAPER_TABLE8", "PAPER_TOC", "PLANT_NAMES", "SCENARIOS", "Scenario",
-           "get_scenario", "table8_scenario"]
+__all__ = [
+    "CONTROLLER_NAMES",
+    "PAPER_TABLE8",
+    "PAPER_TOC",
+    "PLANT_NAMES",
+    "SCENARIOS",
+    "Scenario",
+    "get_scenario",
+    "table8_scenario",
+]

@@ -46,18 +46,18 @@ class Setup:
     vehicle: object
     plant: Plant
     controller: Controller
-    n: int                   # samples t_0..t_n
+    n: int  # samples t_0..t_n
     ts: float
     substeps: int
-    psi0: float              # initial heading (rad)
-    r0: float                # initial yaw rate (rad/s)
-    psi_target: float        # psi_d after the step (rad, psi0 + step as given)
-    step: float              # the step wrapped to (-pi, pi] (rad)
+    psi0: float  # initial heading (rad)
+    r0: float  # initial yaw rate (rad/s)
+    psi_target: float  # psi_d after the step (rad, psi0 + step as given)
+    step: float  # the step wrapped to (-pi, pi] (rad)
     k_step: int
-    k_dist: int | None       # first sample with the disturbance on (None: none in the run)
-    dist_r: float            # the disturbance when on (rad/s^2)
+    k_dist: int | None  # first sample with the disturbance on (None: none in the run)
+    dist_r: float  # the disturbance when on (rad/s^2)
     rate_step: float | None  # largest rudder change per sample (rad), None: no rate limit
-    k_end: int               # end (exclusive) of the step-response window
+    k_end: int  # end (exclusive) of the step-response window
 
 
 def build(scenario: Scenario) -> Setup:
@@ -66,12 +66,22 @@ def build(scenario: Scenario) -> Setup:
     vehicle = load_vehicle(sc.vehicle)
     plant = make_plant(sc.plant, vehicle, sc.volt, sc.readings, speed=sc.speed_m_s)
     if sc.ts > plant.T:
-        raise InputError(f"Ts = {sc.ts:g} s is larger than the plant's time constant "
-                         f"T = {plant.T:.4g} s at this speed; choose a smaller --ts")
+        raise InputError(
+            f"Ts = {sc.ts:g} s is larger than the plant's time constant "
+            f"T = {plant.T:.4g} s at this speed; choose a smaller --ts"
+        )
     K0, T0 = nominal_nomoto(vehicle)
-    design = Design.perturbed(K0, T0, sc.b_scale, sc.T_scale, u0=vehicle.u0,
-                              delta_max=vehicle.delta_max, ts=sc.ts, self_tuning=sc.self_tuning,
-                              readings=sc.readings)
+    design = Design.perturbed(
+        K0,
+        T0,
+        sc.b_scale,
+        sc.T_scale,
+        u0=vehicle.u0,
+        delta_max=vehicle.delta_max,
+        ts=sc.ts,
+        self_tuning=sc.self_tuning,
+        readings=sc.readings,
+    )
     controller = make_controller(sc.controller, design)
     n = int(round(sc.duration / sc.ts))
     k_step = int(round(sc.t_step / sc.ts))
@@ -81,9 +91,24 @@ def build(scenario: Scenario) -> Setup:
     k_end = k_dist if k_dist is not None and k_dist > k_step + 1 else n + 1
     psi0 = rad(sc.psi0_deg)
     rate = None if sc.rudder_rate_max_deg_s is None else rad(sc.rudder_rate_max_deg_s) * sc.ts
-    return Setup(sc, vehicle, plant, controller, n, sc.ts, sc.substeps, psi0, rad(sc.r0_deg_s),
-                 psi0 + rad(sc.step_deg), rad(math.remainder(sc.step_deg, 360.0)), k_step, k_dist,
-                 plant.b_nominal * rad(sc.dist_deg), rate, k_end)
+    return Setup(
+        sc,
+        vehicle,
+        plant,
+        controller,
+        n,
+        sc.ts,
+        sc.substeps,
+        psi0,
+        rad(sc.r0_deg_s),
+        psi0 + rad(sc.step_deg),
+        rad(math.remainder(sc.step_deg, 360.0)),
+        k_step,
+        k_dist,
+        plant.b_nominal * rad(sc.dist_deg),
+        rate,
+        k_end,
+    )
 
 
 def run_reference(su: Setup, progress=None) -> Result:
@@ -107,8 +132,9 @@ def run_reference(su: Setup, progress=None) -> Result:
     X, D, PD, S = [], [], [], []
     every = max(1, n // 100)
     for k in range(n + 1):
-        psi_d, psi_s0, dist = schedule(F, k, k_step, k_dist, psi0, psi_target, x[H], psi_s0,
-                                       dist_on)
+        psi_d, psi_s0, dist = schedule(
+            F, k, k_step, k_dist, psi0, psi_target, x[H], psi_s0, dist_on
+        )
         X.append(x)
         x, cs, d, sig = sample(F, plant, ctrl, x, cs, d, k * ts, psi_d, psi_s0, dist, rate, h, subs)
         D.append(d)
@@ -119,12 +145,22 @@ def run_reference(su: Setup, progress=None) -> Result:
     Xa = np.asarray(X, dtype=float)
     Sa = np.asarray(S, dtype=float).reshape(len(S), len(ctrl.signal_names))
     return Result(
-        scenario=su.scenario, t=np.arange(n + 1) * ts, psi=Xa[:, H], r=Xa[:, R],
-        delta=np.asarray(D), u=np.asarray([surge(xk) for xk in X], dtype=float),
-        psi_d=np.asarray(PD), signals={name: Sa[:, i] for i, name in enumerate(ctrl.signal_names)},
-        plant=dict(plant.describe(), controller=ctrl.name), step=su.step, k_step=su.k_step,
-        k_end=su.k_end, k_dist=su.k_dist, path="reference",
-        elapsed_s=time.perf_counter() - start)
+        scenario=su.scenario,
+        t=np.arange(n + 1) * ts,
+        psi=Xa[:, H],
+        r=Xa[:, R],
+        delta=np.asarray(D),
+        u=np.asarray([surge(xk) for xk in X], dtype=float),
+        psi_d=np.asarray(PD),
+        signals={name: Sa[:, i] for i, name in enumerate(ctrl.signal_names)},
+        plant=dict(plant.describe(), controller=ctrl.name),
+        step=su.step,
+        k_step=su.k_step,
+        k_end=su.k_end,
+        k_dist=su.k_dist,
+        path="reference",
+        elapsed_s=time.perf_counter() - start,
+    )
 
 
 def simulate(scenario: Scenario, path: str = "reference", progress=None) -> Result:
@@ -140,8 +176,10 @@ def simulate(scenario: Scenario, path: str = "reference", progress=None) -> Resu
         except ModuleNotFoundError as exc:
             if exc.name != "sptoc.fastpath":
                 raise
-            raise InputError("the fast simulation path is not installed (sptoc/fastpath.py); "
-                             "use --path reference") from None
+            raise InputError(
+                "the fast simulation path is not installed (sptoc/fastpath.py); "
+                "use --path reference"
+            ) from None
         return simulate_fast(scenario, progress=progress)
     return run_reference(build(scenario), progress)
 

@@ -21,9 +21,23 @@ from sptoc.errors import InputError
 REQUIRED = {
     "main": ("L", "m", "Iz"),
     "hydrodynamics": (
-        "X_udot", "X_uu", "X_vr", "X_rr",
-        "Y_vdot", "Y_rdot", "Y_vv", "Y_rr", "Y_r", "Y_v",
-        "N_rdot", "N_vdot", "N_vv", "N_rr", "N_r", "N_v", "N_vr",
+        "X_udot",
+        "X_uu",
+        "X_vr",
+        "X_rr",
+        "Y_vdot",
+        "Y_rdot",
+        "Y_vv",
+        "Y_rr",
+        "Y_r",
+        "Y_v",
+        "N_rdot",
+        "N_vdot",
+        "N_vv",
+        "N_rr",
+        "N_r",
+        "N_v",
+        "N_vr",
     ),
     "rudder": ("X_delta", "Y_delta", "N_delta", "delta_max"),
     "environment": ("rho",),
@@ -34,8 +48,12 @@ POSITIVE = ("L", "m", "Iz", "delta_max", "rho", "u0", "D")
 #: The units a dimensional entry may be given in (factor to SI); a missing unit means SI. All
 #: other entries are dimensionless (the primed coefficients) and take no unit.
 UNITS = {
-    "L": {"m": 1.0}, "D": {"m": 1.0}, "m": {"kg": 1.0}, "Iz": {"kg m^2": 1.0},
-    "rho": {"kg/m^3": 1.0}, "u0": {"m/s": 1.0},
+    "L": {"m": 1.0},
+    "D": {"m": 1.0},
+    "m": {"kg": 1.0},
+    "Iz": {"kg m^2": 1.0},
+    "rho": {"kg/m^3": 1.0},
+    "u0": {"m/s": 1.0},
     "delta_max": {"rad": 1.0, "deg": math.pi / 180.0},
 }
 SECTIONS = ("vehicle", *REQUIRED, "propeller")
@@ -125,22 +143,30 @@ def _parse_propeller(raw) -> SpeedTable:
             "the supported model is 'speed-table'"
         )
     volts, speeds = raw.get("volts"), raw.get("speed_m_s")
-    if not (isinstance(volts, list) and isinstance(speeds, list) and len(volts) == len(speeds)
-            and len(volts) >= 1):
+    if not (
+        isinstance(volts, list)
+        and isinstance(speeds, list)
+        and len(volts) == len(speeds)
+        and len(volts) >= 1
+    ):
         raise InputError(
-            "vehicle file: [propeller] needs lists 'volts' and 'speed_m_s' of equal length")
+            "vehicle file: [propeller] needs lists 'volts' and 'speed_m_s' of equal length"
+        )
     for name, seq in (("volts", volts), ("speed_m_s", speeds)):
         for x in seq:
             if isinstance(x, bool) or not isinstance(x, (int, float)) or not math.isfinite(x):
                 raise InputError(
-                    f"vehicle file: [propeller] {name} has a non-finite or non-number entry {x!r}")
+                    f"vehicle file: [propeller] {name} has a non-finite or non-number entry {x!r}"
+                )
     if any(b <= a for a, b in zip(volts, volts[1:], strict=False)):
         raise InputError("vehicle file: [propeller] volts must be strictly increasing")
     if any(s <= 0 for s in speeds):
         raise InputError(
-            "vehicle file: [propeller] speed_m_s must be positive (Nomoto T is infinite at u = 0)")
-    return SpeedTable(tuple(map(float, volts)), tuple(map(float, speeds)),
-                      str(raw.get("evidence", "")))
+            "vehicle file: [propeller] speed_m_s must be positive (Nomoto T is infinite at u = 0)"
+        )
+    return SpeedTable(
+        tuple(map(float, volts)), tuple(map(float, speeds)), str(raw.get("evidence", ""))
+    )
 
 
 def parse_vehicle(data: dict, name: str = "", path: str = "") -> Vehicle:
@@ -150,7 +176,8 @@ def parse_vehicle(data: dict, name: str = "", path: str = "") -> Vehicle:
     unknown = sorted(set(data) - set(SECTIONS))
     if unknown:
         raise InputError(
-            f"vehicle file: unknown section [{unknown[0]}]; known: {', '.join(SECTIONS)}")
+            f"vehicle file: unknown section [{unknown[0]}]; known: {', '.join(SECTIONS)}"
+        )
     for section, keys in REQUIRED.items():
         table = data.get(section)
         if not isinstance(table, dict):
@@ -158,8 +185,10 @@ def parse_vehicle(data: dict, name: str = "", path: str = "") -> Vehicle:
         allowed = set(keys) | set(OPTIONAL.get(section, ()))
         unknown = sorted(set(table) - allowed)
         if unknown:
-            raise InputError(f"vehicle file: unknown key [{section}] {unknown[0]}; "
-                             f"known: {', '.join(sorted(allowed))}")
+            raise InputError(
+                f"vehicle file: unknown key [{section}] {unknown[0]}; "
+                f"known: {', '.join(sorted(allowed))}"
+            )
         for key in keys:
             if key not in table:
                 raise InputError(f"vehicle file: missing coefficient [{section}] {key}")
@@ -170,7 +199,7 @@ def parse_vehicle(data: dict, name: str = "", path: str = "") -> Vehicle:
     coeffs.pop("D", None)
     meta = data.get("vehicle", {})
     if not isinstance(meta, dict):
-        raise InputError("vehicle file: [vehicle] must be a table (with name = \"...\")")
+        raise InputError('vehicle file: [vehicle] must be a table (with name = "...")')
     vname = str(meta.get("name", name or "vehicle"))
     propeller = _parse_propeller(data.get("propeller"))
     return Vehicle(vname, coeffs, delta_max, u0, propeller, sources, path)

@@ -1,18 +1,52 @@
 """`sptoc derive`: --check passes on the committed files and fails (exit 1, with a diff) after an
-edit to a generated file; --json lists every equation the derivations must check, with its verdict."""
+edit to a generated file; --json lists every equation the derivations must check, with its
+verdict."""
 
 import json
 import shutil
 
 import pytest
-
 from sptoc.derivations import build
+
 from sptoc.cli import main
 
 #: the equations the derivations must check (every one of Sections II-III), by the paper's number
-REQUIRED = {"1-2", "3", "4", "5", "6", "7", "38", "8", "9", "10", "11", "12", "13", "14", "15",
-            "16", "17", "19", "20", "21", "22", "24", "26", "27", "28", "29", "30", "31", "32",
-            "33", "35", "36", "37", "39"}
+REQUIRED = {
+    "1-2",
+    "3",
+    "4",
+    "5",
+    "6",
+    "7",
+    "38",
+    "8",
+    "9",
+    "10",
+    "11",
+    "12",
+    "13",
+    "14",
+    "15",
+    "16",
+    "17",
+    "19",
+    "20",
+    "21",
+    "22",
+    "24",
+    "26",
+    "27",
+    "28",
+    "29",
+    "30",
+    "31",
+    "32",
+    "33",
+    "35",
+    "36",
+    "37",
+    "39",
+}
 
 
 @pytest.fixture(scope="module")

@@ -32,23 +32,23 @@ def _run(capsys, *argv):
 def test_json_at_2_kn(capsys):
     code, out, err = _run(capsys, "--vehicle", "wl3", "--speed-kn", "2", "--json", "-")
     assert code == 0
-    got = json.loads(out)                       # stdout is JSON only
+    got = json.loads(out)  # stdout is JSON only
     assert KEYS <= set(got)
-    assert got["u_m_s"] == 1.04                 # the paper's 2 kn (vehicle file, [speed])
+    assert got["u_m_s"] == 1.04  # the paper's 2 kn (vehicle file, [speed])
     assert abs(got["K_simplified"] - 0.194) <= 0.0005 and abs(got["T_simplified"] - 0.695) <= 0.0005
     assert got["T_sway_yaw"] == pytest.approx(got["T1"] + got["T2"] - got["T3"], rel=1e-12)
     assert got["T1"] >= got["T2"] > 0
 
 
 def test_speed_m_s_scales_as_6(capsys):
-    _, out, _ = _run(capsys, "--json", "-")            # default speed: u0
+    _, out, _ = _run(capsys, "--json", "-")  # default speed: u0
     base = json.loads(out)
     _, out, _ = _run(capsys, "--speed-m-s", "2.08", "--json", "-")
     fast = json.loads(out)
     for k in ("K_simplified", "K_sway_yaw"):
-        assert fast[k] == pytest.approx(2 * base[k], rel=1e-13)       # K ~ u
+        assert fast[k] == pytest.approx(2 * base[k], rel=1e-13)  # K ~ u
     for k in ("T_simplified", "T_sway_yaw", "T1", "T2", "T3"):
-        assert fast[k] == pytest.approx(base[k] / 2, rel=1e-13)       # T ~ 1/u
+        assert fast[k] == pytest.approx(base[k] / 2, rel=1e-13)  # T ~ 1/u
 
 
 def test_vehicle_path_table_and_json_file(capsys, tmp_path):
@@ -72,16 +72,18 @@ def _bad_file(tmp_path, old, new):
 
 #: case -> (text of wl3.toml, its replacement, what the one-line message must name)
 BAD = {
-    "missing coefficient": ("N_r    = {", "# N_r  = {", "N_r"),   # commented out
+    "missing coefficient": ("N_r    = {", "# N_r  = {", "N_r"),  # commented out
     "NaN coefficient": ("N_delta   = { value = 5.554e-3,", "N_delta   = { value = nan,", "N_delta"),
     "zero length": ("L  = { value = 2.550,", "L  = { value = 0.0,", "L"),
     "negative mass": ("m  = { value = 183.0,", "m  = { value = -183.0,", "m"),
     "zero inertia": ("Iz = { value = 94.55,", "Iz = { value = 0,", "Iz"),
-    "zero rudder limit": ("delta_max = { value = 24.0,", "delta_max = { value = 0.0,",
-                          "delta_max"),
+    "zero rudder limit": ("delta_max = { value = 24.0,", "delta_max = { value = 0.0,", "delta_max"),
     # Y'_r tripled: the sway-yaw poles become complex (no real T1, T2).
-    "complex poles": ("Y_r    = { value = 2.216e-2,", "Y_r    = { value = 6.648e-2,",
-                      "complex poles"),
+    "complex poles": (
+        "Y_r    = { value = 2.216e-2,",
+        "Y_r    = { value = 6.648e-2,",
+        "complex poles",
+    ),
 }
 
 
@@ -93,13 +95,16 @@ def test_bad_vehicle_file_exits_2_naming_it(capsys, tmp_path, case):
     assert len(err.strip().splitlines()) == 1 and needle in err and "Traceback" not in err
 
 
-@pytest.mark.parametrize("argv,needle", [
-    (["--speed-m-s", "0"], "--speed-m-s"),
-    (["--speed-m-s", "-1"], "--speed-m-s"),
-    (["--speed-m-s", "nan"], "--speed-m-s"),
-    (["--speed-kn", "-2"], "--speed-kn"),
-    (["--vehicle", "wl4"], "unknown vehicle 'wl4'"),
-])
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["--speed-m-s", "0"], "--speed-m-s"),
+        (["--speed-m-s", "-1"], "--speed-m-s"),
+        (["--speed-m-s", "nan"], "--speed-m-s"),
+        (["--speed-kn", "-2"], "--speed-kn"),
+        (["--vehicle", "wl4"], "unknown vehicle 'wl4'"),
+    ],
+)
 def test_bad_options_exit_2(capsys, argv, needle):
     code, out, err = _run(capsys, *argv, "--json", "-")
     assert code == 2 and out == ""
@@ -119,10 +124,15 @@ def test_api_refuses_bad_speed_and_missing_coefficient():
 
 def test_real_subprocess():
     exe = Path(sys.executable).with_name("sptoc")
-    ok = subprocess.run([str(exe), "nomoto", "--speed-kn", "2", "--json", "-"],
-                        capture_output=True, text=True, timeout=60)
+    ok = subprocess.run(
+        [str(exe), "nomoto", "--speed-kn", "2", "--json", "-"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert ok.returncode == 0 and KEYS <= set(json.loads(ok.stdout))
-    bad = subprocess.run([str(exe), "nomoto", "--speed-m-s", "-1"],
-                         capture_output=True, text=True, timeout=60)
+    bad = subprocess.run(
+        [str(exe), "nomoto", "--speed-m-s", "-1"], capture_output=True, text=True, timeout=60
+    )
     assert bad.returncode == 2 and bad.stdout == ""
     assert bad.stderr.count("\n") == 1 and "Traceback" not in bad.stderr

@@ -7,8 +7,14 @@ import pytest
 from sptoc.cli import main
 from sptoc.scenarios import PAPER_TABLE8
 
-KEYS = ("adjusting_time_s", "overshoot_deg", "first_reversal_s", "settle_to_rest_s",
-        "rudder_effort", "rudder_reversals")
+KEYS = (
+    "adjusting_time_s",
+    "overshoot_deg",
+    "first_reversal_s",
+    "settle_to_rest_s",
+    "rudder_effort",
+    "rudder_reversals",
+)
 
 
 def run_json(capsys, *argv):
@@ -30,9 +36,23 @@ def table8():
         for ctrl in ("mc-adrc", "sptoc"):
             buf = io.StringIO()
             with contextlib.redirect_stdout(buf):
-                code = main(["simulate", "--scenario", name, "--controller", ctrl,
-                             "--t-step", "0.5", "--duration", "20.5", "--no-disturbance",
-                             "--json", "-", "--quiet"])
+                code = main(
+                    [
+                        "simulate",
+                        "--scenario",
+                        name,
+                        "--controller",
+                        ctrl,
+                        "--t-step",
+                        "0.5",
+                        "--duration",
+                        "20.5",
+                        "--no-disturbance",
+                        "--json",
+                        "-",
+                        "--quiet",
+                    ]
+                )
             assert code == 0
             out[ctrl, volt] = json.loads(buf.getvalue())
     return out
@@ -60,8 +80,9 @@ def test_table8_runs_are_the_papers_cases(table8):
 
 
 def test_json_keys_and_inputs(capsys):
-    doc = run_json(capsys, "--plant", "nomoto", "--controller", "toc", "--step", "10",
-                   "--duration", "6")
+    doc = run_json(
+        capsys, "--plant", "nomoto", "--controller", "toc", "--step", "10", "--duration", "6"
+    )
     for k in KEYS:
         assert k in doc
     assert doc["inputs"]["plant"] == "nomoto" and doc["inputs"]["step_deg"] == 10.0
@@ -75,8 +96,18 @@ def test_null_metric_with_reason(capsys):
 
 
 def test_sweep_scenario_runs_every_member(capsys, tmp_path):
-    doc = run_json(capsys, "--scenario", "mcadrc-perturbed", "--t-step", "0.5", "--duration", "3",
-                   "--no-disturbance", "--csv", str(tmp_path / "r.csv"))
+    doc = run_json(
+        capsys,
+        "--scenario",
+        "mcadrc-perturbed",
+        "--t-step",
+        "0.5",
+        "--duration",
+        "3",
+        "--no-disturbance",
+        "--csv",
+        str(tmp_path / "r.csv"),
+    )
     scales = [r["inputs"]["b_scale"] for r in doc["runs"]]
     assert scales == [1.0, 0.7, 1.3]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["r-1.csv", "r-2.csv", "r-3.csv"]
@@ -88,17 +119,20 @@ def test_plot(capsys, tmp_path):
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-@pytest.mark.parametrize("argv,what", [
-    (["--scenario", "nope"], "unknown scenario"),
-    (["--controller", "pid"], "unknown controller"),
-    (["--plant", "tanker"], "unknown plant"),
-    (["--step", "0"], "must not be 0"),
-    (["--ts", "0"], "must be positive"),
-    (["--ts", "0.9"], "time constant"),
-    (["--volt", "7"], "outside the propeller"),
-    (["--speed-kn", "0"], "positive speed"),
-    (["--reading", "controller_units=grad"], "choose one of"),
-])
+@pytest.mark.parametrize(
+    "argv,what",
+    [
+        (["--scenario", "nope"], "unknown scenario"),
+        (["--controller", "pid"], "unknown controller"),
+        (["--plant", "tanker"], "unknown plant"),
+        (["--step", "0"], "must not be 0"),
+        (["--ts", "0"], "must be positive"),
+        (["--ts", "0.9"], "time constant"),
+        (["--volt", "7"], "outside the propeller"),
+        (["--speed-kn", "0"], "positive speed"),
+        (["--reading", "controller_units=grad"], "choose one of"),
+    ],
+)
 def test_bad_input_exits_2_with_one_line(capsys, argv, what):
     code = main(["simulate", *argv, "--duration", "1", "--quiet"])
     err = capsys.readouterr().err

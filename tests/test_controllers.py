@@ -44,8 +44,9 @@ def test_toc_step_is_law_39_in_either_unit(units):
     c = make_controller("toc", design(readings=PAPER.with_(controller_units=units)))
     for psi, r in ((0.0, 0.0), (0.1, 0.05), (-0.3, 0.02), (0.02, 0.08)):
         _, d, _ = c.step(O.FLOAT, (), 0.0, psi, VEH.u0, 0.5, 0.0, r)
-        want = toc_laws.toc_rudder(O.FLOAT, 0.5 - psi, r, K0, T0, VEH.delta_max, rad(5e-3),
-                                   rad(5e-9))
+        want = toc_laws.toc_rudder(
+            O.FLOAT, 0.5 - psi, r, K0, T0, VEH.delta_max, rad(5e-3), rad(5e-9)
+        )
         assert d == pytest.approx(want, abs=1e-12)
     # at the origin the relaxed stop (39) gives no rudder
     _, d, _ = c.step(O.FLOAT, (), 0.0, 0.5, VEH.u0, 0.5, 0.0, 0.0)
@@ -69,8 +70,16 @@ def test_mcreso_estimates_a_constant_disturbance_on_the_exact_model():
     from sptoc.scenarios import Scenario
     from sptoc.simulation import build, run_reference
 
-    sc = Scenario(plant="nomoto", controller="mc-adrc", step_deg=3.0, t_step=0.0, duration=40.0,
-                  disturbance=True, dist_t=5.0, ts=2e-3)
+    sc = Scenario(
+        plant="nomoto",
+        controller="mc-adrc",
+        step_deg=3.0,
+        t_step=0.0,
+        duration=40.0,
+        disturbance=True,
+        dist_t=5.0,
+        ts=2e-3,
+    )
     res = run_reference(build(sc))
     d = res.plant["b_1_s2"] * rad(-5.0)
     assert res.signals["f_hat"][-1] == pytest.approx(d, rel=1e-4)
@@ -126,9 +135,19 @@ def test_sptoc_starts_with_full_rudder():
 
 
 @pytest.mark.parametrize("name", sorted(CONTROLLERS))
-@pytest.mark.parametrize("readings", [PAPER, PAPER.with_(controller_units="deg", fuzzy_rows="psi_e",
-                                                        fuzzy_and="product", outer_mf="triangle",
-                                                        empty_cells="zero")])
+@pytest.mark.parametrize(
+    "readings",
+    [
+        PAPER,
+        PAPER.with_(
+            controller_units="deg",
+            fuzzy_rows="psi_e",
+            fuzzy_and="product",
+            outer_mf="triangle",
+            empty_cells="zero",
+        ),
+    ],
+)
 def test_step_is_ops_generic(name, readings):
     # The compiled path traces step with CasADi symbols: it must agree with the float step.
     ca = pytest.importorskip("casadi")
@@ -137,9 +156,11 @@ def test_step_is_ops_generic(name, readings):
     s, a = ca.SX.sym("s", n), ca.SX.sym("a", 6)
     new, d, sig = c.step(O.casadi_ops(), tuple(s[i] for i in range(n)), *(a[i] for i in range(6)))
     f = ca.Function("f", [s, a], [ca.vertcat(*new, d, *sig)])
-    for state, args in (((0.1, 0.02, -0.001), (1.0, 0.1, 1.0, 0.5, 0.0, 0.02)),
-                        ((0.4, 0.05, 0.002), (2.0, 0.41, 0.7, 0.5, 0.0, 0.06)),
-                        ((-0.2, -0.01, 0.0), (3.0, -0.2, 1.6, -0.25, 0.1, -0.01))):
+    for state, args in (
+        ((0.1, 0.02, -0.001), (1.0, 0.1, 1.0, 0.5, 0.0, 0.02)),
+        ((0.4, 0.05, 0.002), (2.0, 0.41, 0.7, 0.5, 0.0, 0.06)),
+        ((-0.2, -0.01, 0.0), (3.0, -0.2, 1.6, -0.25, 0.1, -0.01)),
+    ):
         state = state[:n]
         new_f, d_f, sig_f = c.step(O.FLOAT, state, *args)
         got = [float(v) for v in f(state, args).full().ravel()]

@@ -13,12 +13,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
-
 from sptoc.derivations import fuzzy as d_fuzzy
 from sptoc.derivations import observer as d_observer
 from sptoc.derivations import rtoc as d_rtoc
 from sptoc.derivations import scaling as d_scaling
 from sptoc.derivations import toc as d_toc
+
 from sptoc import ops as O
 from sptoc.laws import fuzzy, observer, rtoc, scaling, toc
 
@@ -26,17 +26,34 @@ F = O.FLOAT
 DMAX = math.radians(24.0)
 K0, T0 = d_toc.UNROUNDED_KT
 
-SECTIONS = {m.__name__.split(".")[-1]: m.build()
-            for m in (d_toc, d_rtoc, d_observer, d_scaling, d_fuzzy)}
+SECTIONS = {
+    m.__name__.split(".")[-1]: m.build() for m in (d_toc, d_rtoc, d_observer, d_scaling, d_fuzzy)
+}
 
 EXPECTED_VERDICTS = {
-    "toc": {"8": "confirmed", "9": "confirmed", "10": "confirmed", "11": "confirmed",
-            "12": "confirmed", "13": "confirmed", "14": "confirmed", "15": "confirmed",
-            "16": "confirmed", "17": "confirmed", "39": "ambiguous"},
+    "toc": {
+        "8": "confirmed",
+        "9": "confirmed",
+        "10": "confirmed",
+        "11": "confirmed",
+        "12": "confirmed",
+        "13": "confirmed",
+        "14": "confirmed",
+        "15": "confirmed",
+        "16": "confirmed",
+        "17": "confirmed",
+        "39": "ambiguous",
+    },
     "rtoc": {"30": "ambiguous", "31": "confirmed", "32": "confirmed", "33": "confirmed"},
     "observer": {"20": "confirmed", "21": "confirmed", "22": "erratum"},
-    "scaling": {"19": "confirmed", "24": "confirmed", "26": "confirmed", "27": "confirmed",
-                "28": "confirmed", "29": "ambiguous"},
+    "scaling": {
+        "19": "confirmed",
+        "24": "confirmed",
+        "26": "confirmed",
+        "27": "confirmed",
+        "28": "confirmed",
+        "29": "ambiguous",
+    },
     "fuzzy": {"35": "confirmed", "36": "confirmed", "37": "confirmed"},
 }
 
@@ -53,6 +70,7 @@ def test_verdicts(module):
 
 
 # --- independent numerical minimum time: the ODE (8) only, no switching-curve formula ---------
+
 
 def _rhs(K, T, u):
     return lambda t, x: [-x[1], (-x[1] + K * u) / T]
@@ -71,8 +89,10 @@ def _numerical_bang_bang(a, b, K, T, d):
     brentq so that the heading error is 0 when the rate reaches 0."""
     t_lo = 0.0
     if b < 0:  # wait until the +d arc has brought r up to 0
+
         def up(t, x):
             return x[1]
+
         up.terminal, up.direction = True, 1
         s0 = solve_ivp(_rhs(K, T, d), (0, 100 * T), [a, b], events=up, **_TOL)
         t_lo = float(s0.t_events[0][0])
@@ -157,6 +177,7 @@ def test_section_iv_a_numbers_against_paper():
 
     def band(t, x):
         return x[0] - 0.02 * a
+
     band.terminal = True
     arc2 = solve_ivp(_rhs(K0, T0, -DMAX), (0, 10), x_s, events=band, **_TOL)
     assert t1 + arc2.t_events[0][0] == pytest.approx(7.026, abs=0.01)
@@ -205,8 +226,9 @@ def test_relaxed_stop_reads_absolute_values():
 def test_f_T_odd_and_minus_switching_curve(r, K, T, d):
     # exact properties: f_T is odd and f_T = -l_T (15), (17)
     assert toc.f_T(F, -r, K, T, d) == -toc.f_T(F, r, K, T, d)
-    assert toc.f_T(F, r, K, T, d) == pytest.approx(-toc.switching_curve(F, r, K, T, d),
-                                                   rel=1e-15, abs=1e-15)
+    assert toc.f_T(F, r, K, T, d) == pytest.approx(
+        -toc.switching_curve(F, r, K, T, d), rel=1e-15, abs=1e-15
+    )
 
 
 @given(st.floats(1e-4, 1.0), st.floats(0.05, 1.0), st.floats(0.2, 2.0), st.floats(0.5, 30.0))
@@ -248,8 +270,21 @@ def _mc_reso_jacobian(sign_e):
         r, r_hat, f_hat = (float(v) for v in z)
         _, dr = toc.nomoto_rhs(F, r, 0.0, b * T, T)
         dr_hat, df_hat = observer.mc_reso_rates(
-            F, r_hat, f_hat, r, 0.0, b, T, g["beta1"], g["alpha1"], g["sigma1"], g["beta2"],
-            g["alpha2"], g["sigma2"], sign_e)
+            F,
+            r_hat,
+            f_hat,
+            r,
+            0.0,
+            b,
+            T,
+            g["beta1"],
+            g["alpha1"],
+            g["sigma1"],
+            g["beta2"],
+            g["alpha2"],
+            g["sigma2"],
+            sign_e,
+        )
         return np.array([dr, dr_hat, df_hat])
 
     h = 1e-7  # far inside fal's linear region |e| <= sigma = 0.05
@@ -275,9 +310,23 @@ def test_reso_stable_with_printed_sign():
     g = d_observer.TABLE6
 
     def rhs(z):
-        return np.array(observer.reso_rates(F, float(z[0]), float(z[1]), 0.0, 0.0, 0.28,
-                                            g["beta1"], g["alpha1"], g["sigma1"], g["beta2"],
-                                            g["alpha2"], g["sigma2"]))
+        return np.array(
+            observer.reso_rates(
+                F,
+                float(z[0]),
+                float(z[1]),
+                0.0,
+                0.0,
+                0.28,
+                g["beta1"],
+                g["alpha1"],
+                g["sigma1"],
+                g["beta2"],
+                g["alpha2"],
+                g["sigma2"],
+            )
+        )
+
     h = 1e-7
     J = np.array([(rhs(h * np.eye(2)[i]) - rhs(-h * np.eye(2)[i])) / (2 * h) for i in range(2)]).T
     assert np.all(np.linalg.eigvals(J).real < 0)
@@ -320,8 +369,8 @@ def test_membership_peaks_and_outer_shapes():
     for i, peak in enumerate((-p2, -p1, 0.0, p1, p2)):
         mu = fuzzy.memberships(F, peak, p1, p2, 1.0)
         assert mu[i] == 1.0 and sum(mu) == 1.0
-    assert fuzzy.memberships(F, 1.0, p1, p2, 1.0)[4] == 1.0   # shoulder
-    assert fuzzy.memberships(F, 1.0, p1, p2, 0.0)[4] == 0.0   # triangle ends at the domain edge
+    assert fuzzy.memberships(F, 1.0, p1, p2, 1.0)[4] == 1.0  # shoulder
+    assert fuzzy.memberships(F, 1.0, p1, p2, 0.0)[4] == 0.0  # triangle ends at the domain edge
     assert fuzzy.memberships(F, -0.65, p1, p2, 0.0)[0] == pytest.approx(0.5)
 
 

@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 import pytest
-
 from sptoc.derivations import kinematics, nomoto, wl3_model
+
 from sptoc.laws import nomoto as NL
 from sptoc.laws import wl3_model as WL
 from sptoc.ops import FLOAT, NUMPY
@@ -36,7 +36,8 @@ def _verdicts(sec):
 
 def test_verdicts(sections):
     assert _verdicts(sections["kinematics"]) == {
-        ("1-2", "rotation R(psi) from {B} to {I}"): "erratum"}
+        ("1-2", "rotation R(psi) from {B} to {I}"): "erratum"
+    }
     assert _verdicts(sections["wl3_model"]) == {
         ("3", "WL-3 model: dimensional homogeneity"): "confirmed",
         ("3", "surge drag X'_uu u^2"): "ambiguous",
@@ -78,16 +79,30 @@ def test_dimension_check_can_fail():
 
 def _random_points(rng, n):
     return dict(
-        psi=rng.uniform(-math.pi, math.pi, n), u=rng.uniform(0.2, 3.0, n),
-        v=rng.uniform(-0.5, 0.5, n), r=rng.uniform(-0.5, 0.5, n),
-        delta=rng.uniform(-0.42, 0.42, n), delta_surge=rng.uniform(-0.42, 0.42, n),
-        tau_u=rng.uniform(0.0, 200.0, n), dist_r=rng.uniform(-0.1, 0.1, n),
+        psi=rng.uniform(-math.pi, math.pi, n),
+        u=rng.uniform(0.2, 3.0, n),
+        v=rng.uniform(-0.5, 0.5, n),
+        r=rng.uniform(-0.5, 0.5, n),
+        delta=rng.uniform(-0.42, 0.42, n),
+        delta_surge=rng.uniform(-0.42, 0.42, n),
+        tau_u=rng.uniform(0.0, 200.0, n),
+        dist_r=rng.uniform(-0.1, 0.1, n),
     )
 
 
 def _rhs(x, coeffs=CO, ops=NUMPY):
-    return WL.wl3_rhs(ops, x["psi"], x["u"], x["v"], x["r"], x["delta"], x["delta_surge"],
-                      x["tau_u"], x["dist_r"], *[coeffs[k] for k in COEFF_ARGS])
+    return WL.wl3_rhs(
+        ops,
+        x["psi"],
+        x["u"],
+        x["v"],
+        x["r"],
+        x["delta"],
+        x["delta_surge"],
+        x["tau_u"],
+        x["dist_r"],
+        *[coeffs[k] for k in COEFF_ARGS],
+    )
 
 
 def _residuals_of_3(x, du, dv, dr, c=CO):
@@ -95,18 +110,39 @@ def _residuals_of_3(x, du, dv, dr, c=CO):
     q = c["rho"] / 2
     L, m, Iz = c["L"], c["m"], c["Iz"]
     u, v, r, d, ds = x["u"], x["v"], x["r"], x["delta"], x["delta_surge"]
-    surge = [m * du, -m * v * r, -q * L**4 * c["X_rr"] * r**2, -q * L**3 * c["X_udot"] * du,
-             -q * L**3 * c["X_vr"] * v * r, -q * L**2 * c["X_uu"] * u * abs(u),
-             -q * L**2 * c["X_delta"] * u**2 * ds, -x["tau_u"]]
-    sway = [m * dv, m * u * r, -q * L**4 * c["Y_rdot"] * dr, -q * L**4 * c["Y_rr"] * r * abs(r),
-            -q * L**3 * c["Y_vdot"] * dv, -q * L**3 * c["Y_r"] * u * r,
-            -q * L**2 * c["Y_v"] * u * v, -q * L**2 * c["Y_vv"] * v * abs(v),
-            -q * L**2 * c["Y_delta"] * u**2 * d]
-    yaw = [Iz * dr, -q * L**5 * c["N_rdot"] * dr, -q * L**5 * c["N_rr"] * r * abs(r),
-           -q * L**4 * c["N_vdot"] * dv, -q * L**4 * c["N_r"] * u * r,
-           -q * L**4 * c["N_vr"] * abs(v) * r, -q * L**3 * c["N_v"] * u * v,
-           -q * L**3 * c["N_vv"] * v * abs(v), -q * L**3 * c["N_delta"] * u**2 * d,
-           -(Iz - q * L**5 * c["N_rdot"]) * x["dist_r"]]
+    surge = [
+        m * du,
+        -m * v * r,
+        -q * L**4 * c["X_rr"] * r**2,
+        -q * L**3 * c["X_udot"] * du,
+        -q * L**3 * c["X_vr"] * v * r,
+        -q * L**2 * c["X_uu"] * u * abs(u),
+        -q * L**2 * c["X_delta"] * u**2 * ds,
+        -x["tau_u"],
+    ]
+    sway = [
+        m * dv,
+        m * u * r,
+        -q * L**4 * c["Y_rdot"] * dr,
+        -q * L**4 * c["Y_rr"] * r * abs(r),
+        -q * L**3 * c["Y_vdot"] * dv,
+        -q * L**3 * c["Y_r"] * u * r,
+        -q * L**2 * c["Y_v"] * u * v,
+        -q * L**2 * c["Y_vv"] * v * abs(v),
+        -q * L**2 * c["Y_delta"] * u**2 * d,
+    ]
+    yaw = [
+        Iz * dr,
+        -q * L**5 * c["N_rdot"] * dr,
+        -q * L**5 * c["N_rr"] * r * abs(r),
+        -q * L**4 * c["N_vdot"] * dv,
+        -q * L**4 * c["N_r"] * u * r,
+        -q * L**4 * c["N_vr"] * abs(v) * r,
+        -q * L**3 * c["N_v"] * u * v,
+        -q * L**3 * c["N_vv"] * v * abs(v),
+        -q * L**3 * c["N_delta"] * u**2 * d,
+        -(Iz - q * L**5 * c["N_rdot"]) * x["dist_r"],
+    ]
     return [(sum(t), np.max(np.abs(t), axis=0)) for t in map(np.array, (surge, sway, yaw))]
 
 
@@ -143,7 +179,7 @@ def test_straight_running_is_an_equilibrium(u):
     dx, dy, dpsi, du, dv, dr = _rhs(x, ops=FLOAT)
     assert (du, dv, dr, dpsi) == (pytest.approx(0.0, abs=1e-15),) * 3 + (0.0,)
     assert (dx, dy) == (pytest.approx(u * math.cos(psi)), pytest.approx(u * math.sin(psi)))
-    x["tau_u"] = 1.1 * tau                      # more thrust accelerates
+    x["tau_u"] = 1.1 * tau  # more thrust accelerates
     assert _rhs(x, ops=FLOAT)[3] > 0
 
 
@@ -171,7 +207,7 @@ def test_sway_yaw_nomoto_matches_numerical_linearisation(u):
     K_fd = -C @ Ainv @ B
     T_fd = -(C @ Ainv @ Ainv @ B) / (C @ Ainv @ B)
     T12_fd = sorted(-1.0 / np.linalg.eigvals(A).real, reverse=True)
-    T3_fd = -1.0 / (A[0, 0] - A[1, 0] * B[0] / B[1])   # zero of C adj(sI - A) B
+    T3_fd = -1.0 / (A[0, 0] - A[1, 0] * B[0] / B[1])  # zero of C adj(sI - A) B
     args = [CO[k] for k in list(inspect.signature(NL.nomoto_sway_yaw).parameters)[2:]]
     K, T1, T2, T3, T = NL.nomoto_sway_yaw(FLOAT, u, *args)
     # Central differences: the v|v|, r|r| terms leave an O(h) = 1e-6 relative error.
@@ -181,8 +217,9 @@ def test_sway_yaw_nomoto_matches_numerical_linearisation(u):
 
 
 def test_simplified_numbers_match_the_paper():
-    K, T = NL.nomoto_simplified(FLOAT, U0, CO["L"], CO["Iz"], CO["rho"], CO["N_rdot"], CO["N_r"],
-                                CO["N_delta"])
+    K, T = NL.nomoto_simplified(
+        FLOAT, U0, CO["L"], CO["Iz"], CO["rho"], CO["N_rdot"], CO["N_r"], CO["N_delta"]
+    )
     # Paper, Section IV: K0 = 0.194, T0 = 0.695 (three digits: within 0.0005).
     assert abs(K - 0.194) <= 0.0005 and abs(T - 0.695) <= 0.0005
     # Closed forms from Tables 1-3: K0 = -N'_d u0/(N'_r l), T0 = (I'z - N'_rdot) l/(-N'_r u0).

@@ -60,16 +60,27 @@ def both(sc, jit=False):
     return fastpath.run_fast(su, jit=jit), run_reference(su)
 
 
-@pytest.mark.parametrize("sc", [
-    short("toc-nomoto", after=5.0),                                   # TOC on Nomoto (Sec. IV-A)
-    short("sptoc-3v", controller="rtoc"),                             # RTOC on WL-3
-    short("mcadrc-3v"),                                               # MC-ADRC on WL-3
-    short("sptoc-3v"),                                                # SPTOC on WL-3
-    short("sptoc-5v", after=2.0),                                     # self-tuning (29), (36)
-    short("sptoc-3v", after=2.0, substeps=2, rudder_rate_max_deg_s=60.0, psi0_deg=170.0,
-          readings=SCENARIOS["sptoc-3v"].readings.with_(controller_units="deg",
-                                                        disturbance="rudder-offset")),
-], ids=["toc-nomoto", "rtoc-wl3", "mcadrc-wl3", "sptoc-wl3", "sptoc-selftuning", "sptoc-options"])
+@pytest.mark.parametrize(
+    "sc",
+    [
+        short("toc-nomoto", after=5.0),  # TOC on Nomoto (Sec. IV-A)
+        short("sptoc-3v", controller="rtoc"),  # RTOC on WL-3
+        short("mcadrc-3v"),  # MC-ADRC on WL-3
+        short("sptoc-3v"),  # SPTOC on WL-3
+        short("sptoc-5v", after=2.0),  # self-tuning (29), (36)
+        short(
+            "sptoc-3v",
+            after=2.0,
+            substeps=2,
+            rudder_rate_max_deg_s=60.0,
+            psi0_deg=170.0,
+            readings=SCENARIOS["sptoc-3v"].readings.with_(
+                controller_units="deg", disturbance="rudder-offset"
+            ),
+        ),
+    ],
+    ids=["toc-nomoto", "rtoc-wl3", "mcadrc-wl3", "sptoc-wl3", "sptoc-selftuning", "sptoc-options"],
+)
 def test_paths_agree_on_every_controller(sc):
     assert_agree(*both(sc))
 
@@ -86,11 +97,14 @@ def test_paths_agree_on_the_paper_toc_run_and_a_disturbance():
 
 
 @settings(max_examples=5, deadline=None)
-@given(step=st.floats(-150.0, 150.0).filter(lambda s: abs(s) >= 1.0),
-       controller=st.sampled_from(["sptoc", "mc-adrc"]))
+@given(
+    step=st.floats(-150.0, 150.0).filter(lambda s: abs(s) >= 1.0),
+    controller=st.sampled_from(["sptoc", "mc-adrc"]),
+)
 def test_paths_agree_from_random_steps(step, controller):
-    assert_agree(*both(short("sptoc-3v", after=2.0, t_step=0.5, step_deg=step,
-                             controller=controller)))
+    assert_agree(
+        *both(short("sptoc-3v", after=2.0, t_step=0.5, step_deg=step, controller=controller))
+    )
 
 
 def test_one_build_serves_a_sweep():
@@ -98,12 +112,21 @@ def test_one_build_serves_a_sweep():
     # step, perturbation, disturbance time) are the same program; a different reading or
     # controller is another program.
     base = short("sptoc-3v", after=1.0)
-    keys = {fastpath.trace(build(base.with_(**o))).key for o in (
-        {}, {"volt": 5.0}, {"step_deg": -70.0}, {"b_scale": 0.7, "T_scale": 1.3},
-        {"disturbance": False})}
+    keys = {
+        fastpath.trace(build(base.with_(**o))).key
+        for o in (
+            {},
+            {"volt": 5.0},
+            {"step_deg": -70.0},
+            {"b_scale": 0.7, "T_scale": 1.3},
+            {"disturbance": False},
+        )
+    }
     assert len(keys) == 1
-    other = {fastpath.trace(build(base.with_(**o))).key for o in (
-        {"controller": "mc-adrc"}, {"readings": base.readings.with_(fuzzy_and="product")})}
+    other = {
+        fastpath.trace(build(base.with_(**o))).key
+        for o in ({"controller": "mc-adrc"}, {"readings": base.readings.with_(fuzzy_and="product")})
+    }
     assert len(other) == 2 and not other & keys
     # ... and the shared build runs the other numbers correctly
     assert_agree(*both(base.with_(volt=5.0, step_deg=-70.0)))
@@ -142,12 +165,34 @@ def test_jit_agrees_with_the_reference():
 
 
 def test_bench_cli_reports_both_paths(capsys):
-    assert main(["bench", "--steps", "3000", "--reference-steps", "2000", "--repeats", "1",
-                 "--no-jit", "--json", "-"]) == 0
+    assert (
+        main(
+            [
+                "bench",
+                "--steps",
+                "3000",
+                "--reference-steps",
+                "2000",
+                "--repeats",
+                "1",
+                "--no-jit",
+                "--json",
+                "-",
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr()
     res = json.loads(out.out)
-    for key in ("reference_steps_per_s", "fast_steps_per_s", "ratio", "build_s", "jit", "steps",
-                "nproc"):
+    for key in (
+        "reference_steps_per_s",
+        "fast_steps_per_s",
+        "ratio",
+        "build_s",
+        "jit",
+        "steps",
+        "nproc",
+    ):
         assert key in res
     assert res["jit"] is False and res["steps"] == 3000 and res["reference_steps"] == 2000
     assert res["ratio"] == pytest.approx(res["fast_steps_per_s"] / res["reference_steps_per_s"])

@@ -1,16 +1,16 @@
 """Every generated law equals its SymPy expression, in every backend.
 
 The expected values come from an independent evaluation: ``sympy.lambdify`` of the derivation's
-own expression (no CSE, no custom printer). Tolerance 1e-12 relative (the codegen's contract), at >= 1000
-random points drawn from each law's declared domain.
+own expression (no CSE, no custom printer). Tolerance 1e-12 relative (the codegen's contract),
+at >= 1000 random points drawn from each law's declared domain.
 """
 
 import importlib
 
 import numpy as np
 import pytest
-
 from sptoc.derivations import build
+
 from sptoc import ops as O
 
 SECTIONS = build.sections()

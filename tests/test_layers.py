@@ -30,8 +30,19 @@ LAYERS = (
     ("verify", ("sptoc.verify",)),
     ("simulation", ("sptoc",)),
     ("laws", ("sptoc.laws",)),
-    ("data", ("sptoc.vehicle", "sptoc.vehicles", "sptoc.paper", "sptoc.readings", "sptoc.ops",
-              "sptoc.units", "sptoc.errors", "sptoc.__init__")),
+    (
+        "data",
+        (
+            "sptoc.vehicle",
+            "sptoc.vehicles",
+            "sptoc.paper",
+            "sptoc.readings",
+            "sptoc.ops",
+            "sptoc.units",
+            "sptoc.errors",
+            "sptoc.__init__",
+        ),
+    ),
 )
 RANK = {name: len(LAYERS) - i for i, (name, _) in enumerate(LAYERS)}
 DERIVATIONS = "sptoc.derivations"
@@ -122,8 +133,11 @@ def test_no_module_imports_the_old_top_level_names():
                     names = [a.name for a in node.names]
                 elif isinstance(node, ast.ImportFrom) and not node.level:
                     names = [node.module or ""]
-                bad += [f"{path.relative_to(REPO)}: {n}" for n in names
-                        if n.split(".")[0] in ("derivations", "verify")]
+                bad += [
+                    f"{path.relative_to(REPO)}: {n}"
+                    for n in names
+                    if n.split(".")[0] in ("derivations", "verify")
+                ]
     assert not bad, bad
 
 
@@ -136,22 +150,32 @@ def test_pyproject_lists_every_package_folder():
 
 
 def test_only_sptoc_is_importable_from_outside_the_repository(tmp_path):
-    code = ("import importlib.util as u; import sptoc.derivations.build as b, sptoc.verify.gap; "
-            "print(u.find_spec('derivations') is None, u.find_spec('verify') is None, b.REPO)")
-    out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
-                         text=True, check=True).stdout.split()
+    code = (
+        "import importlib.util as u; import sptoc.derivations.build as b, sptoc.verify.gap; "
+        "print(u.find_spec('derivations') is None, u.find_spec('verify') is None, b.REPO)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, check=True
+    ).stdout.split()
     assert out[:2] == ["True", "True"]
     assert Path(out[2]) == REPO  # derive writes into this checkout (editable install)
 
 
 def test_the_wheel_holds_one_import_name(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w",
-                           str(tmp_path), str(REPO)], capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(tmp_path), str(REPO)],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 0, proc.stderr[-2000:]
     (wheel,) = tmp_path.glob("sptoc-*.whl")
     names = zipfile.ZipFile(wheel).namelist()
     top = {n.split("/")[0] for n in names}
     assert {t for t in top if not t.endswith(".dist-info")} == {"sptoc"}
-    for must in ("sptoc/derivations/build.py", "sptoc/verify/optimum.py",
-                 "sptoc/laws/toc.py", "sptoc/vehicles/wl3.toml"):
+    for must in (
+        "sptoc/derivations/build.py",
+        "sptoc/verify/optimum.py",
+        "sptoc/laws/toc.py",
+        "sptoc/vehicles/wl3.toml",
+    ):
         assert must in names, must

@@ -19,8 +19,8 @@ def test_adjusting_time_of_a_first_order_response():
 
 def test_adjusting_time_undefined_and_immediate():
     t = np.linspace(0, 1, 11)
-    assert M.adjusting_time(t, np.ones(11), 0.02, 0.0) is None        # never inside
-    assert M.adjusting_time(t, np.zeros(11), 0.02, 0.0) == 0.0        # never outside
+    assert M.adjusting_time(t, np.ones(11), 0.02, 0.0) is None  # never inside
+    assert M.adjusting_time(t, np.zeros(11), 0.02, 0.0) == 0.0  # never outside
     # leaves the band again after entering: the LAST exit counts (at 0.65 by interpolation)
     err = np.array([1, 0, 0, 0, 0, 0, 0.03, 0.01, 0, 0, 0], dtype=float)
     assert M.adjusting_time(t, err, 0.02, 0.0) == pytest.approx(0.65)

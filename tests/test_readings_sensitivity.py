@@ -29,13 +29,13 @@ def rel_err_sum(t8):
 
 #: alternative -> largest |change| of a Table 8 entry (s) the register claims for it
 SMALL = {
-    ("fuzzy_rows", "psi_e"): 0.05,      # "the blend only acts within the last degree"
-    ("empty_cells", "zero"): 0.01,      # "no empty cell fires on any step response"
-    ("fuzzy_and", "product"): 0.02,     # "the AND only reshapes the blend near the target"
-    ("outer_mf", "triangle"): 0.01,     # "the outer region is reached only far from the target"
-    ("rate_measurement", "gyro"): 0.01, # "the difference lags the rate by Ts/2"
+    ("fuzzy_rows", "psi_e"): 0.05,  # "the blend only acts within the last degree"
+    ("empty_cells", "zero"): 0.01,  # "no empty cell fires on any step response"
+    ("fuzzy_and", "product"): 0.02,  # "the AND only reshapes the blend near the target"
+    ("outer_mf", "triangle"): 0.01,  # "the outer region is reached only far from the target"
+    ("rate_measurement", "gyro"): 0.01,  # "the difference lags the rate by Ts/2"
     ("disturbance", "rudder-offset"): 0.0,  # step metrics end at the disturbance's onset
-    ("controller_units", "deg"): 0.3,   # both units within 15 %; the rudder decides
+    ("controller_units", "deg"): 0.3,  # both units within 15 %; the rudder decides
 }
 
 

@@ -12,12 +12,12 @@ from pathlib import Path
 
 import matplotlib.image as mpimg
 import pytest
-
 from sptoc.derivations import build
+from sptoc.verify.reproduction import optima
+
 from sptoc import report
 from sptoc.reproduce import reproduce, run_many, table8_runs
 from sptoc.scenarios import PAPER_TABLE8
-from sptoc.verify.reproduction import optima
 
 REPO = Path(__file__).resolve().parent.parent
 

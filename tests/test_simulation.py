@@ -64,16 +64,22 @@ def test_toc_nomoto_against_the_closed_form(toc_run):
 
 
 @settings(max_examples=8, deadline=None)
-@given(psi0=st.floats(-40.0, 40.0).filter(lambda x: abs(x) > 1.0),
-       r0=st.floats(-0.9, 0.9))
+@given(psi0=st.floats(-40.0, 40.0).filter(lambda x: abs(x) > 1.0), r0=st.floats(-0.9, 0.9))
 def test_toc_reaches_the_origin_with_at_most_one_reversal(psi0, r0):
     # (12): from any state the time-optimal rudder changes sign at most once. The sampled loop
     # reaches a neighbourhood of the origin whose size is set by one sample of late switching
     # (|r| Ts ~ 5e-3 deg): we ask for 0.05 deg and 0.05 deg/s, ten times that.
     r_init = r0 * A
     tf = toc_laws.toc_times_from_state(O.FLOAT, -rad(psi0), r_init, K0, T0, VEH.delta_max)[-1]
-    sc = Scenario(plant="nomoto", controller="toc", step_deg=-psi0, psi0_deg=psi0,
-                  r0_deg_s=deg(r_init), t_step=0.0, duration=tf + 1.0)
+    sc = Scenario(
+        plant="nomoto",
+        controller="toc",
+        step_deg=-psi0,
+        psi0_deg=psi0,
+        r0_deg_s=deg(r_init),
+        t_step=0.0,
+        duration=tf + 1.0,
+    )
     res = simulate(sc)
     e = deg(np.abs(res.psi - res.psi_d))
     near = np.flatnonzero((e <= 0.05) & (deg(np.abs(res.r)) <= 0.05))
@@ -84,12 +90,15 @@ def test_toc_reaches_the_origin_with_at_most_one_reversal(psi0, r0):
     assert res.t[near[0]] <= tf + 0.05  # and about as fast as the optimum
 
 
-@pytest.mark.parametrize("controller,readings", [("mc-adrc", SYMMETRIC), ("rtoc", SYMMETRIC),
-                                                 ("sptoc", SYMMETRIC.with_(fuzzy_rows="psi_e"))])
+@pytest.mark.parametrize(
+    "controller,readings",
+    [("mc-adrc", SYMMETRIC), ("rtoc", SYMMETRIC), ("sptoc", SYMMETRIC.with_(fuzzy_rows="psi_e"))],
+)
 def test_negative_step_mirrors_positive(controller, readings):
     # WL-3 (3) with the rudder drag even in delta is mirror-symmetric, and so are these laws.
-    base = table8_scenario(controller, 3.0).with_(t_step=0.5, duration=10.5, disturbance=False,
-                                                  readings=readings)
+    base = table8_scenario(controller, 3.0).with_(
+        t_step=0.5, duration=10.5, disturbance=False, readings=readings
+    )
     a, b = simulate(base.with_(step_deg=25.0)), simulate(base.with_(step_deg=-25.0))
     assert np.max(np.abs(a.psi + b.psi)) < 1e-9
     assert np.max(np.abs(a.delta + b.delta)) < 1e-9
@@ -101,8 +110,9 @@ def test_sptoc_mirror_breaks_exactly_at_the_asymmetric_cell():
     # first sample at which (NB, Z) fires.
     from sptoc.units import wrap
 
-    base = table8_scenario("sptoc", 3.0).with_(t_step=0.5, duration=8.5, disturbance=False,
-                                               readings=SYMMETRIC)
+    base = table8_scenario("sptoc", 3.0).with_(
+        t_step=0.5, duration=8.5, disturbance=False, readings=SYMMETRIC
+    )
     a, neg = simulate(base), base.with_(step_deg=-30.0)
     b = simulate(neg)
     differ = np.flatnonzero(np.abs(a.delta + b.delta) > 0)
@@ -114,10 +124,11 @@ def test_sptoc_mirror_breaks_exactly_at_the_asymmetric_cell():
 
 
 def test_350_deg_command_turns_minus_10():
-    sc = table8_scenario("sptoc", 3.0).with_(step_deg=350.0, t_step=0.5, duration=8.5,
-                                             disturbance=False)
+    sc = table8_scenario("sptoc", 3.0).with_(
+        step_deg=350.0, t_step=0.5, duration=8.5, disturbance=False
+    )
     res = simulate(sc)
-    assert deg(res.psi.max()) < 1e-6                   # never turns the long way
+    assert deg(res.psi.max()) < 1e-6  # never turns the long way
     assert deg(res.psi[-1]) == pytest.approx(-10.0, abs=0.2)
     assert res.metrics()["adjusting_time_s"] is not None
 
@@ -140,8 +151,11 @@ def test_undefined_metric_is_null_with_reason(tmp_path):
 
 def test_rudder_rate_limit():
     # a limit of 10 deg/s: the held rudder changes by at most 10 deg/s * Ts per sample
-    res = simulate(table8_scenario("sptoc", 3.0).with_(t_step=0.5, duration=3.5, disturbance=False,
-                                                       rudder_rate_max_deg_s=10.0))
+    res = simulate(
+        table8_scenario("sptoc", 3.0).with_(
+            t_step=0.5, duration=3.5, disturbance=False, rudder_rate_max_deg_s=10.0
+        )
+    )
     assert deg(np.max(np.abs(np.diff(res.delta)))) <= 10.0 * 1e-3 + 1e-12
     assert deg(res.delta.max()) == pytest.approx(24.0)
 
@@ -165,12 +179,15 @@ def test_controller_units_reading_evidence():
     base = dict(t_step=0.5, duration=8.5, disturbance=False)
     deg_units = PAPER.with_(controller_units="deg")
     ad_rad = simulate(table8_scenario("mc-adrc", 3.0).with_(**base, readings=SYMMETRIC))
-    ad_deg = simulate(table8_scenario("mc-adrc", 3.0).with_(
-        **base, readings=SYMMETRIC.with_(controller_units="deg")))
+    ad_deg = simulate(
+        table8_scenario("mc-adrc", 3.0).with_(
+            **base, readings=SYMMETRIC.with_(controller_units="deg")
+        )
+    )
     assert np.max(np.abs(ad_rad.psi - ad_deg.psi)) < 1e-12
     sp_rad = simulate(table8_scenario("sptoc", 3.0).with_(**base))
     sp_deg = simulate(table8_scenario("sptoc", 3.0).with_(**base, readings=deg_units))
-    jump = [deg(np.max(np.abs(np.diff(r.delta[r.k_step:])))) for r in (sp_rad, sp_deg)]
+    jump = [deg(np.max(np.abs(np.diff(r.delta[r.k_step :])))) for r in (sp_rad, sp_deg)]
     assert jump[0] < 0.2 < 1.0 < jump[1]
     for r in (sp_rad, sp_deg):
         assert r.metrics()["adjusting_time_s"] == pytest.approx(7.7, rel=0.15)  # Table 8, 3 V

@@ -48,7 +48,7 @@ def test_bundled_wl3_matches_tables_1_to_3():
     assert v.coeffs["rho"] == 1025.0 and v.u0 == 1.04
     want = {k for keys in REQUIRED.values() for k in keys} - {"delta_max", "u0"}
     assert set(v.coeffs) == want
-    assert v.N_r == v.coeffs["N_r"]                 # attribute access to coefficients
+    assert v.N_r == v.coeffs["N_r"]  # attribute access to coefficients
 
 
 def test_load_by_path_equals_bundled(tmp_path):
@@ -57,10 +57,19 @@ def test_load_by_path_equals_bundled(tmp_path):
     assert load_vehicle(p).coeffs == load_vehicle("wl3").coeffs
 
 
-@pytest.mark.parametrize("section,key", [
-    ("main", "L"), ("main", "Iz"), ("hydrodynamics", "N_r"), ("hydrodynamics", "Y_vdot"),
-    ("rudder", "N_delta"), ("rudder", "delta_max"), ("environment", "rho"), ("speed", "u0"),
-])
+@pytest.mark.parametrize(
+    "section,key",
+    [
+        ("main", "L"),
+        ("main", "Iz"),
+        ("hydrodynamics", "N_r"),
+        ("hydrodynamics", "Y_vdot"),
+        ("rudder", "N_delta"),
+        ("rudder", "delta_max"),
+        ("environment", "rho"),
+        ("speed", "u0"),
+    ],
+)
 def test_missing_coefficient_names_it(section, key):
     msg = _error(_with(section, key, None))
     assert "missing" in msg and f"[{section}] {key}" in msg
@@ -82,8 +91,9 @@ def test_unknown_key_and_section_are_named():
 
 
 @pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
-@pytest.mark.parametrize("section,key",
-                         [("hydrodynamics", "Y_v"), ("main", "Iz"), ("rudder", "X_delta")])
+@pytest.mark.parametrize(
+    "section,key", [("hydrodynamics", "Y_v"), ("main", "Iz"), ("rudder", "X_delta")]
+)
 def test_non_finite_names_it(section, key, value):
     msg = _error(_with(section, key, value))
     assert f"[{section}] {key}" in msg and "not finite" in msg
@@ -91,18 +101,26 @@ def test_non_finite_names_it(section, key, value):
 
 def test_nan_in_a_toml_file_is_named(tmp_path):
     # TOML has a nan literal: the path through the file parser must catch it too.
-    line = 'N_r    = { value = -1.168e-2,'
+    line = "N_r    = { value = -1.168e-2,"
     assert line in WL3_TEXT
     p = tmp_path / "nan.toml"
-    p.write_text(WL3_TEXT.replace(line, 'N_r    = { value = nan,'), encoding="utf-8")
+    p.write_text(WL3_TEXT.replace(line, "N_r    = { value = nan,"), encoding="utf-8")
     with pytest.raises(InputError, match=r"\[hydrodynamics\] N_r is not finite"):
         load_vehicle(p)
 
 
-@pytest.mark.parametrize("section,key,value", [
-    ("main", "L", 0.0), ("main", "m", -183.0), ("main", "Iz", 0.0), ("main", "D", -0.34),
-    ("rudder", "delta_max", 0.0), ("environment", "rho", -1025.0), ("speed", "u0", 0.0),
-])
+@pytest.mark.parametrize(
+    "section,key,value",
+    [
+        ("main", "L", 0.0),
+        ("main", "m", -183.0),
+        ("main", "Iz", 0.0),
+        ("main", "D", -0.34),
+        ("rudder", "delta_max", 0.0),
+        ("environment", "rho", -1025.0),
+        ("speed", "u0", 0.0),
+    ],
+)
 def test_non_positive_names_it(section, key, value):
     msg = _error(_with(section, key, value))
     assert f"[{section}] {key}" in msg and "positive" in msg
@@ -118,7 +136,7 @@ def test_units_are_converted_or_refused():
     data = _with("rudder", "delta_max", 0.5)
     data["rudder"]["delta_max"]["unit"] = "rad"
     assert parse_vehicle(data).delta_max == 0.5
-    data["main"]["L"]["unit"] = "mm"                 # would silently be 2.55 km otherwise
+    data["main"]["L"]["unit"] = "mm"  # would silently be 2.55 km otherwise
     msg = _error(data)
     assert "[main] L" in msg and "'mm'" in msg
     data = copy.deepcopy(WL3_DATA)
@@ -126,13 +144,16 @@ def test_units_are_converted_or_refused():
     assert "[hydrodynamics] N_r" in _error(data)
 
 
-@pytest.mark.parametrize("change,needle", [
-    (lambda p: p.pop("volts"), "volts"),
-    (lambda p: p.update(volts=[3.0, 1.0, 5.0]), "increasing"),
-    (lambda p: p.update(speed_m_s=[0.0, 1.04, 2.08]), "positive"),
-    (lambda p: p.update(speed_m_s=[0.52, math.nan, 2.08]), "non-finite"),
-    (lambda p: p.update(model="thrust-curve"), "thrust-curve"),
-])
+@pytest.mark.parametrize(
+    "change,needle",
+    [
+        (lambda p: p.pop("volts"), "volts"),
+        (lambda p: p.update(volts=[3.0, 1.0, 5.0]), "increasing"),
+        (lambda p: p.update(speed_m_s=[0.0, 1.04, 2.08]), "positive"),
+        (lambda p: p.update(speed_m_s=[0.52, math.nan, 2.08]), "non-finite"),
+        (lambda p: p.update(model="thrust-curve"), "thrust-curve"),
+    ],
+)
 def test_propeller_errors(change, needle):
     data = copy.deepcopy(WL3_DATA)
     change(data["propeller"])

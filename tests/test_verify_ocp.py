@@ -13,14 +13,14 @@ import math
 import numpy as np
 import pytest
 from scipy.optimize import brentq
-
-from sptoc.errors import InputError, SolverFailed
-from sptoc.ops import FLOAT
-from sptoc.scenarios import Scenario
 from sptoc.verify.model import bang_bang
 from sptoc.verify.ocp import solve_direct
 from sptoc.verify.optimum import model_from_scenario, solve_optimum
 from sptoc.verify.phases import Guess, Phase, solve
+
+from sptoc.errors import InputError, SolverFailed
+from sptoc.ops import FLOAT
+from sptoc.scenarios import Scenario
 
 STEP = 30.0
 
@@ -57,8 +57,10 @@ def test_certificate_passes(rest):
 
 
 def test_direct_method_converges_towards_the_closed_form(model, rest):
-    errors = [(solve_direct(model, n).cost - rest.closed_form[1]) / rest.closed_form[1]
-              for n in (25, 50, 100)]
+    errors = [
+        (solve_direct(model, n).cost - rest.closed_form[1]) / rest.closed_form[1]
+        for n in (25, 50, 100)
+    ]
     # a uniform grid restricts the rudder: never below the optimum (up to IPOPT's 1e-6)
     assert min(errors) > -1e-7
     # slow decay; O(1/N^2) with the switch smeared over one interval (see verify.optimum)
@@ -74,8 +76,9 @@ def test_adjusting_time_against_an_independent_calculation(model):
     # full rudder from rest reaches psi_e = band with r < K delta_max; braking from there stops
     # within T K delta_max (1 - ln 2) < 2 band, so the band is entered on full rudder
     assert T * a * (1 - math.log(2)) < 2 * band
-    t_a = brentq(lambda t: a * (t - T * (1 - math.exp(-t / T))) - (step - band), 0.0, 100.0,
-                 xtol=1e-14)
+    t_a = brentq(
+        lambda t: a * (t - T * (1 - math.exp(-t / T))) - (step - band), 0.0, 100.0, xtol=1e-14
+    )
     assert opt.tf == pytest.approx(t_a, rel=1e-7)
     assert opt.closed_form[1] == pytest.approx(t_a, rel=1e-12)
     assert opt.switch_times == [] and opt.ok
@@ -128,9 +131,10 @@ def test_bad_input(model, kw):
 def test_the_hamiltonian_is_the_papers_9(model, rest):
     # the certificate's H = 1 + lambda . f of the transcription equals (9) of the paper, the
     # generated toc.hamiltonian, at every node of the refined optimum
+    from sptoc.verify.certificate import Evaluated
+
     from sptoc.laws.toc import hamiltonian
     from sptoc.ops import NUMPY
-    from sptoc.verify.certificate import Evaluated
 
     tr = rest.refined
     K, T = model.nomoto_KT

@@ -11,12 +11,12 @@ import math
 
 import numpy as np
 import pytest
+from sptoc.verify.optimum import model_from_scenario, solve_optimum
 
 from sptoc.cli import main
 from sptoc.readings import PAPER
 from sptoc.scenarios import Scenario, table8_scenario
 from sptoc.simulation import simulate
-from sptoc.verify.optimum import model_from_scenario, solve_optimum
 
 
 @pytest.fixture(scope="module")
@@ -33,10 +33,12 @@ def test_verify_quick_passes(quick):
 
 def test_every_controller_is_slower_than_the_optimum_on_wl3(quick):
     _, out = quick
-    rows = [r for r in out["rows"] if r["plant"] == "wl3" and r["volt"] == 3.0
-            and r["step_deg"] == 30.0]
+    rows = [
+        r for r in out["rows"] if r["plant"] == "wl3" and r["volt"] == 3.0 and r["step_deg"] == 30.0
+    ]
     assert {(r["controller"], r["metric"]) for r in rows} == {
-        (c, m) for c in ("toc", "rtoc", "mc-adrc", "sptoc") for m in ("adjusting", "rest")}
+        (c, m) for c in ("toc", "rtoc", "mc-adrc", "sptoc") for m in ("adjusting", "rest")
+    }
     for r in rows:
         assert r["controller_s"] is not None, r
         assert r["ratio"] >= 1.0, r
@@ -56,18 +58,19 @@ def test_the_ocp_is_the_simulated_plant():
     res = simulate(sc, path="fast")
     model = model_from_scenario(sc)
     k = res.k_step
-    d = res.delta[k:k + 2000]
+    d = res.delta[k : k + 2000]
     x = model.simulate(d, np.full(d.size, sc.ts), substeps=sc.substeps)
     assert model.state_names == ("psi", "u", "v", "r")
-    np.testing.assert_allclose(x[model.heading, :-1], res.psi[k:k + 2000], rtol=0, atol=1e-12)
-    np.testing.assert_allclose(x[model.rate, :-1], res.r[k:k + 2000], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(x[model.heading, :-1], res.psi[k : k + 2000], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(x[model.rate, :-1], res.r[k : k + 2000], rtol=0, atol=1e-12)
 
 
 def test_even_rudder_drag_gives_smooth_reversals_that_satisfy_the_minimum_principle():
     # With Readings.rudder_surge = "delta-squared" H is quadratic in the rudder: the first
     # reversal is an interior arc on which the rudder minimises H (not bang-bang).
-    sc = Scenario(plant="wl3", volt=3.0, step_deg=30.0,
-                  readings=PAPER.with_(rudder_surge="delta-squared"))
+    sc = Scenario(
+        plant="wl3", volt=3.0, step_deg=30.0, readings=PAPER.with_(rudder_surge="delta-squared")
+    )
     opt = solve_optimum(model_from_scenario(sc), "rest", n=100)
     assert 0.0 in [a.sign for a in opt.arcs]
     assert "minimum_principle" in opt.certificate
@@ -78,8 +81,19 @@ def test_even_rudder_drag_gives_smooth_reversals_that_satisfy_the_minimum_princi
 def test_cli_optimum_json(capsys):
     assert main(["optimum", "--plant", "nomoto", "--step", "30", "--n", "50", "--json", "-"]) == 0
     out = json.loads(capsys.readouterr().out)
-    for key in ("tf_s", "switch_times_s", "n_switches", "method", "converged", "ipopt_status",
-                "solve_s", "K", "T", "delta_max_deg", "certificate"):
+    for key in (
+        "tf_s",
+        "switch_times_s",
+        "n_switches",
+        "method",
+        "converged",
+        "ipopt_status",
+        "solve_s",
+        "K",
+        "T",
+        "delta_max_deg",
+        "certificate",
+    ):
         assert key in out
     assert out["converged"] and out["ipopt_status"] == "Solve_Succeeded"
     assert out["delta_max_deg"] == pytest.approx(24.0)
@@ -89,9 +103,15 @@ def test_cli_optimum_json(capsys):
     assert all(math.isfinite(v) for v in (out["tf_s"], out["solve_s"]))
 
 
-@pytest.mark.parametrize("argv", [
-    ["--step", "0"], ["--n", "5"], ["--plant", "wl3", "--volt", "9"], ["--scenario", "nope"],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["--step", "0"],
+        ["--n", "5"],
+        ["--plant", "wl3", "--volt", "9"],
+        ["--scenario", "nope"],
+    ],
+)
 def test_cli_optimum_bad_input_exits_2(argv, capsys):
     assert main(["optimum", *argv]) == 2
     err = capsys.readouterr().err

@@ -11,8 +11,8 @@ certificate, and the optimality gap of the paper's controllers.
 - :mod:`sptoc.verify.certificate`: costates, switching function, Hamiltonian, switches.
 - :mod:`sptoc.verify.optimum`: the one call that does all of it, and the convergence study in N.
 - :mod:`sptoc.verify.gap`: each controller's time over the optimum of the same metric;
-  :mod:`sptoc.verify.suite`: what ``sptoc verify`` runs; :mod:`sptoc.verify.plots`: the optimum beside the
-  controllers.
+  :mod:`sptoc.verify.suite`: what ``sptoc verify`` runs; :mod:`sptoc.verify.plots`: the optimum
+  beside the controllers.
 
 Imports ``sptoc`` (plants, laws, simulation); never imported by ``sptoc`` at module level.
 """

@@ -25,10 +25,10 @@ target c that reverses exactly at psi_e = b. The roots r* and c are the only num
 from __future__ import annotations
 
 from scipy.optimize import brentq
+from sptoc.verify.model import HeadingModel
 
 from sptoc.errors import InputError
 from sptoc.ops import FLOAT
-from sptoc.verify.model import HeadingModel
 
 
 def rest_to_rest(model: HeadingModel) -> tuple[float, float]:
@@ -46,12 +46,22 @@ def adjusting(model: HeadingModel) -> tuple[list[float], float]:
     K, T = _nomoto(model)
     dm, b, s = model.delta_max, model.band, abs(model.step)
     kd = K * dm
-    r_star = brentq(lambda r: switching_curve(FLOAT, r, K, T, dm) - 2 * b, 0.0, 2 * b / T + 10 * kd,
-                    xtol=1e-15, rtol=1e-15)
+    r_star = brentq(
+        lambda r: switching_curve(FLOAT, r, K, T, dm) - 2 * b,
+        0.0,
+        2 * b / T + 10 * kd,
+        xtol=1e-15,
+        rtol=1e-15,
+    )
     # (A): the rest-to-rest manoeuvre to target c reverses at psi_e = c + psi_s(s - c) = b
     c_lo = b - switching_curve(FLOAT, kd, K, T, dm)  # there the reversal is below b: r_s < K dm
-    c = brentq(lambda c: c + toc_switch_state(FLOAT, s - c, 0.0, K, T, dm)[0] - b, c_lo, b,
-               xtol=1e-15, rtol=1e-15)
+    c = brentq(
+        lambda c: c + toc_switch_state(FLOAT, s - c, 0.0, K, T, dm)[0] - b,
+        c_lo,
+        b,
+        xtol=1e-15,
+        rtol=1e-15,
+    )
     if toc_switch_state(FLOAT, s - c, 0.0, K, T, dm)[1] <= r_star:
         return [], float(toc_times(FLOAT, s - c, K, T, dm)[0])
     # (B)

@@ -3,7 +3,8 @@
 With H = c + lambda . f(x, delta) (c = 1 on the counted phases: min t_f is min integral of 1)
 the maximum principle for the free-final-time, autonomous problem says: the costate obeys
 lambda' = -dH/dx, the rudder minimises H over [-delta_max, delta_max] at every instant, and H
-is constant and equal to zero. The costates are the NLP multipliers (see :mod:`sptoc.verify.phases`).
+is constant and equal to zero. The costates are the NLP multipliers (see
+:mod:`sptoc.verify.phases`).
 Each check is a number with a tolerance and a verdict:
 
 - ``hamiltonian_zero``: |mean H| on the counted phases. Stationarity of the NLP in each arc
@@ -35,10 +36,10 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
-
-from sptoc.ops import NUMPY
 from sptoc.verify.model import HeadingModel
 from sptoc.verify.phases import Trajectory
+
+from sptoc.ops import NUMPY
 
 
 @dataclass(frozen=True)
@@ -49,8 +50,12 @@ class Check:
     note: str = ""
 
     def as_json(self) -> dict:
-        return {"value": float(self.value), "tolerance": float(self.tolerance), "ok": bool(self.ok),
-                "note": self.note}
+        return {
+            "value": float(self.value),
+            "tolerance": float(self.tolerance),
+            "ok": bool(self.ok),
+            "note": self.note,
+        }
 
 
 def _at_most(value: float, tolerance: float, note: str) -> Check:
@@ -81,14 +86,17 @@ class Evaluated:
         change = np.flatnonzero(np.abs(np.diff(traj.u)) > 1e-3 * dm)
         near = np.zeros(n, dtype=bool)
         for k in change:
-            near[max(k - 1, 0):k + 3] = True
+            near[max(k - 1, 0) : k + 3] = True
         self.away = ~near
 
     def switch_nodes(self) -> list[int]:
         """Right-node indices (interval index) of the sharp switches: bang to opposite bang."""
         u = self.traj.u
-        return [i for i in range(len(u) - 1)
-                if self.bang[i] and self.bang[i + 1] and u[i] * u[i + 1] < 0]
+        return [
+            i
+            for i in range(len(u) - 1)
+            if self.bang[i] and self.bang[i + 1] and u[i] * u[i + 1] < 0
+        ]
 
     def argmin_H(self, mids_x: np.ndarray, mids_lam: np.ndarray, grid: int = 801) -> np.ndarray:
         """argmin over [-delta_max, delta_max] of lambda . f at each column (grid + parabola)."""
@@ -96,8 +104,11 @@ class Evaluated:
         ds = np.linspace(-dm, dm, grid)
         out = []
         for xk, lk in zip(mids_x.T, mids_lam.T, strict=True):
-            vals = np.asarray(self.H_of.map(grid)(np.repeat(xk[:, None], grid, 1), ds,
-                                                  np.repeat(lk[:, None], grid, 1))).ravel()
+            vals = np.asarray(
+                self.H_of.map(grid)(
+                    np.repeat(xk[:, None], grid, 1), ds, np.repeat(lk[:, None], grid, 1)
+                )
+            ).ravel()
             j = int(np.argmin(vals))
             if 0 < j < grid - 1:
                 a, b, c = vals[j - 1], vals[j], vals[j + 1]
@@ -116,49 +127,69 @@ def certify(model: HeadingModel, traj: Trajectory) -> dict[str, Check]:
     c = ev.counted
     w = traj.h * c
     mean_H = float(np.sum(ev.H * w) / np.sum(w))
-    checks["hamiltonian_zero"] = _at_most(abs(mean_H), 1e-6,
-                                          "|mean H| on the counted phases (H = 1 + lambda.f)")
+    checks["hamiltonian_zero"] = _at_most(
+        abs(mean_H), 1e-6, "|mean H| on the counted phases (H = 1 + lambda.f)"
+    )
     sel = c & ev.away
     tf = float(np.sum(traj.durations))
     h = float(np.max(traj.h[c]))
     scale = max(1.0, float(np.max(np.abs(ev.lam_f[c]))))
     checks["hamiltonian_constant"] = _at_most(
-        float(np.max(np.abs(ev.H[sel] - mean_H))), 100.0 * (h / tf) ** 2 * scale,
-        "max |H - mean H| away from the switches; tolerance 100 (h/t_f)^2 max(1, |lambda.f|)")
+        float(np.max(np.abs(ev.H[sel] - mean_H))),
+        100.0 * (h / tf) ** 2 * scale,
+        "max |H - mean H| away from the switches; tolerance 100 (h/t_f)^2 max(1, |lambda.f|)",
+    )
     bang = sel & ev.bang & ev.saturated
     agree = np.sign(traj.u[bang]) == -np.sign(ev.sigma[bang])
     frac = float(np.mean(agree)) if agree.size else 1.0
     checks["switching_sign"] = Check(
-        frac, 0.0, frac >= 1.0,
-        "fraction of bang intervals with sign(delta) = -sign(lambda.df/ddelta) (12)")
+        frac,
+        0.0,
+        frac >= 1.0,
+        "fraction of bang intervals with sign(delta) = -sign(lambda.df/ddelta) (12)",
+    )
     sw = ev.switch_nodes()
     if sw:
         smax = float(np.max(np.abs(ev.sigma[c])))
         checks["switching_function_at_switches"] = _at_most(
-            float(np.max(np.abs(ev.sigma[sw]))) / smax, 1e-4,
-            "|sigma| at the sharp switches / max |sigma|")
+            float(np.max(np.abs(ev.sigma[sw]))) / smax,
+            1e-4,
+            "|sigma| at the sharp switches / max |sigma|",
+        )
     interior = np.flatnonzero(~ev.bang & c)[1:]
     if interior.size:
-        x_mid = np.array([np.asarray(model.rk4(4)(traj.x[:, i], traj.u[i], traj.h[i] / 2)).ravel()
-                          for i in interior]).T
+        x_mid = np.array(
+            [
+                np.asarray(model.rk4(4)(traj.x[:, i], traj.u[i], traj.h[i] / 2)).ravel()
+                for i in interior
+            ]
+        ).T
         lam_mid = (traj.lam[:, interior - 1] + traj.lam[:, interior]) / 2
         best = ev.argmin_H(x_mid, lam_mid)
         checks["minimum_principle"] = _at_most(
-            float(np.max(np.abs(traj.u[interior] - best))) / model.delta_max, 1e-2,
-            "max |delta - argmin H| / delta_max on the interior arcs (interval midpoints)")
+            float(np.max(np.abs(traj.u[interior] - best))) / model.delta_max,
+            1e-2,
+            "max |delta - argmin H| / delta_max on the interior arcs (interval midpoints)",
+        )
     order = len(model.rest) + 1
     n_sw = n_switches(traj, model.delta_max)
     checks["n_switches"] = Check(
-        float(n_sw), float(order - 1), n_sw <= order - 1,
-        f"rudder reversals; Feldbaum's bound n - 1 for n = {order} (real poles)")
+        float(n_sw),
+        float(order - 1),
+        n_sw <= order - 1,
+        f"rudder reversals; Feldbaum's bound n - 1 for n = {order} (real poles)",
+    )
     if model.plant == "nomoto":
-        checks["costates_11"] = _at_most(costate_fit(model, traj)[2], 1e-5,
-                                         "max |lambda - (11) fitted| / max |lambda|")
+        checks["costates_11"] = _at_most(
+            costate_fit(model, traj)[2], 1e-5, "max |lambda - (11) fitted| / max |lambda|"
+        )
     fine = model.simulate(traj.u, traj.h, substeps=10 * max(p.substeps for p in traj.phases))[:, -1]
     xs = np.maximum(np.max(np.abs(traj.x), axis=1), 1e-3)
     checks["integration"] = _at_most(
-        float(np.max(np.abs(fine - traj.x[:, -1]) / xs)), 1e-6,
-        "terminal state, RK4 at 10x the substeps vs the transcription, / state scale")
+        float(np.max(np.abs(fine - traj.x[:, -1]) / xs)),
+        1e-6,
+        "terminal state, RK4 at 10x the substeps vs the transcription, / state scale",
+    )
     return checks
 
 

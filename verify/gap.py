@@ -30,11 +30,11 @@ import sys
 from dataclasses import dataclass
 
 import numpy as np
+from sptoc.verify.optimum import Optimum, model_from_scenario, solve_optimum
 
 from sptoc import metrics as M
 from sptoc.scenarios import table8_scenario
 from sptoc.units import deg
-from sptoc.verify.optimum import Optimum, model_from_scenario, solve_optimum
 
 CONTROLLERS = ("toc", "rtoc", "mc-adrc", "sptoc")
 PLANTS = ("nomoto", "wl3")
@@ -52,15 +52,21 @@ class Case:
     def scenario(self, controller: str = "sptoc"):
         """The Table 8 set-up of this case (step at 100 s), disturbance off."""
         base = table8_scenario(controller, 3.0)
-        return base.with_(name=f"gap-{self.plant}-{controller}-{self.volt:g}v-{self.step_deg:g}deg",
-                          plant=self.plant, volt=float(self.volt), step_deg=float(self.step_deg),
-                          self_tuning=self.volt != 3.0, disturbance=False)
+        return base.with_(
+            name=f"gap-{self.plant}-{controller}-{self.volt:g}v-{self.step_deg:g}deg",
+            plant=self.plant,
+            volt=float(self.volt),
+            step_deg=float(self.step_deg),
+            self_tuning=self.volt != 3.0,
+            disturbance=False,
+        )
 
 
 #: the paper's cases (Table 8) and the sweeps through them
 PAPER_CASES = tuple(Case(p, v, 30.0) for p in PLANTS for v in (1.0, 3.0, 5.0))
-SWEEP_CASES = tuple(Case(p, 3.0, s) for p in PLANTS for s in (5.0, 15.0, 60.0, 90.0, 150.0)) + \
-    tuple(Case(p, v, 30.0) for p in PLANTS for v in (2.0, 4.0))
+SWEEP_CASES = tuple(
+    Case(p, 3.0, s) for p in PLANTS for s in (5.0, 15.0, 60.0, 90.0, 150.0)
+) + tuple(Case(p, v, 30.0) for p in PLANTS for v in (2.0, 4.0))
 QUICK_CASES = tuple(Case(p, 3.0, 30.0) for p in PLANTS)
 
 
@@ -88,15 +94,23 @@ def run_case(case: Case, controllers=CONTROLLERS, n: int = 100, progress=None):
         for metric, opt in optima.items():
             t = times[metric]
             ratio = None if t is None else t / opt.tf
-            rows.append({
-                "plant": case.plant, "controller": ctrl, "volt": case.volt,
-                "step_deg": case.step_deg, "metric": metric, "controller_s": t,
-                "optimal_s": opt.tf, "ratio": ratio,
-                "ok": ratio is None or ratio >= 1.0 - RATIO_TOL,
-                "overshoot_deg": met["overshoot_deg"], "rudder_effort": met["rudder_effort"],
-                "optimal_rudder_effort": rudder_effort(opt),
-                "note": "" if t is not None else "never keeps the band within the run",
-            })
+            rows.append(
+                {
+                    "plant": case.plant,
+                    "controller": ctrl,
+                    "volt": case.volt,
+                    "step_deg": case.step_deg,
+                    "metric": metric,
+                    "controller_s": t,
+                    "optimal_s": opt.tf,
+                    "ratio": ratio,
+                    "ok": ratio is None or ratio >= 1.0 - RATIO_TOL,
+                    "overshoot_deg": met["overshoot_deg"],
+                    "rudder_effort": met["rudder_effort"],
+                    "optimal_rudder_effort": rudder_effort(opt),
+                    "note": "" if t is not None else "never keeps the band within the run",
+                }
+            )
         if progress is not None:
             progress(f"{case.plant} {case.volt:g} V {case.step_deg:g} deg {ctrl}")
     return rows, optima
@@ -117,26 +131,45 @@ def gap(cases, controllers=CONTROLLERS, n: int = 100, progress=None) -> dict:
         rows += case_rows
         for metric, opt in case_optima.items():
             bad = [k for k, c in opt.certificate.items() if not c.ok]
-            optima.append({"plant": case.plant, "volt": case.volt, "step_deg": case.step_deg,
-                           "metric": OPTIMUM_OF[metric], "tf_s": opt.tf,
-                           "switch_times_s": opt.switch_times, "ipopt_status": opt.refined.status,
-                           "solve_s": opt.elapsed_s, "certificate_ok": not bad,
-                           "failed_checks": bad})
+            optima.append(
+                {
+                    "plant": case.plant,
+                    "volt": case.volt,
+                    "step_deg": case.step_deg,
+                    "metric": OPTIMUM_OF[metric],
+                    "tf_s": opt.tf,
+                    "switch_times_s": opt.switch_times,
+                    "ipopt_status": opt.refined.status,
+                    "solve_s": opt.elapsed_s,
+                    "certificate_ok": not bad,
+                    "failed_checks": bad,
+                }
+            )
             if bad:
-                failures.append(f"{case.plant} {case.volt:g} V {case.step_deg:g} deg "
-                                f"{OPTIMUM_OF[metric]}: certificate check(s) "
-                                f"{', '.join(bad)} failed")
+                failures.append(
+                    f"{case.plant} {case.volt:g} V {case.step_deg:g} deg "
+                    f"{OPTIMUM_OF[metric]}: certificate check(s) "
+                    f"{', '.join(bad)} failed"
+                )
     for r in rows:
         if not r["ok"]:
-            failures.append(f"{r['plant']} {r['volt']:g} V {r['step_deg']:g} deg "
-                            f"{r['controller']} {r['metric']}: ratio {r['ratio']:.6f} < "
-                            f"1 - {RATIO_TOL:g}: the controller beats the optimum, so the OCP "
-                            "or the simulation is wrong")
-    return {"rows": rows, "optima": optima, "ratio_tolerance": RATIO_TOL, "failures": failures,
-            "ok": not failures}
+            failures.append(
+                f"{r['plant']} {r['volt']:g} V {r['step_deg']:g} deg "
+                f"{r['controller']} {r['metric']}: ratio {r['ratio']:.6f} < "
+                f"1 - {RATIO_TOL:g}: the controller beats the optimum, so the OCP "
+                "or the simulation is wrong"
+            )
+    return {
+        "rows": rows,
+        "optima": optima,
+        "ratio_tolerance": RATIO_TOL,
+        "failures": failures,
+        "ok": not failures,
+    }
 
 
 def stderr_progress(prefix: str):
     def report(what: str) -> None:
         print(f"{prefix}: {what}", file=sys.stderr, flush=True)
+
     return report

@@ -134,16 +134,19 @@ def _vector_function(nx: int, exprs_of) -> tuple[ca.SX, ca.SX, ca.SX]:
     return x, d, ca.vertcat(*exprs_of(x, d))
 
 
-def nomoto_model(K: float, T: float, delta_max: float, step: float, r0: float = 0.0,
-                 params: dict | None = None) -> HeadingModel:
+def nomoto_model(
+    K: float, T: float, delta_max: float, step: float, r0: float = 0.0, params: dict | None = None
+) -> HeadingModel:
     """Problem (8): Nomoto (4) in x = (psi_e, r), from (step, r0) to the origin.
 
     ``nomoto_rhs`` gives (d psi/dt, dr/dt); with psi_e = psi_d - psi, d psi_e/dt = -d psi/dt.
     """
     from sptoc.laws.toc import nomoto_rhs
 
-    _check(K > 0 and T > 0 and math.isfinite(K) and math.isfinite(T),
-           f"Nomoto K and T must be positive and finite (got K={K!r}, T={T!r})")
+    _check(
+        K > 0 and T > 0 and math.isfinite(K) and math.isfinite(T),
+        f"Nomoto K and T must be positive and finite (got K={K!r}, T={T!r})",
+    )
     _check_step(step)
     ops = casadi_ops()
 
@@ -157,7 +160,10 @@ def nomoto_model(K: float, T: float, delta_max: float, step: float, r0: float = 
         state_names=("psi_e", "r"),
         f=ca.Function("f", [x, d], [dx]),
         x0=np.array([step, r0]),
-        heading=0, rate=1, error_sign=1.0, error_offset=0.0,
+        heading=0,
+        rate=1,
+        error_sign=1.0,
+        error_offset=0.0,
         rest=(1,),
         delta_max=delta_max,
         nomoto_KT=(K, T),
@@ -165,15 +171,21 @@ def nomoto_model(K: float, T: float, delta_max: float, step: float, r0: float = 
     )
 
 
-def plant_model(plant, step: float, nomoto_KT: tuple[float, float], params: dict | None = None,
-                x0: np.ndarray | None = None) -> HeadingModel:
+def plant_model(
+    plant,
+    step: float,
+    nomoto_KT: tuple[float, float],
+    params: dict | None = None,
+    x0: np.ndarray | None = None,
+) -> HeadingModel:
     """The OCP on a :class:`sptoc.plants.Plant`: its own ``rhs`` with the disturbance off.
 
     The heading change is ``psi: psi0 -> psi0 + step`` from ``x0`` (default the plant's
     ``initial_state(0)``); at the end the yaw rate and, if the plant has one, the sway velocity
     are zero. ``nomoto_KT`` is only used for the initial guess. When the right-hand side has
     |.| (the r|r|, v|v|, |v|r terms of (3)), :attr:`HeadingModel.smoothed` builds the twin with
-    |x| replaced by x tanh(x / eps) for the Pontryagin certificate (see :mod:`sptoc.verify.optimum`).
+    |x| replaced by x tanh(x / eps) for the Pontryagin certificate (see
+    :mod:`sptoc.verify.optimum`).
     """
     _check_step(step)
     names = tuple(plant.state_names)
@@ -197,8 +209,10 @@ def plant_model(plant, step: float, nomoto_KT: tuple[float, float], params: dict
         state_names=kept,
         f=reduced(exact),
         x0=full0[keep],
-        heading=kept.index(names[plant.HEADING]), rate=kept.index(names[plant.RATE]),
-        error_sign=-1.0, error_offset=float(full0[plant.HEADING] + step),
+        heading=kept.index(names[plant.HEADING]),
+        rate=kept.index(names[plant.RATE]),
+        error_sign=-1.0,
+        error_offset=float(full0[plant.HEADING] + step),
         rest=tuple(kept.index(n) for n in rest_names),
         delta_max=float(plant.delta_max),
         nomoto_KT=nomoto_KT,
@@ -222,6 +236,7 @@ def smoothed_ops(x: ca.SX, widths: np.ndarray, used: list | None = None) -> Simp
     """CasADi ops with |y| replaced by y tanh(y / eps): C-infinity, within 0.28 eps of |y| and
     equal to it to rounding for |y| > 20 eps. eps is ``widths[i]`` when y is the state x[i]
     (the smallest width otherwise). Each use of |.| is appended to ``used``."""
+
     def fabs(y):
         if used is not None:
             used.append(y)
@@ -255,10 +270,15 @@ def _check(ok: bool, message: str) -> None:
 
 
 def _check_step(step: float) -> None:
-    _check(math.isfinite(step) and step != 0.0,
-           f"the heading step must be a finite, non-zero angle (got {step!r} rad)")
-    _check(abs(step) < math.pi, "the heading step must be smaller than 180 deg in magnitude "
-           "(a larger command is the shorter turn the other way)")
+    _check(
+        math.isfinite(step) and step != 0.0,
+        f"the heading step must be a finite, non-zero angle (got {step!r} rad)",
+    )
+    _check(
+        abs(step) < math.pi,
+        "the heading step must be smaller than 180 deg in magnitude "
+        "(a larger command is the shorter turn the other way)",
+    )
 
 
 @dataclass(frozen=True)
@@ -305,7 +325,7 @@ def bang_bang(model: HeadingModel) -> BangBang:
         x = np.hstack([model.x0[:, None], np.asarray(roll(model.x0, rudder, dt))])
         r = s * x[model.rate]
         k0 = int(np.searchsorted(grid, t_s))
-        past = np.flatnonzero(r[k0 + 1:] <= 0.0)
+        past = np.flatnonzero(r[k0 + 1 :] <= 0.0)
         if not past.size:
             return grid[-1], -abs(model.step)  # still turning at the horizon: too late a switch
         k = k0 + 1 + int(past[0])
@@ -317,7 +337,8 @@ def bang_bang(model: HeadingModel) -> BangBang:
     while stop(hi)[1] > 0.0:
         hi *= 1.5
         if hi > grid[-1]:
-            raise SolverFailed("Guess_Failed",
-                               "no bang-bang manoeuvre of the plant reaches the target")
+            raise SolverFailed(
+                "Guess_Failed", "no bang-bang manoeuvre of the plant reaches the target"
+            )
     t_s = brentq(lambda ts: stop(ts)[1], 0.0, hi, xtol=1e-9 * hi)
     return BangBang(s, float(t_s), float(stop(t_s)[0]), model.delta_max)

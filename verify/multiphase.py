@@ -20,7 +20,6 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-
 from sptoc.verify.model import HeadingModel
 from sptoc.verify.phases import Guess, Phase, Trajectory, solve
 
@@ -55,7 +54,7 @@ def arcs(traj: Trajectory, delta_max: float, affine: bool, phase: int = 0) -> li
     """
     interior_min = 3 if affine else 2
     idx = np.flatnonzero(traj.phase_of == phase)
-    u, t = traj.u[idx] / delta_max, traj.t[idx[0]:idx[-1] + 2]
+    u, t = traj.u[idx] / delta_max, traj.t[idx[0] : idx[-1] + 2]
     h = np.diff(t)
     sat = np.abs(u) >= SATURATED
     runs = []  # [sign, first interval, last interval] of saturated runs
@@ -73,8 +72,10 @@ def arcs(traj: Trajectory, delta_max: float, affine: bool, phase: int = 0) -> li
         start = out[-1].end if out else float(t[first])
         gap = (nxt[1] if nxt else len(u)) - last - 1
         if gap >= interior_min or (nxt is not None and nxt[0] == s):
-            out += [Arc(float(s), start, float(t[last + 1])),
-                    Arc(0.0, float(t[last + 1]), float(t[last + 1 + gap]))]
+            out += [
+                Arc(float(s), start, float(t[last + 1])),
+                Arc(0.0, float(t[last + 1]), float(t[last + 1 + gap])),
+            ]
         elif gap == 0:
             out.append(Arc(float(s), start, float(t[last + 1])))
         else:  # a sharp switch: to the next arc, or at the end of the phase to the opposite sign
@@ -100,8 +101,9 @@ def switches(found: list[Arc]) -> list[float]:
     return out
 
 
-def refine(model: HeadingModel, direct: Trajectory, bang_intervals: int = 100,
-           interior_intervals: int = 40) -> Trajectory:
+def refine(
+    model: HeadingModel, direct: Trajectory, bang_intervals: int = 100, interior_intervals: int = 40
+) -> Trajectory:
     """Re-solve ``direct`` with its phase-1 arcs as arcs of free duration.
 
     Bang arcs get a fixed rudder and ``bang_intervals`` RK4 intervals, interior arcs a free
@@ -116,13 +118,20 @@ def refine(model: HeadingModel, direct: Trajectory, bang_intervals: int = 100,
     def sub(duration, intervals):
         return max(1, math.ceil(duration / intervals / h_max))
 
-    phases = [Phase(bang_intervals, rudder=a.sign * model.delta_max,
-                    substeps=sub(a.duration, bang_intervals)) if a.sign
-              else Phase(interior_intervals, substeps=sub(a.duration, interior_intervals))
-              for a in found]
+    phases = [
+        Phase(
+            bang_intervals,
+            rudder=a.sign * model.delta_max,
+            substeps=sub(a.duration, bang_intervals),
+        )
+        if a.sign
+        else Phase(interior_intervals, substeps=sub(a.duration, interior_intervals))
+        for a in found
+    ]
     durations = [a.duration for a in found]
-    times = [np.linspace(a.start, a.end, ph.intervals + 1)
-             for a, ph in zip(found, phases, strict=True)]
+    times = [
+        np.linspace(a.start, a.end, ph.intervals + 1) for a, ph in zip(found, phases, strict=True)
+    ]
     band = direct.phases[1:]
     for p, ph in enumerate(band, start=1):
         phases.append(replace(ph, substeps=sub(direct.durations[p], ph.intervals)))
@@ -130,9 +139,14 @@ def refine(model: HeadingModel, direct: Trajectory, bang_intervals: int = 100,
         durations.append(direct.durations[p])
         times.append(np.linspace(t0, t0 + direct.durations[p], ph.intervals + 1))
     nodes = np.concatenate([times[0]] + [tt[1:] for tt in times[1:]])
-    rudder = np.concatenate([direct.u_at((tt[:-1] + tt[1:]) / 2.0) if ph.rudder is None
-                             else np.full(ph.intervals, ph.rudder)
-                             for tt, ph in zip(times, phases, strict=True)])
+    rudder = np.concatenate(
+        [
+            direct.u_at((tt[:-1] + tt[1:]) / 2.0)
+            if ph.rudder is None
+            else np.full(ph.intervals, ph.rudder)
+            for tt, ph in zip(times, phases, strict=True)
+        ]
+    )
     guess = Guess(np.array(durations), direct.x_at(nodes), rudder)
     return solve(model, tuple(phases), guess, hit_target=not band)
 

@@ -20,8 +20,8 @@ metric it is measured by):
   never reached by an asymptotic controller; the exact rest-to-rest time ``rest`` is no lower
   bound for entering a box).
 
-Initial guess: the one-switch bang-bang manoeuvre of the plant (:func:`sptoc.verify.model.bang_bang`),
-then the rudder amidships for phase 2.
+Initial guess: the one-switch bang-bang manoeuvre of the plant
+(:func:`sptoc.verify.model.bang_bang`), then the rudder amidships for phase 2.
 
 IPOPT runs to tol 1e-6 here: a uniform grid on a bang-bang optimum has a control-degenerate
 KKT system near the switch (the rudder at its bound with a vanishing multiplier) on which
@@ -33,10 +33,10 @@ rudder intervals remain (:data:`verify.phases.TOL_FIXED`, :data:`verify.phases.T
 from __future__ import annotations
 
 import numpy as np
-
-from sptoc.errors import InputError
 from sptoc.verify.model import HeadingModel, bang_bang
 from sptoc.verify.phases import Guess, Phase, Trajectory, solve
+
+from sptoc.errors import InputError
 
 METRICS = ("rest", "adjusting", "settle")
 DIRECT_TOL = 1e-6
@@ -60,8 +60,9 @@ def solve_direct(model: HeadingModel, n: int = 100, metric: str = "rest") -> Tra
         phases, durations, nodes = [Phase(n)], [t_a], [np.linspace(0.0, t_a, n + 1)]
         for length_T, share in SETTLE:
             m = max(int(share * n), 10)
-            phases.append(Phase(m, band=model.band, rate_band=rate_band, counted=False,
-                                duration=length_T * T))
+            phases.append(
+                Phase(m, band=model.band, rate_band=rate_band, counted=False, duration=length_T * T)
+            )
             durations.append(length_T * T)
             t0 = nodes[-1][-1]
             nodes.append(np.linspace(t0, t0 + length_T * T, m + 1)[1:])

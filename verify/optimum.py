@@ -30,14 +30,14 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-
-from sptoc.units import deg
 from sptoc.verify import adjusting as closed
 from sptoc.verify.certificate import Check, certify
 from sptoc.verify.model import HeadingModel, nomoto_model, plant_model
 from sptoc.verify.multiphase import Arc, phase_arcs, refine, switches
 from sptoc.verify.ocp import solve_direct
 from sptoc.verify.phases import Trajectory, resolve
+
+from sptoc.units import deg
 
 #: relative width of the |x| smoothing of the certificate's twin, and the relative tolerance of
 #: the twin's optimum against the reported one
@@ -77,14 +77,18 @@ class Optimum:
     def method(self) -> str:
         signs = "".join({1.0: "+", -1.0: "-", 0.0: "i"}[a.sign] for a in self.arcs)
         bang = next((ph.intervals for ph in self.refined.phases if ph.rudder is not None), 0)
-        text = (f"direct multiple shooting, RK4, N={self.n} uniform intervals, free final time "
-                f"(IPOPT); then switch-time refinement: arcs {signs or '-'} (+/- full rudder, "
-                f"i interior) of free duration, {bang} RK4 intervals per bang arc")
+        text = (
+            f"direct multiple shooting, RK4, N={self.n} uniform intervals, free final time "
+            f"(IPOPT); then switch-time refinement: arcs {signs or '-'} (+/- full rudder, "
+            f"i interior) of free duration, {bang} RK4 intervals per bang arc"
+        )
         if self.metric != "rest":
             text += "; phase 2 (in the band until rest) on its own grid, not counted"
         if self.certified is not self.refined:
-            text += (f"; certificate on the plant with |x_i| smoothed (x tanh(x/eps_i), eps_i = "
-                     f"{SMOOTHING:g} max |x_i|)")
+            text += (
+                f"; certificate on the plant with |x_i| smoothed (x tanh(x/eps_i), eps_i = "
+                f"{SMOOTHING:g} max |x_i|)"
+            )
         return text
 
     def as_json(self) -> dict:
@@ -98,14 +102,27 @@ class Optimum:
             "tf_s": self.tf,
             "switch_times_s": self.switch_times,
             "n_switches": len(self.switch_times),
-            "arcs": [{"rudder_deg": None if a.sign == 0 else deg(a.sign * self.model.delta_max),
-                      "start_s": a.start, "end_s": a.end} for a in self.arcs],
+            "arcs": [
+                {
+                    "rudder_deg": None if a.sign == 0 else deg(a.sign * self.model.delta_max),
+                    "start_s": a.start,
+                    "end_s": a.end,
+                }
+                for a in self.arcs
+            ],
             "method": self.method(),
             "converged": True,
             "ipopt_status": self.refined.status,
-            "solves": {k: {"ipopt_status": v.status, "iterations": v.iterations,
-                           "build_s": v.build_s, "solve_s": v.solve_s, "cost_s": v.cost}
-                       for k, v in solves.items()},
+            "solves": {
+                k: {
+                    "ipopt_status": v.status,
+                    "iterations": v.iterations,
+                    "build_s": v.build_s,
+                    "solve_s": v.solve_s,
+                    "cost_s": v.cost,
+                }
+                for k, v in solves.items()
+            },
             "direct_tf_s": float(self.direct.cost),
             "solve_s": self.elapsed_s,
             **self.model.params,
@@ -113,8 +130,10 @@ class Optimum:
             "certificate_ok": self.ok,
         }
         if self.closed_form is not None:
-            out["closed_form"] = {"tf_s": self.closed_form[1],
-                                  "switch_times_s": self.closed_form[0]}
+            out["closed_form"] = {
+                "tf_s": self.closed_form[1],
+                "switch_times_s": self.closed_form[0],
+            }
         return out
 
 
@@ -129,8 +148,9 @@ def closed_form(model: HeadingModel, metric: str) -> tuple[list[float], float] |
     return closed.adjusting(model)
 
 
-def solve_optimum(model: HeadingModel, metric: str = "rest", n: int = 100,
-                  bang_intervals: int = 100) -> Optimum:
+def solve_optimum(
+    model: HeadingModel, metric: str = "rest", n: int = 100, bang_intervals: int = 100
+) -> Optimum:
     """Direct method, refinement, certificate (see the module docstring)."""
     start = time.perf_counter()
     direct = solve_direct(model, n, metric)
@@ -148,12 +168,16 @@ def solve_optimum(model: HeadingModel, metric: str = "rest", n: int = 100,
     h = float(np.sum(direct.durations[:1])) / n
     bound = (1 + n_sw) * h * h / T
     checks["direct_vs_refined"] = Check(
-        excess, bound, bool(-1e-6 * tf <= excess <= bound),
-        "t_f(direct) - t_f(refined), s: >= 0 and <= (1 + switches) h^2 / T")
+        excess,
+        bound,
+        bool(-1e-6 * tf <= excess <= bound),
+        "t_f(direct) - t_f(refined), s: >= 0 and <= (1 + switches) h^2 / T",
+    )
     if certified is not refined:
         shift = abs(float(certified.cost) - tf) / tf
-        checks["smoothing_shift"] = Check(shift, SMOOTHING_TOL, shift <= SMOOTHING_TOL,
-                                          "|t_f(smoothed twin) - t_f| / t_f")
+        checks["smoothing_shift"] = Check(
+            shift, SMOOTHING_TOL, shift <= SMOOTHING_TOL, "|t_f(smoothed twin) - t_f| / t_f"
+        )
     cf = closed_form(model, metric)
     if cf is not None:
         err = abs(tf - cf[1]) / cf[1]
@@ -164,20 +188,31 @@ def solve_optimum(model: HeadingModel, metric: str = "rest", n: int = 100,
             h2 = float(refined.durations[p]) / refined.phases[p].intervals
             tol = max(1e-8, h2 * h2 / T / cf[1])
         checks["closed_form_tf"] = Check(err, tol, err <= tol, "|t_f - closed form| / closed form")
-    return Optimum(model, metric, n, direct, refined, certified, checks, cf,
-                   time.perf_counter() - start)
+    return Optimum(
+        model, metric, n, direct, refined, certified, checks, cf, time.perf_counter() - start
+    )
 
 
-def convergence(model: HeadingModel, ns=(25, 50, 100, 200, 400), metric: str = "rest",
-                reference: float | None = None) -> list[dict]:
+def convergence(
+    model: HeadingModel,
+    ns=(25, 50, 100, 200, 400),
+    metric: str = "rest",
+    reference: float | None = None,
+) -> list[dict]:
     """t_f of the direct method against N, and its error against ``reference`` (default: the
     closed form on the Nomoto plant, else the refined optimum at the largest N)."""
     rows = []
     for n in ns:
         t0 = time.perf_counter()
         d = solve_direct(model, n, metric)
-        rows.append({"n": n, "tf_s": float(d.cost), "ipopt_status": d.status,
-                     "solve_s": time.perf_counter() - t0})
+        rows.append(
+            {
+                "n": n,
+                "tf_s": float(d.cost),
+                "ipopt_status": d.status,
+                "solve_s": time.perf_counter() - t0,
+            }
+        )
     if reference is None:
         cf = closed_form(model, metric)
         reference = cf[1] if cf is not None else solve_optimum(model, metric, max(ns)).tf
@@ -192,13 +227,27 @@ def model_from_scenario(scenario) -> HeadingModel:
 
     su = build(scenario.with_(sweep=()))
     plant = su.plant
-    common = {"volt": float(scenario.volt), "speed_m_s": float(plant.speed),
-              "delta_max_deg": deg(plant.delta_max), "readings": scenario.to_dict()["readings"]}
+    common = {
+        "volt": float(scenario.volt),
+        "speed_m_s": float(plant.speed),
+        "delta_max_deg": deg(plant.delta_max),
+        "readings": scenario.to_dict()["readings"],
+    }
     if scenario.plant == "nomoto":
-        return nomoto_model(plant.K, plant.T, plant.delta_max, su.step, r0=su.r0,
-                            params={"K": plant.K, "T": plant.T, **common})
+        return nomoto_model(
+            plant.K,
+            plant.T,
+            plant.delta_max,
+            su.step,
+            r0=su.r0,
+            params={"K": plant.K, "T": plant.T, **common},
+        )
     x0 = np.asarray(plant.initial_state(su.psi0, su.r0), dtype=float)
-    params = {"u0_m_s": float(plant.speed), "tau_u_N": float(plant.tau_u),
-              "K_guess": plant.K, "T_guess": plant.T, **common}
+    params = {
+        "u0_m_s": float(plant.speed),
+        "tau_u_N": float(plant.tau_u),
+        "K_guess": plant.K,
+        "T_guess": plant.T,
+        **common,
+    }
     return plant_model(plant, su.step, (plant.K, plant.T), params, x0=x0)
-

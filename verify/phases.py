@@ -27,9 +27,9 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
+from sptoc.verify.model import HeadingModel
 
 from sptoc.errors import SolverFailed
-from sptoc.verify.model import HeadingModel
 
 #: IPOPT tolerances: with every rudder fixed (bang arcs only) the NLP is regular and IPOPT
 #: converges quadratically to 1e-10; with free rudder intervals whose optimum sits on the bound
@@ -67,8 +67,8 @@ class Phase:
 @dataclass(frozen=True)
 class Guess:
     durations: np.ndarray  # (n_phases,)
-    x: np.ndarray          # (nx, n_nodes)
-    u: np.ndarray          # (n_intervals,), read only on free intervals
+    x: np.ndarray  # (nx, n_nodes)
+    u: np.ndarray  # (n_intervals,), read only on free intervals
 
 
 @dataclass(frozen=True)
@@ -77,12 +77,12 @@ class Trajectory:
 
     phases: tuple[Phase, ...]
     durations: np.ndarray
-    t: np.ndarray          # node times (n_nodes,)
-    x: np.ndarray          # states at the nodes (nx, n_nodes)
-    u: np.ndarray          # rudder on each interval (n_intervals,)
-    lam: np.ndarray        # costate at the right node of each interval (nx, n_intervals)
-    phase_of: np.ndarray   # phase index of each interval (n_intervals,)
-    hit_target: bool       # psi_e = 0 at the end (rest-to-rest) or only the band (adjusting)
+    t: np.ndarray  # node times (n_nodes,)
+    x: np.ndarray  # states at the nodes (nx, n_nodes)
+    u: np.ndarray  # rudder on each interval (n_intervals,)
+    lam: np.ndarray  # costate at the right node of each interval (nx, n_intervals)
+    phase_of: np.ndarray  # phase index of each interval (n_intervals,)
+    hit_target: bool  # psi_e = 0 at the end (rest-to-rest) or only the band (adjusting)
     cost: float
     status: str
     iterations: int
@@ -106,8 +106,14 @@ class Trajectory:
         return self.u[k]
 
 
-def solve(model: HeadingModel, phases: tuple[Phase, ...], guess: Guess, hit_target: bool,
-          tol: float | None = None, max_iter: int = 1000) -> Trajectory:
+def solve(
+    model: HeadingModel,
+    phases: tuple[Phase, ...],
+    guess: Guess,
+    hit_target: bool,
+    tol: float | None = None,
+    max_iter: int = 1000,
+) -> Trajectory:
     """Solve the transcription; raises :class:`SolverFailed` unless IPOPT reports success.
 
     At the end the model's rest states are zero, and psi_e = 0 if ``hit_target`` (the
@@ -119,7 +125,7 @@ def solve(model: HeadingModel, phases: tuple[Phase, ...], guess: Guess, hit_targ
     n_ph = len(phases)
     sizes = np.array([p.intervals for p in phases])
     n_int = int(sizes.sum())
-    first = np.concatenate([[0], np.cumsum(sizes)])       # first node of each phase
+    first = np.concatenate([[0], np.cumsum(sizes)])  # first node of each phase
     phase_of = np.repeat(np.arange(n_ph), sizes)
     free = np.array([phases[p].rudder is None for p in phase_of])
     n_free = int(free.sum())
@@ -143,10 +149,18 @@ def solve(model: HeadingModel, phases: tuple[Phase, ...], guess: Guess, hit_targ
     H = ca.mtimes(ca.DM(per_interval), S).T
 
     # one integrator per distinct substep count, mapped over its intervals
-    groups = [np.flatnonzero(np.array([phases[p].substeps for p in phase_of]) == sub)
-              for sub in sorted({p.substeps for p in phases})]
-    nxt = ca.horzcat(*[model.rk4(phases[phase_of[idx[0]]].substeps).map(len(idx))(
-        X[:, idx.tolist()], U[:, idx.tolist()], H[:, idx.tolist()]) for idx in groups])
+    groups = [
+        np.flatnonzero(np.array([phases[p].substeps for p in phase_of]) == sub)
+        for sub in sorted({p.substeps for p in phases})
+    ]
+    nxt = ca.horzcat(
+        *[
+            model.rk4(phases[phase_of[idx[0]]].substeps).map(len(idx))(
+                X[:, idx.tolist()], U[:, idx.tolist()], H[:, idx.tolist()]
+            )
+            for idx in groups
+        ]
+    )
     order = np.argsort(np.concatenate(groups)).tolist()
     G = nxt[:, order] - X[:, 1:]
     g = ca.vec(ca.mtimes(ca.DM(np.diag(1.0 / scale)), G))
@@ -178,11 +192,19 @@ def solve(model: HeadingModel, phases: tuple[Phase, ...], guess: Guess, hit_targ
     w = ca.vertcat(S, ca.vec(Z), V)
     lbx = np.concatenate([lbs, lbz.ravel(order="F"), -np.ones(n_free)])
     ubx = np.concatenate([ubs, ubz.ravel(order="F"), np.ones(n_free)])
-    w0 = np.concatenate([guess.durations / t_ref, (guess.x / scale[:, None]).ravel(order="F"),
-                         np.clip(guess.u[free] / dm, -1.0, 1.0)])
+    w0 = np.concatenate(
+        [
+            guess.durations / t_ref,
+            (guess.x / scale[:, None]).ravel(order="F"),
+            np.clip(guess.u[free] / dm, -1.0, 1.0),
+        ]
+    )
     w0 = np.clip(w0, lbx, ubx)
-    opts = {"expand": True, "print_time": False,
-            "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter}}
+    opts = {
+        "expand": True,
+        "print_time": False,
+        "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter},
+    }
     solver = ca.nlpsol("ocp", "ipopt", {"x": w, "f": cost, "g": g}, opts)
     build_s = time.perf_counter() - t_build
 
@@ -200,19 +222,29 @@ def solve(model: HeadingModel, phases: tuple[Phase, ...], guess: Guess, hit_targ
     wopt = np.asarray(sol["x"]).ravel()
     s = wopt[:n_ph]
     if np.any((s >= 0.999 * DURATION_BOUND) & (lbs < ubs)):
-        raise SolverFailed("Duration_At_Bound",
-                           "a phase duration reached its upper bound: the guess is too short")
+        raise SolverFailed(
+            "Duration_At_Bound", "a phase duration reached its upper bound: the guess is too short"
+        )
     durations = s * t_ref
-    x = wopt[n_ph:n_ph + nx * (n_int + 1)].reshape(n_int + 1, nx).T * scale[:, None]
+    x = wopt[n_ph : n_ph + nx * (n_int + 1)].reshape(n_int + 1, nx).T * scale[:, None]
     u = fixed.copy()
-    u[free] = wopt[n_ph + nx * (n_int + 1):] * dm
+    u[free] = wopt[n_ph + nx * (n_int + 1) :] * dm
     h = durations[phase_of] / sizes[phase_of]
     lam = np.asarray(sol["lam_g"]).ravel().reshape(n_int, nx).T / scale[:, None]
     return Trajectory(
-        phases=tuple(phases), durations=durations, t=np.concatenate([[0.0], np.cumsum(h)]),
-        x=x, u=u, lam=lam, phase_of=phase_of, hit_target=hit_target, cost=float(sol["f"]),
+        phases=tuple(phases),
+        durations=durations,
+        t=np.concatenate([[0.0], np.cumsum(h)]),
+        x=x,
+        u=u,
+        lam=lam,
+        phase_of=phase_of,
+        hit_target=hit_target,
+        cost=float(sol["f"]),
         status=status,
-        iterations=int(stats.get("iter_count", -1)), build_s=build_s, solve_s=solve_s,
+        iterations=int(stats.get("iter_count", -1)),
+        build_s=build_s,
+        solve_s=solve_s,
     )
 
 

@@ -9,10 +9,10 @@ WL-3) and, for the adjusting metric, the 2 % band.
 from __future__ import annotations
 
 import numpy as np
-
-from sptoc.units import deg
 from sptoc.verify.gap import CONTROLLERS
 from sptoc.verify.optimum import Optimum
+
+from sptoc.units import deg
 
 
 def plot_optimum(opt: Optimum, scenario, path: str, controllers=CONTROLLERS) -> None:
@@ -36,10 +36,27 @@ def plot_optimum(opt: Optimum, scenario, path: str, controllers=CONTROLLERS) -> 
     # the counted phases (the optimum) solid; the band phase of adjusting/settle (any rudder
     # that keeps the band until rest will do: not unique) thin and dashed
     k = int(np.sum([ph.intervals for ph in tr.phases if ph.counted]))
-    parts = ((slice(0, k + 1), {"color": "k", "lw": 2.2, "zorder": 5,
-                                "label": f"optimum ({opt.metric}, {opt.tf:.3f} s)"}),
-             (slice(k, None), {"color": "k", "lw": 1.0, "ls": "--", "zorder": 5,
-                               "label": "optimum, phase 2: kept in the band (not unique)"}))
+    parts = (
+        (
+            slice(0, k + 1),
+            {
+                "color": "k",
+                "lw": 2.2,
+                "zorder": 5,
+                "label": f"optimum ({opt.metric}, {opt.tf:.3f} s)",
+            },
+        ),
+        (
+            slice(k, None),
+            {
+                "color": "k",
+                "lw": 1.0,
+                "ls": "--",
+                "zorder": 5,
+                "label": "optimum, phase 2: kept in the band (not unique)",
+            },
+        ),
+    )
     for sl, style in parts:
         if tr.t[sl].size < 2:
             continue
@@ -60,14 +77,21 @@ def plot_optimum(opt: Optimum, scenario, path: str, controllers=CONTROLLERS) -> 
         a_ph.plot(err, deg(res.r[w]), **thin)
     K, T = model.nomoto_KT
     rr = np.linspace(-1.2, 1.2, 400) * K * model.delta_max
-    a_ph.plot(deg(switching_curve(NUMPY, rr, K, T, model.delta_max)), deg(rr), "--", color="grey",
-              lw=1.0, label="switching curve $l_T$ (15)")
+    a_ph.plot(
+        deg(switching_curve(NUMPY, rr, K, T, model.delta_max)),
+        deg(rr),
+        "--",
+        color="grey",
+        lw=1.0,
+        label="switching curve $l_T$ (15)",
+    )
     if opt.metric != "rest":
         for a in (a_psi, a_ph):
             (a.axhline if a is a_psi else a.axvline)(deg(model.band), color="grey", lw=0.6, ls=":")
             (a.axhline if a is a_psi else a.axvline)(-deg(model.band), color="grey", lw=0.6, ls=":")
-    a_psi.set(xlabel="time from the step (s)", ylabel=r"heading error $\psi_e$ (deg)",
-              xlim=(0, horizon))
+    a_psi.set(
+        xlabel="time from the step (s)", ylabel=r"heading error $\psi_e$ (deg)", xlim=(0, horizon)
+    )
     a_r.set(xlabel="time from the step (s)", ylabel="yaw rate r (deg/s)", xlim=(0, horizon))
     a_d.set(xlabel="time from the step (s)", ylabel=r"rudder $\delta$ (deg)", xlim=(0, horizon))
     a_ph.set(xlabel=r"heading error $\psi_e$ (deg)", ylabel="yaw rate r (deg/s)")
@@ -77,8 +101,10 @@ def plot_optimum(opt: Optimum, scenario, path: str, controllers=CONTROLLERS) -> 
         a.grid(True, lw=0.3)
     a_psi.legend(fontsize=8)
     a_ph.legend(fontsize=7, loc="best")
-    fig.suptitle(f"{model.plant}: {deg(model.step):g} deg step, optimum ({opt.metric}) and the "
-                 "controllers on the same plant")
+    fig.suptitle(
+        f"{model.plant}: {deg(model.step):g} deg step, optimum ({opt.metric}) and the "
+        "controllers on the same plant"
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=150)
     plt.close(fig)

@@ -14,9 +14,9 @@ from __future__ import annotations
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
+from sptoc.verify.optimum import model_from_scenario, solve_optimum
 
 from sptoc.scenarios import SCENARIOS, table8_scenario
-from sptoc.verify.optimum import model_from_scenario, solve_optimum
 
 VOLTS = (1.0, 3.0, 5.0)
 
@@ -25,14 +25,23 @@ def _case(key):
     kind, volt, metric = key
     sc = SCENARIOS["toc-nomoto"] if kind == "nomoto" else table8_scenario("sptoc", volt)
     opt = solve_optimum(model_from_scenario(sc), metric)
-    out = {"tf_s": opt.tf, "switch_times_s": opt.switch_times, "ipopt_status": opt.refined.status,
-           "certificate_ok": opt.ok}
+    out = {
+        "tf_s": opt.tf,
+        "switch_times_s": opt.switch_times,
+        "ipopt_status": opt.refined.status,
+        "certificate_ok": opt.ok,
+    }
     if kind == "nomoto" and metric == "rest":
         tr = opt.refined
         psi_e, r = tr.x[0], tr.x[1]
         delta = np.append(tr.u, tr.u[-1])  # rudder on each interval, held to the next node
-        out["trajectory"] = {"t": tr.t, "psi_e": psi_e, "psi": opt.model.step - psi_e, "r": r,
-                             "delta": delta}
+        out["trajectory"] = {
+            "t": tr.t,
+            "psi_e": psi_e,
+            "psi": opt.model.step - psi_e,
+            "r": r,
+            "delta": delta,
+        }
     return key, out
 
 
@@ -56,11 +65,13 @@ def optima(progress=None, jobs: int = 2) -> dict:
 
     def pair(kind, v):
         a, r = done[(kind, v, "adjusting")], done[(kind, v, "rest")]
-        return {"adjusting_s": a["tf_s"], "rest_s": r["tf_s"],
-                "switch_s": (r["switch_times_s"] or [None])[0],
-                "ipopt_status": {"adjusting": a["ipopt_status"], "rest": r["ipopt_status"]},
-                "certificate_ok": a["certificate_ok"] and r["certificate_ok"],
-                **({"trajectory": r["trajectory"]}
-                                                          if "trajectory" in r else {})}
+        return {
+            "adjusting_s": a["tf_s"],
+            "rest_s": r["tf_s"],
+            "switch_s": (r["switch_times_s"] or [None])[0],
+            "ipopt_status": {"adjusting": a["ipopt_status"], "rest": r["ipopt_status"]},
+            "certificate_ok": a["certificate_ok"] and r["certificate_ok"],
+            **({"trajectory": r["trajectory"]} if "trajectory" in r else {}),
+        }
 
     return {"table8": {v: pair("wl3", v) for v in VOLTS}, "nomoto": pair("nomoto", 3.0)}

@@ -26,18 +26,23 @@ def verify(cases, n: int = 100, quick: bool = False, progress=None) -> dict:
         c = opt.certificate["closed_form_tf"]
         checks[f"closed_form_rest_{case.volt:g}v_{case.step_deg:g}deg"] = c.as_json()
         if not c.ok:
-            out["failures"].append(f"nomoto {case.volt:g} V {case.step_deg:g} deg: rest-to-rest "
-                                   f"optimum {opt.tf!r} s differs from the closed form by "
-                                   f"{c.value:.2e}")
+            out["failures"].append(
+                f"nomoto {case.volt:g} V {case.step_deg:g} deg: rest-to-rest "
+                f"optimum {opt.tf!r} s differs from the closed form by "
+                f"{c.value:.2e}"
+            )
     if progress is not None:
         progress("convergence study (Nomoto, 30 deg, 3 V)")
     model = model_from_scenario(Case("nomoto", 3.0, 30.0).scenario())
     rows = convergence(model, (25, 50, 100) if quick else (25, 50, 100, 200, 400), "rest")
     above = min(r["error_rel"] for r in rows)
     ok = above >= -1e-7 and abs(rows[-1]["error_rel"]) < abs(rows[0]["error_rel"])
-    checks["convergence"] = {"value": rows[-1]["error_rel"], "tolerance": abs(rows[0]["error_rel"]),
-                             "ok": ok, "note": "direct t_f error at the largest N (>= -1e-7, below "
-                             "the error at the smallest N)"}
+    checks["convergence"] = {
+        "value": rows[-1]["error_rel"],
+        "tolerance": abs(rows[0]["error_rel"]),
+        "ok": ok,
+        "note": "direct t_f error at the largest N (>= -1e-7, below the error at the smallest N)",
+    }
     if not ok:
         out["failures"].append("the direct method does not approach the closed form in N")
     out["checks"] = checks

@@ -18,24 +18,52 @@ from sptoc.cli.common import add_json_arg, write_json
 
 
 def add_arguments(p):
-    p.add_argument("--scenario", default="sptoc-3v", metavar="NAME",
-                   help="the closed loop to time: a named scenario's first run (default sptoc-3v)")
-    p.add_argument("--steps", type=int, default=250_000, metavar="N",
-                   help="samples of the compiled path's run (default 250000)")
-    p.add_argument("--reference-steps", type=int, default=20_000, metavar="N",
-                   help="samples of the reference path's run (default 20000)")
-    p.add_argument("--repeats", type=int, default=3, metavar="N",
-                   help="runs per path; the best is reported (default 3)")
-    p.add_argument("--no-jit", dest="jit", action="store_false",
-                   help="time the CasADi VM instead of the compiled C")
+    p.add_argument(
+        "--scenario",
+        default="sptoc-3v",
+        metavar="NAME",
+        help="the closed loop to time: a named scenario's first run (default sptoc-3v)",
+    )
+    p.add_argument(
+        "--steps",
+        type=int,
+        default=250_000,
+        metavar="N",
+        help="samples of the compiled path's run (default 250000)",
+    )
+    p.add_argument(
+        "--reference-steps",
+        type=int,
+        default=20_000,
+        metavar="N",
+        help="samples of the reference path's run (default 20000)",
+    )
+    p.add_argument(
+        "--repeats",
+        type=int,
+        default=3,
+        metavar="N",
+        help="runs per path; the best is reported (default 3)",
+    )
+    p.add_argument(
+        "--no-jit",
+        dest="jit",
+        action="store_false",
+        help="time the CasADi VM instead of the compiled C",
+    )
     add_json_arg(p)
 
 
 def run(args) -> int:
     from sptoc.bench import bench, table
 
-    res = bench(args.scenario, steps=args.steps, reference_steps=args.reference_steps,
-                repeats=args.repeats, jit=args.jit)
+    res = bench(
+        args.scenario,
+        steps=args.steps,
+        reference_steps=args.reference_steps,
+        repeats=args.repeats,
+        jit=args.jit,
+    )
     print(table(res), file=sys.stderr)
     write_json(res, args.json)
     return 0

@@ -25,25 +25,44 @@ from sptoc.cli.common import add_json_arg, add_speed_args, add_vehicle_arg, writ
 
 
 def add_arguments(p):
-    p.add_argument("--scenario", metavar="NAME",
-                   help="a named paper scenario (sptoc simulate --list)")
+    p.add_argument(
+        "--scenario", metavar="NAME", help="a named paper scenario (sptoc simulate --list)"
+    )
     p.add_argument("--plant", metavar="{nomoto,wl3}", help="plant model (default wl3)")
     p.add_argument("--step", type=float, metavar="DEG", help="heading step (deg; default 30)")
     p.add_argument("--volt", type=float, metavar="V", help="propeller input voltage (default 3)")
     add_speed_args(p)
     p.add_argument("--psi0", type=float, metavar="DEG", help="initial heading (deg)")
-    p.add_argument("--reading", action="append", default=[], metavar="FIELD=VALUE",
-                   help="override a reading of sptoc/readings.py, e.g. rudder_surge=delta-squared")
+    p.add_argument(
+        "--reading",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="override a reading of sptoc/readings.py, e.g. rudder_surge=delta-squared",
+    )
     add_vehicle_arg(p)
-    p.add_argument("--metric", default="rest", choices=("rest", "adjusting", "settle"),
-                   help="what is minimised (default rest)")
-    p.add_argument("--n", type=int, default=100, metavar="N",
-                   help="intervals of the direct method (default 100)")
-    p.add_argument("--convergence", action="store_true",
-                   help="also solve the direct method at N = 25, 50, 100, 200, 400")
+    p.add_argument(
+        "--metric",
+        default="rest",
+        choices=("rest", "adjusting", "settle"),
+        help="what is minimised (default rest)",
+    )
+    p.add_argument(
+        "--n",
+        type=int,
+        default=100,
+        metavar="N",
+        help="intervals of the direct method (default 100)",
+    )
+    p.add_argument(
+        "--convergence",
+        action="store_true",
+        help="also solve the direct method at N = 25, 50, 100, 200, 400",
+    )
     add_json_arg(p)
-    p.add_argument("--plot", metavar="FILE.png",
-                   help="plot the optimum beside the controllers' trajectories")
+    p.add_argument(
+        "--plot", metavar="FILE.png", help="plot the optimum beside the controllers' trajectories"
+    )
 
 
 def run(args) -> int:
@@ -65,8 +84,11 @@ def run(args) -> int:
         plot_optimum(opt, scenario, args.plot)
     write_json(out, args.json)
     failed = [k for k, c in opt.certificate.items() if not c.ok]
-    print(f"sptoc optimum: {model.plant} {args.metric} {out['step_deg']:g} deg: "
-          f"t = {opt.tf:.6f} s, {len(opt.switch_times)} switch(es), {opt.refined.status}, "
-          f"{opt.elapsed_s:.2f} s; certificate "
-          + ("ok" if not failed else "FAILED: " + ", ".join(failed)), file=sys.stderr)
+    print(
+        f"sptoc optimum: {model.plant} {args.metric} {out['step_deg']:g} deg: "
+        f"t = {opt.tf:.6f} s, {len(opt.switch_times)} switch(es), {opt.refined.status}, "
+        f"{opt.elapsed_s:.2f} s; certificate "
+        + ("ok" if not failed else "FAILED: " + ", ".join(failed)),
+        file=sys.stderr,
+    )
     return 1 if failed else 0

@@ -20,11 +20,22 @@ from sptoc.errors import InputError
 
 #: Option -> Scenario field, for the plain overrides.
 _OVERRIDES = {
-    "plant": "plant", "controller": "controller", "step": "step_deg", "volt": "volt",
-    "ts": "ts", "duration": "duration", "t_step": "t_step", "psi0": "psi0_deg",
-    "substeps": "substeps", "disturbance": "disturbance", "dist_t": "dist_t",
-    "dist_deg": "dist_deg", "b_scale": "b_scale", "t_scale": "T_scale",
-    "self_tuning": "self_tuning", "rudder_rate_max": "rudder_rate_max_deg_s",
+    "plant": "plant",
+    "controller": "controller",
+    "step": "step_deg",
+    "volt": "volt",
+    "ts": "ts",
+    "duration": "duration",
+    "t_step": "t_step",
+    "psi0": "psi0_deg",
+    "substeps": "substeps",
+    "disturbance": "disturbance",
+    "dist_t": "dist_t",
+    "dist_deg": "dist_deg",
+    "b_scale": "b_scale",
+    "t_scale": "T_scale",
+    "self_tuning": "self_tuning",
+    "rudder_rate_max": "rudder_rate_max_deg_s",
 }
 #: Runs with more samples than this report progress on stderr.
 PROGRESS_SAMPLES = 50_000
@@ -34,10 +45,12 @@ def add_arguments(p):
     p.add_argument("--scenario", metavar="NAME", help="a named paper scenario (see --list)")
     p.add_argument("--list", action="store_true", help="list the named scenarios and exit")
     p.add_argument("--plant", metavar="{nomoto,wl3}", help="plant model (default wl3)")
-    p.add_argument("--controller", metavar="{toc,rtoc,mc-adrc,sptoc}",
-                   help="controller (default sptoc)")
-    p.add_argument("--step", type=float, metavar="DEG",
-                   help="heading step psi_d - psi0 (deg; default 30)")
+    p.add_argument(
+        "--controller", metavar="{toc,rtoc,mc-adrc,sptoc}", help="controller (default sptoc)"
+    )
+    p.add_argument(
+        "--step", type=float, metavar="DEG", help="heading step psi_d - psi0 (deg; default 30)"
+    )
     p.add_argument("--volt", type=float, metavar="V", help="propeller input voltage (default 3)")
     add_speed_args(p)
     p.add_argument("--ts", type=float, metavar="S", help="controller sample time (default 0.001 s)")
@@ -45,32 +58,63 @@ def add_arguments(p):
     p.add_argument("--t-step", type=float, metavar="S", help="time of the setpoint change (s)")
     p.add_argument("--psi0", type=float, metavar="DEG", help="initial heading (deg)")
     p.add_argument("--substeps", type=int, metavar="N", help="RK4 steps of the plant per sample")
-    p.add_argument("--disturbance", action=argparse.BooleanOptionalAction,
-                   help="sea disturbance tau_rd = b (dist-deg) from --dist-t on")
-    p.add_argument("--dist-t", type=float, metavar="S",
-                   help="onset of the disturbance (default 150 s)")
-    p.add_argument("--dist-deg", type=float, metavar="DEG",
-                   help="disturbance as a rudder angle (default -5)")
-    p.add_argument("--b-scale", type=float, metavar="X",
-                   help="controller's b~ = X b0 (perturbation)")
-    p.add_argument("--T-scale", dest="t_scale", type=float, metavar="X",
-                   help="controller's T~ = X T0 (perturbation)")
-    p.add_argument("--self-tuning", action=argparse.BooleanOptionalAction,
-                   help="schedule the controller on the measured speed (29), (36)")
-    p.add_argument("--rudder-rate-max", type=float, metavar="DEG_S",
-                   help="rudder rate limit (deg/s; default none, as in the paper)")
-    p.add_argument("--reading", action="append", default=[], metavar="FIELD=VALUE",
-                   help="override a reading of sptoc/readings.py, e.g. controller_units=deg "
-                   "(repeatable)")
+    p.add_argument(
+        "--disturbance",
+        action=argparse.BooleanOptionalAction,
+        help="sea disturbance tau_rd = b (dist-deg) from --dist-t on",
+    )
+    p.add_argument(
+        "--dist-t", type=float, metavar="S", help="onset of the disturbance (default 150 s)"
+    )
+    p.add_argument(
+        "--dist-deg", type=float, metavar="DEG", help="disturbance as a rudder angle (default -5)"
+    )
+    p.add_argument(
+        "--b-scale", type=float, metavar="X", help="controller's b~ = X b0 (perturbation)"
+    )
+    p.add_argument(
+        "--T-scale",
+        dest="t_scale",
+        type=float,
+        metavar="X",
+        help="controller's T~ = X T0 (perturbation)",
+    )
+    p.add_argument(
+        "--self-tuning",
+        action=argparse.BooleanOptionalAction,
+        help="schedule the controller on the measured speed (29), (36)",
+    )
+    p.add_argument(
+        "--rudder-rate-max",
+        type=float,
+        metavar="DEG_S",
+        help="rudder rate limit (deg/s; default none, as in the paper)",
+    )
+    p.add_argument(
+        "--reading",
+        action="append",
+        default=[],
+        metavar="FIELD=VALUE",
+        help="override a reading of sptoc/readings.py, e.g. controller_units=deg (repeatable)",
+    )
     add_vehicle_arg(p)
-    p.add_argument("--path", default="reference", metavar="{reference,fast}",
-                   help="simulation path (default reference)")
+    p.add_argument(
+        "--path",
+        default="reference",
+        metavar="{reference,fast}",
+        help="simulation path (default reference)",
+    )
     add_json_arg(p)
-    p.add_argument("--csv", metavar="FILE", help="write the sampled signals as CSV (degrees); "
-                   "a multi-run scenario writes FILE-1.csv, FILE-2.csv, ...")
+    p.add_argument(
+        "--csv",
+        metavar="FILE",
+        help="write the sampled signals as CSV (degrees); "
+        "a multi-run scenario writes FILE-1.csv, FILE-2.csv, ...",
+    )
     p.add_argument("--npz", metavar="FILE", help="write the sampled signals as NPZ (SI units)")
-    p.add_argument("--plot", metavar="FILE.png",
-                   help="plot heading, yaw rate, rudder and estimates")
+    p.add_argument(
+        "--plot", metavar="FILE.png", help="plot heading, yaw rate, rudder and estimates"
+    )
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
@@ -84,8 +128,9 @@ def _readings(base, items):
     for item in items:
         key, sep, value = item.partition("=")
         if not sep or key not in names:
-            raise InputError(f"--reading {item!r}: expected FIELD=VALUE with FIELD one of "
-                             f"{', '.join(names)}")
+            raise InputError(
+                f"--reading {item!r}: expected FIELD=VALUE with FIELD one of {', '.join(names)}"
+            )
         if value not in CHOICES[key]:
             raise InputError(f"--reading {key}={value!r}: choose one of {', '.join(CHOICES[key])}")
         kw[key] = value
@@ -97,10 +142,24 @@ def scenario_from_args(args):
     from sptoc.scenarios import Scenario, get_scenario
 
     sc = get_scenario(args.scenario) if args.scenario else Scenario()
-    over = {field: getattr(args, opt) for opt, field in _OVERRIDES.items()
-            if getattr(args, opt, None) is not None}
-    for name in ("step", "volt", "ts", "duration", "t_step", "psi0", "dist_t", "dist_deg",
-                 "b_scale", "t_scale", "rudder_rate_max"):
+    over = {
+        field: getattr(args, opt)
+        for opt, field in _OVERRIDES.items()
+        if getattr(args, opt, None) is not None
+    }
+    for name in (
+        "step",
+        "volt",
+        "ts",
+        "duration",
+        "t_step",
+        "psi0",
+        "dist_t",
+        "dist_deg",
+        "b_scale",
+        "t_scale",
+        "rudder_rate_max",
+    ):
         v = getattr(args, name, None)
         if v is not None and not math.isfinite(v):
             raise InputError(f"--{name.replace('_', '-')} must be a finite number, got {v!r}")
@@ -138,6 +197,7 @@ def _progress(label: str, quiet: bool):
         if frac >= state["next"]:
             print(f"sptoc simulate: {label}: {int(round(frac * 100))} %", file=sys.stderr)
             state["next"] += 0.1
+
     return report
 
 
@@ -180,8 +240,11 @@ def run(args) -> int:
         for d in docs:
             adj = d["adjusting_time_s"]
             adj = "undefined" if adj is None else f"{adj:.3f} s"
-            print(f"{d['scenario']} {d['label']}: adjusting time {adj}, "
-                  f"overshoot {d['overshoot_deg']:.3f} deg", file=sys.stderr)
+            print(
+                f"{d['scenario']} {d['label']}: adjusting time {adj}, "
+                f"overshoot {d['overshoot_deg']:.3f} deg",
+                file=sys.stderr,
+            )
     return 0
 
 
@@ -197,8 +260,9 @@ def plot(results, path: str) -> None:
     has_w = any("w_pd" in r.signals for r in results)
     has_f = any("f_hat" in r.signals for r in results)
     panels = ["heading", "rate", "rudder"] + ["f_hat"] * has_f + ["weights"] * has_w
-    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.2 * len(panels)), sharex=True,
-                             squeeze=False)
+    fig, axes = plt.subplots(
+        len(panels), 1, figsize=(8, 2.2 * len(panels)), sharex=True, squeeze=False
+    )
     ax = dict(zip(panels, axes[:, 0], strict=True))
     for res in results:
         name = f"{res.scenario.controller} {res.scenario.label}".strip()
@@ -213,9 +277,13 @@ def plot(results, path: str) -> None:
             ax["weights"].plot(res.t, res.signals["w_pd"], label=f"w_PD {name}")
             ax["weights"].plot(res.t, res.signals["w_rt"], label=f"w_RT {name}")
     ax["heading"].plot(results[0].t, deg(results[0].psi_d), "k:", label="psi_d")
-    labels = {"heading": "heading psi (deg)", "rate": "yaw rate (deg/s)",
-              "rudder": "rudder delta (deg)", "f_hat": "f^ (deg/s^2)",
-              "weights": "strength coefficient"}
+    labels = {
+        "heading": "heading psi (deg)",
+        "rate": "yaw rate (deg/s)",
+        "rudder": "rudder delta (deg)",
+        "f_hat": "f^ (deg/s^2)",
+        "weights": "strength coefficient",
+    }
     for key, a in ax.items():
         a.set_ylabel(labels[key])
         a.grid(True, alpha=0.3)

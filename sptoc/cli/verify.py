@@ -24,8 +24,13 @@ from sptoc.cli.common import add_json_arg, write_json
 
 def add_arguments(p):
     p.add_argument("--quick", action="store_true", help="the reduced set: 3 V, 30 deg, both plants")
-    p.add_argument("--n", type=int, default=100, metavar="N",
-                   help="intervals of the direct method (default 100)")
+    p.add_argument(
+        "--n",
+        type=int,
+        default=100,
+        metavar="N",
+        help="intervals of the direct method (default 100)",
+    )
     add_json_arg(p)
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
@@ -51,8 +56,13 @@ def run(args) -> int:
             lo, hi = spans.get((r["controller"], r["metric"]), (float("inf"), 0.0))
             spans[(r["controller"], r["metric"])] = (min(lo, r["ratio"]), max(hi, r["ratio"]))
     for (ctrl, metric), (lo, hi) in sorted(spans.items()):
-        print(f"sptoc verify: {ctrl:8s} {metric:9s} time / optimum {lo:.4f} .. {hi:.4f}",
-              file=sys.stderr)
-    print(f"sptoc verify: {len(out['rows'])} rows, {len(out['optima'])} optima, "
-          f"{'ok' if out['ok'] else 'FAILED'} ({out['elapsed_s']:.0f} s)", file=sys.stderr)
+        print(
+            f"sptoc verify: {ctrl:8s} {metric:9s} time / optimum {lo:.4f} .. {hi:.4f}",
+            file=sys.stderr,
+        )
+    print(
+        f"sptoc verify: {len(out['rows'])} rows, {len(out['optima'])} optima, "
+        f"{'ok' if out['ok'] else 'FAILED'} ({out['elapsed_s']:.0f} s)",
+        file=sys.stderr,
+    )
     return 0 if out["ok"] else 1

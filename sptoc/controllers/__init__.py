@@ -23,10 +23,19 @@ def make_controller(name: str, design: Design) -> Controller:
     try:
         cls = CONTROLLERS[name]
     except KeyError:
-        raise InputError(f"unknown controller {name!r}; choose one of: "
-                         f"{', '.join(CONTROLLERS)}") from None
+        raise InputError(
+            f"unknown controller {name!r}; choose one of: {', '.join(CONTROLLERS)}"
+        ) from None
     return cls(design)
 
 
-__all__ = ["CONTROLLERS", "Controller", "Design", "MCADRC", "RTOC", "SPTOC", "TOC",
-           "make_controller"]
+__all__ = [
+    "CONTROLLERS",
+    "Controller",
+    "Design",
+    "MCADRC",
+    "RTOC",
+    "SPTOC",
+    "TOC",
+    "make_controller",
+]

@@ -27,21 +27,42 @@ from sptoc.laws import scaling
 from sptoc.units import wrap
 
 #: Table 6: MC-ADRC parameters (the observer's are shared by SPTOC, Sec. IV-C).
-TABLE6 = {"kp_bar": 2.97, "kd_bar": 4.17, "beta01": 6.0, "beta02": 1.5,
-          "alpha1": 0.5, "sigma1": 0.05, "alpha2": 0.25, "sigma2": 0.05}
+TABLE6 = {
+    "kp_bar": 2.97,
+    "kd_bar": 4.17,
+    "beta01": 6.0,
+    "beta02": 1.5,
+    "alpha1": 0.5,
+    "sigma1": 0.05,
+    "alpha2": 0.25,
+    "sigma2": 0.05,
+}
 
 
 class MCRESO:
     """Model-compensation reduced-order ESO (22), forward Euler at Ts, in controller units."""
 
-    def __init__(self, design: Design, beta1=TABLE6["beta01"], alpha1=TABLE6["alpha1"],
-                 sigma1=TABLE6["sigma1"], beta2=TABLE6["beta02"], alpha2=TABLE6["alpha2"],
-                 sigma2=TABLE6["sigma2"]):
+    def __init__(
+        self,
+        design: Design,
+        beta1=TABLE6["beta01"],
+        alpha1=TABLE6["alpha1"],
+        sigma1=TABLE6["sigma1"],
+        beta2=TABLE6["beta02"],
+        alpha2=TABLE6["alpha2"],
+        sigma2=TABLE6["sigma2"],
+    ):
         r = design.readings
         self.ts = design.ts
         self.scale = design.scale
-        self.gains = (float(beta1), float(alpha1), float(sigma1), float(beta2), float(alpha2),
-                      float(sigma2))
+        self.gains = (
+            float(beta1),
+            float(alpha1),
+            float(sigma1),
+            float(beta2),
+            float(alpha2),
+            float(sigma2),
+        )
         self.sign_e = 1.0 if r.reso_error_sign == "stable" else -1.0
         self.gyro = r.rate_measurement == "gyro"
 
@@ -53,8 +74,9 @@ class MCRESO:
 
     def advance(self, ops, r_hat, f_hat, r_tilde, delta, b, T):
         """(r^, f^) one sample later (forward Euler of (22))."""
-        dr, df = observer_laws.mc_reso_rates(ops, r_hat, f_hat, r_tilde, delta, b, T, *self.gains,
-                                             self.sign_e)
+        dr, df = observer_laws.mc_reso_rates(
+            ops, r_hat, f_hat, r_tilde, delta, b, T, *self.gains, self.sign_e
+        )
         return r_hat + self.ts * dr, f_hat + self.ts * df
 
 

@@ -33,21 +33,33 @@ class SPTOC(ObserverController):
     kd_bar = TABLE7["kd_bar"]
     extra_signals = ("w_pd", "w_rt")
 
-    def __init__(self, design: Design, gamma: float = TABLE7["gamma"],
-                 r_max0_deg_s: float = TABLE7["r_max0_deg_s"], **observer_gains):
+    def __init__(
+        self,
+        design: Design,
+        gamma: float = TABLE7["gamma"],
+        r_max0_deg_s: float = TABLE7["r_max0_deg_s"],
+        **observer_gains,
+    ):
         super().__init__(design, **observer_gains)
         self.gamma = float(gamma)
         self.r_max0 = rad(r_max0_deg_s) * self.scale
         self.switch = SoftSwitch(design.readings)
         # r_max (36) at u0, computed once unless it is scheduled on the measured speed
-        self._r_max_fixed = None if design.self_tuning else fuzzy_laws.rmax_scaled(
-            O.FLOAT, self.r_max0, design.u0, design.u0)
+        self._r_max_fixed = (
+            None
+            if design.self_tuning
+            else fuzzy_laws.rmax_scaled(O.FLOAT, self.r_max0, design.u0, design.u0)
+        )
 
     def command(self, ops, psi_e, r_hat, b, T, kp, kd, u, psi_e0):
-        r_max = (self._r_max_fixed if self._r_max_fixed is not None
-                 else fuzzy_laws.rmax_scaled(ops, self.r_max0, self.design.u0, u))
-        w_pd, w_rt = self.switch.weights(ops, normalised(ops, psi_e, psi_e0),
-                                         normalised(ops, r_hat, r_max))
+        r_max = (
+            self._r_max_fixed
+            if self._r_max_fixed is not None
+            else fuzzy_laws.rmax_scaled(ops, self.r_max0, self.design.u0, u)
+        )
+        w_pd, w_rt = self.switch.weights(
+            ops, normalised(ops, psi_e, psi_e0), normalised(ops, r_hat, r_max)
+        )
         u_pd = scaling.pd_u(ops, psi_e, r_hat, kp, kd)
         u_rt = rtoc_laws.rtoc_u(ops, psi_e, r_hat, b, T, self.delta_max_c, self.gamma)
         return fuzzy_laws.sptoc_blend(ops, w_pd, w_rt, u_pd, u_rt), (w_pd, w_rt)

@@ -23,8 +23,9 @@ R_TOL_DEG_S = 5e-9
 class TOC(Controller):
     name = "toc"
 
-    def __init__(self, design: Design, psi_tol_deg: float = PSI_TOL_DEG,
-                 r_tol_deg_s: float = R_TOL_DEG_S):
+    def __init__(
+        self, design: Design, psi_tol_deg: float = PSI_TOL_DEG, r_tol_deg_s: float = R_TOL_DEG_S
+    ):
         super().__init__(design)
         self.psi_tol = rad(psi_tol_deg) * self.scale
         self.r_tol = rad(r_tol_deg_s) * self.scale
@@ -32,9 +33,13 @@ class TOC(Controller):
 
     def step(self, ops, state, t, psi_meas, u_meas, psi_d, psi_s0, r_meas):
         d, s = self.design, self.scale
-        K, T = self._fixed if self._fixed is not None else nomoto_laws.nomoto_scaled(
-            ops, d.K0, d.T0, d.u0, u_meas)
+        K, T = (
+            self._fixed
+            if self._fixed is not None
+            else nomoto_laws.nomoto_scaled(ops, d.K0, d.T0, d.u0, u_meas)
+        )
         psi_e = wrap(ops, psi_d - psi_meas) * s
-        delta = toc_laws.toc_rudder(ops, psi_e, r_meas * s, K, T, self.delta_max_c, self.psi_tol,
-                                    self.r_tol)
+        delta = toc_laws.toc_rudder(
+            ops, psi_e, r_meas * s, K, T, self.delta_max_c, self.psi_tol, self.r_tol
+        )
         return state, delta * (1.0 / s), ()
