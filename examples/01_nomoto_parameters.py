@@ -3,7 +3,8 @@
 #
 # The first-order Nomoto model T r' + r = K delta from the vehicle's coefficients, two ways:
 # the paper's simplified yaw-only form (38), and the sway-yaw linearisation of model (3)
-# (second order: K, T1, T2, T3, with T = T1 + T2 - T3). Run: `python examples/01_nomoto_parameters.py`.
+# (second order: K, T1, T2, T3, with T = T1 + T2 - T3).
+# Run: `python examples/01_nomoto_parameters.py`.
 
 # %%
 from sptoc.nomoto import nomoto_params
