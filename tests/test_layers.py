@@ -179,3 +179,26 @@ def test_the_wheel_holds_one_import_name(tmp_path):
         "sptoc/vehicles/wl3.toml",
     ):
         assert must in names, must
+
+
+def test_the_repository_stands_alone():
+    """No code or doc points outside the repository (the paper's working notes) or to the issue
+    tracker: what the project needs from them, it states in its own docs."""
+    import re
+
+    outside = re.compile(r"\.\./shared|shared/paper|shared/DESIGN|READING-NOTES|[Ii]ssue #?\d")
+    bad = []
+    for path in REPO.rglob("*"):
+        rel = path.relative_to(REPO)
+        if rel.parts[0] in (".git", ".venv", "build") or ".egg-info" in str(rel):
+            continue
+        if path == Path(__file__) or not path.is_file():
+            continue
+        if (
+            path.suffix not in (".py", ".md", ".toml", ".txt", ".cfg", ".sh", "")
+            and path.name != "run"
+        ):
+            continue
+        text = path.read_text(encoding="utf-8", errors="replace")
+        bad += [f"{rel}:{i}" for i, line in enumerate(text.splitlines(), 1) if outside.search(line)]
+    assert not bad, bad
