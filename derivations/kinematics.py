@@ -14,9 +14,10 @@ This module generates no law: :func:`rotation` is used by ``derivations/wl3_mode
 from __future__ import annotations
 
 import sympy as sp
-from sptoc.derivations.record import Equation, Section, is_zero
+from sptoc.derivations.record import Equation, Notes, Section, is_zero
 from sympy.physics.vector import ReferenceFrame
 
+NOTES = Notes("kinematics")
 psi = sp.Symbol("psi", real=True)
 
 
@@ -32,39 +33,28 @@ def printed_rotation(angle=psi) -> sp.Matrix:
     return sp.Matrix([[sp.sin(angle), sp.cos(angle), 0], [0, 0, 1]])
 
 
-def build() -> Section:
-    R = rotation()
-    P = printed_rotation()
-    # R is a rotation: orthogonal with determinant 1 (checked exactly).
+def check_rotation() -> Equation:
+    """(1)-(2): the printed 2x3 matrix is rows 2-3 of the derived rotation (first row missing)."""
+    R, P = rotation(), printed_rotation()
+    # the note's claims: R is a rotation, and the printed rows are rows 2 and 3 of R
     assert is_zero(R.T * R - sp.eye(3)) and is_zero(R.det() - 1)
-    # The printed rows are rows 2 and 3 of R: its first row (the north rate) is missing.
     assert is_zero(P - R[1:, :])
-    eq = Equation(
+    same = P.shape == R.shape and is_zero(P - R)
+    return Equation(
         number="1-2",
         title="rotation R(psi) from {B} to {I}",
         printed=P,
         derived=R,
-        verdict="erratum",
-        corrected=R,
-        note=r"""
-(2) prints a $2\times 3$ matrix, which cannot map $\nu = (u, v, r)$ to
-$\dot\eta = (\dot x, \dot y, \dot\psi)$ in (1). Its two rows are exactly rows 2 and 3 of the
-derived $R(\psi)$ (checked): the first row $(\cos\psi, -\sin\psi, 0)$, which gives
-$\dot x = u\cos\psi - v\sin\psi$, is missing. Derived with the standard marine (NED) convention:
-$x$ north, $y$ east, $z$ down, $\psi$ from north, positive clockwise seen from above, so that
-$\dot x = u\cos\psi - v\sin\psi$, $\dot y = u\sin\psi + v\cos\psi$, $\dot\psi = r$.
-$R(\psi)$ is orthogonal with $\det R = 1$ (checked exactly).
-""",
+        verdict="confirmed" if same else "erratum",
+        corrected=None if same else R,
+        note=NOTES("1-2"),
     )
+
+
+def build() -> Section:
     return Section(
         module="kinematics",
         title="Kinematics (1)-(2)",
-        intro=r"""
-The body frame $\{B\}$ (origin at the centre of mass, $x$ forward, $y$ starboard, $z$ down) is
-obtained from the inertial frame $\{I\}$ ($x$ north, $y$ east, $z$ down) by one rotation
-$\psi$ about $z$. The columns of $R(\psi)$ are the body axes expressed in $\{I\}$, read off as the
-direction cosine matrix of that rotation (`sympy.physics.vector`). The corrected $R(\psi)$ is
-the kinematics inside the generated `wl3_rhs` (model (3)).
-""",
-        equations=[eq],
+        intro=NOTES("intro"),
+        equations=[check_rotation()],
     )

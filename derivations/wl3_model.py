@@ -4,7 +4,8 @@
 coefficients of Tables 2-3, named as the vehicle file's keys). Three readings are needed to run
 it, each recorded as ``ambiguous`` with the evidence:
 
-- the surge drag X'_uu multiplies u|u| (Table 2 labels it X'_{u|u|}; (3) prints u^2);
+- the surge drag X'_uu multiplies u|u| (Table 2 labels it X'_{u|u|}; (3) prints u^2), the
+  reading ``FIXED.surge_drag`` of ``sptoc/readings.py`` (fixed when the laws are derived);
 - the rudder term of the surge equation multiplies ``delta_surge`` (the runtime passes delta^2
   or delta according to ``Readings.rudder_surge``; (3) prints delta, odd in delta);
 - the sea disturbance ``dist_r`` (a yaw acceleration in the Nomoto form, rad/s^2) enters the yaw
@@ -24,7 +25,12 @@ import random
 import sympy as sp
 from sptoc.derivations.codegen import Law
 from sptoc.derivations.kinematics import psi, rotation
-from sptoc.derivations.record import Equation, Section
+from sptoc.derivations.record import Equation, Notes, Section, is_zero
+
+from sptoc.readings import FIXED
+from sptoc.vehicle import load_vehicle
+
+NOTES = Notes("wl3_model")
 
 # --- symbols -------------------------------------------------------------------------------
 L, m, Iz, rho = sp.symbols("L m Iz rho", positive=True)
@@ -107,40 +113,65 @@ def latex_system(eqs, extra: dict | None = None) -> str:
     return r"\begin{aligned} " + r" \\ ".join(rows) + r" \end{aligned}"
 
 
-def equations(uu=u**2, surge_rudder=delta, yaw_moment=0) -> tuple[sp.Eq, sp.Eq, sp.Eq]:
-    """(3) as printed, with three slots for the readings.
+def surge_drag(reading: str = FIXED.surge_drag) -> sp.Expr:
+    """What X'_uu multiplies in the surge equation of (3): u|u| or u^2 (``FIXED.surge_drag``)."""
+    return {"u|u|": u * sp.Abs(u), "u^2": u**2}[reading]
 
-    ``uu`` is what X'_uu multiplies (printed u^2), ``surge_rudder`` what X'_delta u^2 multiplies
-    (printed delta), ``yaw_moment`` an extra yaw moment (printed: none).
-    """
-    surge = sp.Eq(
+
+def surge(uu=u**2, surge_rudder=delta) -> sp.Eq:
+    """The surge equation of (3); ``uu`` is what X'_uu multiplies (printed u^2),
+    ``surge_rudder`` what X'_delta u^2 multiplies (printed delta)."""
+    return sp.Eq(
         m * (udot - v * r),
         q * L**4 * C["X_rr"] * r**2
         + q * L**3 * (C["X_udot"] * udot + C["X_vr"] * v * r)
         + q * L**2 * (C["X_uu"] * uu + C["X_delta"] * u**2 * surge_rudder)
         + tau_u,
     )
-    sway = sp.Eq(
+
+
+def sway() -> sp.Eq:
+    """The sway equation of (3)."""
+    return sp.Eq(
         m * (vdot + u * r),
         q * L**4 * (C["Y_rdot"] * rdot + C["Y_rr"] * r * sp.Abs(r))
         + q * L**3 * (C["Y_vdot"] * vdot + C["Y_r"] * u * r)
         + q * L**2 * (C["Y_v"] * u * v + C["Y_vv"] * v * sp.Abs(v) + C["Y_delta"] * u**2 * delta),
     )
-    yaw = sp.Eq(
+
+
+def yaw(yaw_moment=0) -> sp.Eq:
+    """The yaw equation of (3); ``yaw_moment`` is an extra yaw moment (printed: none)."""
+    return sp.Eq(
         Iz * rdot,
         q * L**5 * (C["N_rdot"] * rdot + C["N_rr"] * r * sp.Abs(r))
         + q * L**4 * (C["N_vdot"] * vdot + C["N_r"] * u * r + C["N_vr"] * sp.Abs(v) * r)
         + q * L**3 * (C["N_v"] * u * v + C["N_vv"] * v * sp.Abs(v) + C["N_delta"] * u**2 * delta)
         + yaw_moment,
     )
-    return surge, sway, yaw
 
 
-#: The yaw moment that gives the yaw acceleration dist_r in the yaw-only model (38).
-DISTURBANCE_MOMENT = (Iz - q * L**5 * C["N_rdot"]) * dist_r
+def equations(uu=u**2, surge_rudder=delta, yaw_moment=0) -> tuple[sp.Eq, sp.Eq, sp.Eq]:
+    """(3) as printed, with three slots for the readings (see :func:`surge`, :func:`yaw`)."""
+    return surge(uu, surge_rudder), sway(), yaw(yaw_moment)
+
+
+def disturbance_moment() -> sp.Expr:
+    """The yaw moment that gives the yaw acceleration dist_r in the yaw-only model (38)."""
+    return (Iz - q * L**5 * C["N_rdot"]) * dist_r
+
+
+def model(drag_reading: str = FIXED.surge_drag) -> tuple[sp.Eq, sp.Eq, sp.Eq]:
+    """(3) with the readings: the surge drag of ``FIXED.surge_drag``, the surge rudder factor
+    ``delta_surge`` (``Readings.rudder_surge`` at run time) and the disturbance moment
+    (``Readings.disturbance``)."""
+    return equations(
+        uu=surge_drag(drag_reading), surge_rudder=delta_surge, yaw_moment=disturbance_moment()
+    )
+
 
 PRINTED = equations()
-MODEL = equations(uu=u * sp.Abs(u), surge_rudder=delta_surge, yaw_moment=DISTURBANCE_MOMENT)
+MODEL = model()
 
 
 def residuals(eqs=MODEL) -> sp.Matrix:
@@ -153,6 +184,7 @@ def added_mass_matrix(eqs=MODEL) -> sp.Matrix:
     return residuals(eqs)[1:, :].jacobian(sp.Matrix([vdot, rdot]))
 
 
+@functools.cache
 def solve_accelerations(eqs=MODEL) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """(udot, vdot, rdot) from (3): surge alone, sway-yaw by inverting the added-mass matrix."""
     res = residuals(eqs)
@@ -163,7 +195,7 @@ def solve_accelerations(eqs=MODEL) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     return du, dv, dr
 
 
-def _check_by_substitution(eqs, acc, n=3, seed=3) -> bool:
+def satisfies_model(eqs, acc, n=3, seed=3) -> bool:
     """Exact check: the solved accelerations satisfy (3) at random rational points."""
     rng = random.Random(seed)
     res = residuals(eqs).subs({udot: acc[0], vdot: acc[1], rdot: acc[2]})
@@ -180,14 +212,13 @@ def _check_by_substitution(eqs, acc, n=3, seed=3) -> bool:
     return True
 
 
-def straight_thrust_expr() -> sp.Expr:
+def straight_thrust() -> sp.Expr:
     """tau_u holding surge speed u in straight running (v = r = delta = 0, udot = 0) from (3)."""
-    surge = residuals()[0].subs({udot: 0, v: 0, r: 0, delta_surge: 0})
-    (tau,) = sp.solve(surge, tau_u)
+    (tau,) = sp.solve(residuals()[0].subs({udot: 0, v: 0, r: 0, delta_surge: 0}), tau_u)
     return tau
 
 
-def _dimension_check(eqs) -> bool:
+def is_homogeneous(eqs) -> bool:
     """Every additive term of each equation of (3) has the dimension of the first one."""
     M_, L_, T_ = sp.symbols("M_ L_ T_", positive=True)
     base = {M_, L_, T_}
@@ -215,9 +246,10 @@ def _dimension_check(eqs) -> bool:
     return True
 
 
-def rhs_outputs(acc=None) -> tuple[sp.Expr, ...]:
+def rhs_outputs() -> tuple[sp.Expr, ...]:
     """(dx, dy, dpsi, du, dv, dr): corrected kinematics (1)-(2) and the solved (3)."""
-    du, dv, dr = solve_accelerations() if acc is None else acc
+    du, dv, dr = solve_accelerations()
+    assert satisfies_model(MODEL, (du, dv, dr)), "the solved accelerations do not satisfy (3)"
     eta_dot = rotation(psi) * sp.Matrix([u, v, r])
     return (eta_dot[0], eta_dot[1], eta_dot[2], du, dv, dr)
 
@@ -225,8 +257,6 @@ def rhs_outputs(acc=None) -> tuple[sp.Expr, ...]:
 @functools.cache
 def wl3():
     """The bundled WL-3 vehicle (the numbers of Tables 1-3 and the file's readings)."""
-    from sptoc.vehicle import load_vehicle
-
     return load_vehicle("wl3")
 
 
@@ -258,123 +288,98 @@ STATE_DOMAIN = (
 PHYSICAL = ("L", "m", "Iz", "rho")
 
 
-def _surge_rudder_numbers() -> str:
-    """Size of the surge rudder term under both readings at u0 and delta_max (WL-3 values)."""
+# --- checks: one Equation record per printed form ------------------------------------------
+
+
+def check_homogeneity() -> Equation:
+    """(3): every additive term of each equation has the dimension of its first term."""
+    ok = is_homogeneous(PRINTED) and is_homogeneous(MODEL)
+    return Equation(
+        number="3",
+        title="WL-3 model: dimensional homogeneity",
+        printed=latex_system(PRINTED),
+        derived=latex_system(PRINTED),
+        verdict="confirmed" if ok else "erratum",
+        note=NOTES("3-homogeneity"),
+    )
+
+
+def check_surge_drag(reading: str = FIXED.surge_drag) -> Equation:
+    """(3): X'_uu u^2 as printed against the reading; ambiguous when they differ only astern."""
+    printed, chosen = surge(), model(reading)[0]
+    diff = printed.rhs - chosen.rhs.subs(delta_surge, delta)
+    ahead = is_zero(diff.subs(u, sp.Symbol("p", positive=True)))
+    return Equation(
+        number="3",
+        title="surge drag X'_uu u^2",
+        printed=latex(printed.rhs),
+        derived=latex(chosen.rhs.subs(delta_surge, delta)),
+        verdict="confirmed" if is_zero(diff) else "ambiguous" if ahead else "erratum",
+        note=NOTES("3-surge-drag"),
+    )
+
+
+def check_surge_rudder() -> Equation:
+    """(3): X'_delta u^2 delta as printed (odd in delta) against the passive-rudder delta^2;
+    the runtime reading ``Readings.rudder_surge`` chooses (the law takes the factor)."""
+    printed, physical = C["X_delta"] * u**2 * delta, C["X_delta"] * u**2 * delta**2
     veh = wl3()
     vals = {**vehicle_values(veh), u: veh.u0}
     force = float((q * L**2 * C["X_delta"] * u**2).subs(vals))
-    drag = float((q * L**2 * C["X_uu"] * u**2).subs(vals))
     dm = veh.delta_max
-    return (
-        f"At $u_0$ = {veh.u0:g} m/s and $\\delta_{{max}}$ = {dm:.4f} rad (WL-3 values): "
-        f"$\\rho/2\\, l^2 X'_\\delta u^2 \\delta$ = {force * dm:+.3f} N at $+\\delta_{{max}}$ "
-        f"and {-force * dm:+.3f} N at $-\\delta_{{max}}$ as printed; "
-        f"$\\rho/2\\, l^2 X'_\\delta u^2 \\delta^2$ = {force * dm**2:+.3f} N for either sign; "
-        f"the hull drag $\\rho/2\\, l^2 X'_{{u|u|}} u^2$ is {drag:+.3f} N."
+    return Equation(
+        number="3",
+        title="surge rudder term X'_delta u^2 delta",
+        printed=latex(printed),
+        derived=latex(physical),
+        verdict="confirmed" if is_zero(printed - physical) else "ambiguous",
+        note=NOTES(
+            "3-surge-rudder",
+            u0=veh.u0,
+            dmax=dm,
+            at_plus=force * dm,
+            at_minus=-force * dm,
+            squared=force * dm**2,
+            drag=float((q * L**2 * C["X_uu"] * u**2).subs(vals)),
+        ),
     )
 
 
-def build() -> Section:
-    acc = solve_accelerations()
-    assert _check_by_substitution(MODEL, acc), "the solved accelerations do not satisfy (3)"
-    assert _dimension_check(PRINTED) and _dimension_check(MODEL), "(3) is not homogeneous"
-    thrust = straight_thrust_expr()
-    outputs = rhs_outputs(acc)
-    coeff_args = tuple(C[n] for n in COEFF_NAMES)
-    args = (psi, u, v, r, delta, delta_surge, tau_u, dist_r, L, m, Iz, rho) + coeff_args
-    domain = STATE_DOMAIN + wl3_domain(*PHYSICAL, *COEFF_NAMES)
-
-    surge_p, sway_p, yaw_p = PRINTED
-    surge_d, _, yaw_d = MODEL
-    eqs = [
-        Equation(
-            number="3",
-            title="WL-3 model: dimensional homogeneity",
-            printed=latex_system(PRINTED),
-            derived=latex_system(PRINTED),
-            verdict="confirmed",
-            note=r"""
-Every additive term of the surge and sway equations has the dimension of a force
-($\mathrm{kg\,m\,s^{-2}}$) and every term of the yaw equation that of a moment
-($\mathrm{kg\,m^2\,s^{-2}}$), with $\rho$ in $\mathrm{kg\,m^{-3}}$, $l$ in m and dimensionless
-primed coefficients (checked term by term). So the powers of $l$ in (3) are consistent with the
-usual non-dimensionalisation (forces on $\rho/2\, l^2 u^2$, moments on $\rho/2\, l^3 u^2$), and
-Tables 2-3 can be used as printed. The origin of $\{B\}$ is the centre of mass ($x_G = 0$), so
-there are no $m x_G$ terms.
-""",
-        ),
-        Equation(
-            number="3",
-            title="surge drag X'_uu u^2",
-            printed=latex(surge_p.rhs),
-            derived=latex(surge_d.rhs.subs(delta_surge, delta)),
-            verdict="ambiguous",
-            note=r"""
-(3) prints $X'_{uu} u^2$, Table 2 names the coefficient $X'_{u|u|}$. Reading taken: $u|u|$
-(quadratic drag, opposing the motion in either direction). The two are identical for $u \ge 0$,
-which is every case of the paper, so the choice changes no result; it only keeps the model
-physical if it is ever run astern.
-""",
-        ),
-        Equation(
-            number="3",
-            title="surge rudder term X'_delta u^2 delta",
-            printed=latex(C["X_delta"] * u**2 * delta),
-            derived=latex(C["X_delta"] * u**2 * delta**2),
-            verdict="ambiguous",
-            note=r"""
-(3) prints $X'_\delta u^2 \delta$, odd in $\delta$: with $X'_\delta < 0$ (Table 3) a rudder
-deflection to one side brakes the vehicle and to the other side pushes it forward, which a
-passive rudder cannot do (its induced drag is even in $\delta$; the physical form is
-$X'_\delta u^2 \delta^2$, shown as "derived"). Reading taken for the reproduction: **as printed**,
-because it is the model the paper simulated and it reproduces Table 8 more closely (the sum of the
-six relative differences to the paper is about 13 % as printed against 31 % with $\delta^2$; both
-are within 15 % case by case, see the assumptions register of `sptoc reproduce`). For another
-vehicle, or physical studies, choose `Readings.rudder_surge = "delta-squared"`. The generated
-`wl3_rhs` takes the factor as the argument `delta_surge` $=\delta_s$; the runtime passes $\delta$
-("printed", the default) or $\delta^2$ ("delta-squared").
-"""
-            + _surge_rudder_numbers(),
-        ),
-        Equation(
-            number="3",
-            title="sea disturbance in (3)",
-            printed=latex(sp.Eq(yaw_p.lhs, yaw_p.rhs)),
-            derived=latex(sp.Eq(yaw_d.lhs, yaw_d.rhs)),
-            verdict="ambiguous",
-            note=r"""
-Section IV gives the disturbance as $\tau_{rd} = \tilde b \cdot (-5^\circ)$ for $t \ge 150$ s, a
-yaw acceleration in the units of the Nomoto form ($\dot r = -r/T + b\delta + \tau_{rd}$), and
-does not say how it enters (3). Reading taken (`Readings.disturbance = "yaw-acceleration"`):
-it is the yaw moment $(I_z - \frac{\rho}{2} l^5 N'_{\dot r})\, d_r$ with $d_r = \tau_{rd}$, which
-gives exactly the yaw acceleration $d_r$ in the yaw-only model (38) (the sway coupling of (3)
-then shares it between $\dot v$ and $\dot r$ as it does the rudder moment). The alternative
-"rudder-offset" ($-5^\circ$ added to the rudder in all of (3)) needs no law: the runtime adds the
-offset to $\delta$ and passes $d_r = 0$.
-""",
-        ),
-    ]
-    M = added_mass_matrix()
-    extra = (
-        "Solved form. Surge is decoupled:\n\n"
-        f"$$ \\dot u = {latex(acc[0])} $$\n\n"
-        "Sway and yaw are coupled through the added-mass matrix\n\n"
-        f"$$ M = {latex(M)}, \\qquad "
-        "M \\begin{pmatrix} \\dot v \\\\ \\dot r \\end{pmatrix} = f, $$\n\n"
-        "inverted symbolically ($M^{-1} = \\operatorname{adj} M / \\det M$, not simplified; the "
-        "generated code shares subexpressions by CSE). The solution is checked by substituting it "
-        "back into (3) at exact rational points, independently of the solve.\n\n"
-        "Straight running ($v = r = \\delta = 0$, $\\dot u = 0$) at surge speed $u$ needs the "
-        "thrust\n\n"
-        f"$$ \\tau_u = {latex(thrust)} $$\n\n"
-        "which is how the propeller's speed table becomes a thrust (`straight_thrust`). Rudder "
-        "saturation is not part of the law: the plant clips the rudder before calling it."
+def check_disturbance() -> Equation:
+    """(3): the yaw equation as printed (no disturbance) against the one with the disturbance
+    moment of ``Readings.disturbance = "yaw-acceleration"``."""
+    printed, chosen = yaw(), MODEL[2]
+    return Equation(
+        number="3",
+        title="sea disturbance in (3)",
+        printed=latex(sp.Eq(printed.lhs, printed.rhs)),
+        derived=latex(sp.Eq(chosen.lhs, chosen.rhs)),
+        verdict="confirmed" if is_zero(printed.rhs - chosen.rhs) else "ambiguous",
+        note=NOTES("3-disturbance"),
     )
-    laws = [
+
+
+def solved_form() -> str:
+    """The Markdown after the equations: the solved accelerations and the straight thrust."""
+    return NOTES(
+        "solved-form",
+        du=latex(solve_accelerations()[0]),
+        M=latex(added_mass_matrix()),
+        thrust=latex(straight_thrust()),
+    )
+
+
+# --- laws handed to the code generator -------------------------------------------------------
+
+
+def laws() -> list[Law]:
+    """wl3_rhs (1)-(3) and straight_thrust (3)."""
+    return [
         Law(
             name="wl3_rhs",
-            args=args,
-            outputs=outputs,
+            args=(psi, u, v, r, delta, delta_surge, tau_u, dist_r, L, m, Iz, rho)
+            + tuple(C[n] for n in COEFF_NAMES),
+            outputs=rhs_outputs(),
             equation="(1)-(3)",
             doc="""WL-3 3-DOF model (3) with the corrected kinematics (1)-(2): state derivative.
 
@@ -383,12 +388,12 @@ Returns (dx, dy, dpsi, du, dv, dr) in {I} (x north, y east, psi clockwise from n
 Readings.rudder_surge); `dist_r` is the sea disturbance as a Nomoto-form yaw acceleration (rad/s^2),
 entering as the yaw moment (Iz - rho/2 L^5 N'_rdot) dist_r; `tau_u` is the thrust (N). The rudder
 is not clipped here (the plant clips it). SI units, radians; coefficients are the primed ones.""",
-            domain=domain,
+            domain=STATE_DOMAIN + wl3_domain(*PHYSICAL, *COEFF_NAMES),
         ),
         Law(
             name="straight_thrust",
             args=(u, L, rho, C["X_uu"]),
-            outputs=thrust,
+            outputs=straight_thrust(),
             equation="(3)",
             doc="""Thrust tau_u (N) that holds surge speed u (m/s) in straight running.
 
@@ -396,16 +401,19 @@ The surge equation of (3) at v = r = delta = 0, udot = 0: the hull drag -rho/2 L
             domain=(("u", -3.0, 3.0),) + wl3_domain("L", "rho", "X_uu"),
         ),
     ]
+
+
+def build() -> Section:
     return Section(
         module="wl3_model",
         title="WL-3 model (3)",
-        intro=r"""
-Model (3) transcribed with the paper's symbols: surge, sway and yaw of the WL-3 in the
-horizontal plane, with the dimensionless coefficients of Tables 2-3. Three places need a
-reading (below); the model the runtime uses is (3) with those readings, solved for
-$(\dot u, \dot v, \dot r)$ and completed by the corrected kinematics (1)-(2).
-""",
-        equations=eqs,
-        laws=laws,
-        extra_md=extra,
+        intro=NOTES("intro"),
+        equations=[
+            check_homogeneity(),
+            check_surge_drag(),
+            check_surge_rudder(),
+            check_disturbance(),
+        ],
+        laws=laws(),
+        extra_md=solved_form(),
     )

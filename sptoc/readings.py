@@ -7,6 +7,12 @@ means, or how the sea disturbance enters model (3). Each such choice is a field 
 :data:`REGISTER` that states what the paper says, the alternatives and the evidence. Code that
 depends on a choice takes a ``Readings`` and never decides on its own; the reproduction report
 re-runs Table 8 under each alternative and prints how much it moves.
+
+A few readings cannot be chosen per run because each one changes the code `sptoc derive`
+generates: they are fields of :class:`FixedReadings` (:data:`FIXED`), with the same discipline
+(:data:`FIXED_CHOICES`, :data:`FIXED_REGISTER`). The derivations read them when they build the
+laws; choosing another value means regenerating ``sptoc/laws/`` (``sptoc derive``), and
+``sptoc derive --check`` fails until that is done.
 """
 
 from __future__ import annotations
@@ -189,5 +195,85 @@ REGISTER = {
         "of the six relative differences is 13 % printed against 31 % with delta-squared, so the "
         "reproduction takes the model as printed (the one the paper simulated). 'printed' makes a "
         "negative step differ from a positive one; choose 'delta-squared' for physical studies.",
+    },
+}
+
+
+@dataclass(frozen=True)
+class FixedReadings:
+    """Readings fixed when the laws are derived (``sptoc derive``), not per run."""
+
+    #: What X'_uu multiplies in the surge equation of (3): "u|u|" (the X'_{u|u|} of Table 2,
+    #: drag against the motion either way) or "u^2" (as (3) prints).
+    surge_drag: str = "u|u|"
+    #: b0 in the self-tuning law (29): "K0/T0" (Sec. IV: b0 = K0/T0 = 0.28) or "K0/(T0 u0^2)"
+    #: (the definition printed after (19)).
+    b0: str = "K0/T0"
+    #: The heading offset y_s of RTOC (30)-(31): "printed" (y_s = delta_max/gamma, so the law
+    #: jumps at r = 0) or "unit" (y_s = 1/gamma, the slab's inner edge on l_T).
+    rtoc_offset: str = "printed"
+    #: The stop box of the relaxed TOC (39): "absolute" (|psi_e| <= psi_tol and |r| <= r_tol) or
+    #: "printed" (psi_e <= psi_tol and r <= r_tol).
+    stop_box: str = "absolute"
+    #: The limit of the outer sat of the compensation (23), (33), (34): "delta_max" (the rudder
+    #: limit) or "unit" (1, as the sat of (30)).
+    compensation_limit: str = "delta_max"
+
+
+FIXED = FixedReadings()
+
+FIXED_CHOICES = {
+    "surge_drag": ("u|u|", "u^2"),
+    "b0": ("K0/T0", "K0/(T0 u0^2)"),
+    "rtoc_offset": ("printed", "unit"),
+    "stop_box": ("absolute", "printed"),
+    "compensation_limit": ("delta_max", "unit"),
+}
+
+#: What the paper says, the reading taken, the evidence, and why it is fixed at derivation time
+#: (``fixed``: what in the generated code would differ).
+FIXED_REGISTER = {
+    "surge_drag": {
+        "paper": "(3) prints X'_uu u^2; Table 2 names the coefficient X'_{u|u|}.",
+        "evidence": "The two are identical for u >= 0, every case of the paper, so the choice "
+        "changes no result; u|u| keeps the drag opposing the motion if the model is ever run "
+        "astern (derivations/wl3_model.py, '(3) surge drag').",
+        "fixed": "The drag term is inside the generated wl3_rhs and straight_thrust (u*|u| or "
+        "u**2); no argument carries it.",
+    },
+    "b0": {
+        "paper": "(19) defines b0 = K0/(T0 u0^2); (29) uses b~ = b0 (u/u0)^2 and Sec. IV states "
+        "b0 = K0/T0 = 0.28.",
+        "evidence": "(29) equals (19) only with b0 = K0/T0; with the b0 printed after (19) it is "
+        "wrong by the factor u0^2 (K0/T0 = 0.2791, K0/(T0 u0^2) = 0.2581 at u0 = 1.04 m/s), and "
+        "Sec. IV's own number is K0/T0 = 0.28 (derivations/scaling.py, eq. (29)).",
+        "fixed": "The generated self_tuning writes b~ = b0 (u/u0)^2 and kp = kp_bar/(b0 T0^2); "
+        "with the other b0 they would be b0 u^2 and kp_bar/(b0 u0^2 T0^2).",
+    },
+    "rtoc_offset": {
+        "paper": "(31): y_s = delta_max/gamma, inside delta_max sat[gamma (f_s(r) + psi_e)] (30).",
+        "evidence": "As printed, gamma y_s = delta_max compares an angle with the limit 1 of sat: "
+        "the argument of sat jumps by 2 delta_max at r = 0 and the slab's inner edge lies on the "
+        "time-optimal curve only if y_s = 1/gamma. The paper prints delta_max/gamma twice and "
+        "gives no other hint, so the law is taken as printed; Readings.controller_units then "
+        "decides where the slab sits (derivations/rtoc.py, eq. (30)).",
+        "fixed": "y_s is inside the generated f_s and the (30)/(33) laws (delta_max/gamma or "
+        "1/gamma).",
+    },
+    "stop_box": {
+        "paper": "(39): delta_TC = 0 if psi_e <= 5e-3 deg & r <= 5e-9 deg/s.",
+        "evidence": "Without absolute values every state with psi_e <= 5e-3 deg and r <= 5e-9 "
+        "deg/s stops the rudder, the whole half-plane of negative errors at rest included, so a "
+        "negative step would never start; the box around the origin needs |psi_e|, |r| "
+        "(derivations/toc.py, eq. (39)).",
+        "fixed": "The condition is inside the generated toc_rudder (ops.fabs or not).",
+    },
+    "compensation_limit": {
+        "paper": "(23), (33), (34): delta = sat(u - f^/b~), sat not defined there; the sat of (30) "
+        "is the unit one, scaled by delta_max.",
+        "evidence": "The output is the rudder angle, bounded by delta_max = 24 deg (Sec. IV); a "
+        "unit sat would allow 1 rad = 57 deg in radians and 1 deg in degrees "
+        "(derivations/scaling.py, derivations/rtoc.py, eq. (33)).",
+        "fixed": "The limit is inside the generated compensated_rudder and the (33) law.",
     },
 }

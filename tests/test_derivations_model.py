@@ -73,8 +73,8 @@ def test_dimension_check_can_fail():
     # A wrong power of l on one term must be caught (the check is not vacuous).
     surge, sway, yaw = wl3_model.PRINTED
     bad = surge.func(surge.lhs, surge.rhs + wl3_model.q * wl3_model.L**3 * wl3_model.r**2)
-    assert wl3_model._dimension_check([surge, sway, yaw])
-    assert not wl3_model._dimension_check([bad, sway, yaw])
+    assert wl3_model.is_homogeneous([surge, sway, yaw])
+    assert not wl3_model.is_homogeneous([bad, sway, yaw])
 
 
 def _random_points(rng, n):

@@ -174,6 +174,7 @@ def test_the_wheel_holds_one_import_name(tmp_path):
     assert {t for t in top if not t.endswith(".dist-info")} == {"sptoc"}
     for must in (
         "sptoc/derivations/build.py",
+        "sptoc/derivations/notes/wl3_model.md",
         "sptoc/verify/optimum.py",
         "sptoc/laws/toc.py",
         "sptoc/vehicles/wl3.toml",
