@@ -22,8 +22,7 @@ import time
 
 import numpy as np
 
-from sptoc import fastpath
-from sptoc.errors import InputError
+from sptoc import fastpath, limits
 from sptoc.scenarios import get_scenario
 from sptoc.simulation import build, run_reference
 
@@ -55,13 +54,9 @@ def bench(
     jit: bool = True,
 ) -> dict:
     """Measure both paths; the keys are those of ``sptoc bench --json`` (see the module doc)."""
-    for name, val, low in (
-        ("steps", steps, 1000),
-        ("reference_steps", reference_steps, 1000),
-        ("repeats", repeats, 1),
-    ):
-        if not (isinstance(val, int) and val >= low):
-            raise InputError(f"{name} must be an integer >= {low}, got {val!r}")
+    limits.check("bench_samples", steps, "steps")
+    limits.check("bench_samples", reference_steps, "reference_steps")
+    limits.check("repeats", repeats, "repeats")
     su_ref, su_fast = build(_run(scenario, reference_steps)), build(_run(scenario, steps))
     n_ref, n_fast = su_ref.n + 1, su_fast.n + 1
 

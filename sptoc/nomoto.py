@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import inspect
 import math
-import numbers
 
+from sptoc import limits
 from sptoc.errors import InputError
 from sptoc.laws import nomoto as laws
 from sptoc.ops import FLOAT
@@ -54,12 +54,9 @@ def _evaluate(law, vehicle, u, degenerate: str):
 
 
 def check_speed(u) -> float:
-    if isinstance(u, bool) or not isinstance(u, numbers.Real) or not math.isfinite(u) or u <= 0:
-        raise InputError(
-            f"surge speed must be a positive finite number of m/s, got {u!r} "
-            "(the Nomoto time constants are infinite at u <= 0)"
-        )
-    return float(u)
+    """``u`` (m/s) within the range of :data:`sptoc.limits.LIMITS` (the Nomoto time constants are
+    infinite at u <= 0 and the laws overflow at absurd speeds), else InputError."""
+    return float(limits.check("speed_m_s", u, "surge speed"))
 
 
 def nomoto_params(vehicle, u: float) -> dict[str, float]:

@@ -21,11 +21,14 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, fields, replace
 
+from sptoc import limits
 from sptoc.errors import InputError
 from sptoc.readings import PAPER, Readings
 
 CONTROLLER_NAMES = ("toc", "rtoc", "mc-adrc", "sptoc")
 PLANT_NAMES = ("nomoto", "wl3")
+#: fields that may be None (not given); the others are checked against sptoc.limits always
+_OPTIONAL = ("speed_m_s", "rudder_rate_max_deg_s")
 
 
 @dataclass(frozen=True)
@@ -68,8 +71,10 @@ class Scenario:
         return [self.with_(sweep=(), label=_label(o), **o) for o in self.sweep]
 
     def check(self) -> Scenario:
-        """Raise InputError on values no run can have (the plant-dependent checks are in
-        :func:`sptoc.simulation.build`: the propeller's range and Ts against the plant's T)."""
+        """Raise InputError on values no run can have: every number outside its range of
+        :mod:`sptoc.limits`, a run longer than the bound on samples (the plant-dependent checks
+        are in :func:`sptoc.simulation.build`: the propeller's range and Ts against the plant's
+        T)."""
         if self.plant not in PLANT_NAMES:
             raise InputError(
                 f"unknown plant {self.plant!r}; choose one of: {', '.join(PLANT_NAMES)}"
@@ -79,50 +84,22 @@ class Scenario:
                 f"unknown controller {self.controller!r}; choose one of: "
                 f"{', '.join(CONTROLLER_NAMES)}"
             )
-        _finite(
-            self,
-            "volt",
-            "step_deg",
-            "t_step",
-            "psi0_deg",
-            "r0_deg_s",
-            "duration",
-            "ts",
-            "dist_t",
-            "dist_deg",
-            "b_scale",
-            "T_scale",
-        )
+        for name, key in limits.SCENARIO_FIELDS.items():
+            if getattr(self, name) is not None or name not in _OPTIONAL:
+                limits.check(key, getattr(self, name), f"scenario {name}")
         step = math.remainder(self.step_deg, 360.0)
         if step == 0.0:
             raise InputError(
                 f"the heading step must not be 0 deg (modulo 360), got {self.step_deg!r}"
             )
-        if self.ts <= 0:
-            raise InputError(f"the sample time Ts must be positive, got {self.ts!r} s")
-        if not (isinstance(self.substeps, int) and self.substeps >= 1):
-            raise InputError(f"substeps must be an integer >= 1, got {self.substeps!r}")
-        if self.t_step < 0 or self.duration <= self.t_step:
+        if self.duration <= self.t_step:
             raise InputError(
-                f"need 0 <= t_step < duration, got t_step={self.t_step!r} s, "
+                f"need t_step < duration, got t_step={self.t_step!r} s, "
                 f"duration={self.duration!r} s"
             )
         if self.ts > self.duration - self.t_step:
             raise InputError(f"Ts = {self.ts!r} s is longer than the run after the step")
-        if self.speed_m_s is not None and not (
-            math.isfinite(self.speed_m_s) and self.speed_m_s > 0
-        ):
-            raise InputError(f"the speed must be positive, got {self.speed_m_s!r} m/s")
-        if self.b_scale <= 0 or self.T_scale <= 0:
-            raise InputError(
-                "b_scale and T_scale must be positive (they scale the controller's b~, T~)"
-            )
-        if self.rudder_rate_max_deg_s is not None and not (
-            math.isfinite(self.rudder_rate_max_deg_s) and self.rudder_rate_max_deg_s > 0
-        ):
-            raise InputError(
-                f"the rudder rate limit must be positive, got {self.rudder_rate_max_deg_s!r} deg/s"
-            )
+        limits.check_samples(self.duration, self.ts, self.substeps)
         return self
 
     def to_dict(self) -> dict:
@@ -130,13 +107,6 @@ class Scenario:
         d = {k: v for k, v in asdict(self).items() if k not in ("sweep", "readings")}
         d["readings"] = asdict(self.readings)
         return d
-
-
-def _finite(sc, *names):
-    for n in names:
-        v = getattr(sc, n)
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise InputError(f"scenario {n} must be a finite number, got {v!r}")
 
 
 def _label(overrides: dict) -> str:

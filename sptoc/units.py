@@ -3,9 +3,9 @@
 Inside sptoc every angle is in radians, every rate in rad/s and every speed in m/s. The CLI,
 the reports and the paper speak degrees and knots; each conversion goes through this module.
 
-The knot: the paper's "2 kn" is read as 1.04 m/s (1 kn taken as 0.52 m/s), not the exact
-1852/3600 m/s; see ``sptoc/vehicles/wl3.toml`` (``[speed]``) for the evidence. The exact knot
-is :data:`KNOT_EXACT_M_S`; the vehicle file decides which one the paper's speeds mean.
+The knot is the real one, 1852/3600 m/s (:data:`KNOT_EXACT_M_S`), on every vehicle. The paper's
+"2 kn" read as 1.04 m/s is a property of the WL-3 file, whose ``u0`` and propeller table are in
+m/s already (``sptoc/vehicles/wl3.toml``, ``[speed]``, with the evidence), not of this module.
 """
 
 import math
@@ -29,19 +29,11 @@ def wrap(ops, x_rad):
     return ops.atan2(ops.sin(x_rad), ops.cos(x_rad))
 
 
-#: The paper states speeds in knots; its cruising speed "2 kn" is the vehicle file's u0.
-PAPER_CRUISE_KN = 2.0
+def knots_to_m_s(kn):
+    """Knots to m/s (1 kn = 1852/3600 m/s)."""
+    return kn * KNOT_EXACT_M_S
 
 
-def knots_to_m_s(kn, vehicle=None):
-    """Knots to m/s in the paper's knot: u0 / 2 kn of the vehicle file (0.52 m/s for WL-3).
-
-    Without a vehicle the exact knot (1852/3600 m/s) is used.
-    """
-    per_kn = vehicle.u0 / PAPER_CRUISE_KN if vehicle is not None else KNOT_EXACT_M_S
-    return kn * per_kn
-
-
-def m_s_to_knots(u, vehicle=None):
-    per_kn = vehicle.u0 / PAPER_CRUISE_KN if vehicle is not None else KNOT_EXACT_M_S
-    return u / per_kn
+def m_s_to_knots(u):
+    """m/s to knots (1 kn = 1852/3600 m/s)."""
+    return u / KNOT_EXACT_M_S

@@ -1,8 +1,9 @@
 """`sptoc nomoto`: the JSON keys and numbers, the table, and bad input (exit 2, one line).
 
-Expected numbers: the paper's K0 = 0.194, T0 = 0.695 at 2 kn (Section IV), the closed-form
-speed scaling (6), and the sway-yaw values of the generated law (which
-tests/test_derivations_model.py checks against a numerical linearisation).
+Expected numbers: the paper's K0 = 0.194, T0 = 0.695 at WL-3's u0 (the paper's "2 kn", Section
+IV), the closed form (38) at 2 real knots, the closed-form speed scaling (6), and the sway-yaw
+values of the generated law (which tests/test_derivations_model.py checks against a numerical
+linearisation).
 """
 
 import json
@@ -29,15 +30,33 @@ def _run(capsys, *argv):
     return code, out, err
 
 
-def test_json_at_2_kn(capsys):
+def closed_form_38(veh, u):
+    """(38), corrected, typed here from the paper: K = -N'_delta u / (N'_r l),
+    T = (I'z - N'_rdot) l / (-N'_r u), with I'z = Iz / (rho/2 l^5)."""
+    c, L = veh.coeffs, veh.coeffs["L"]
+    iz = c["Iz"] / (c["rho"] / 2 * L**5)
+    return -c["N_delta"] * u / (c["N_r"] * L), (iz - c["N_rdot"]) * L / (-c["N_r"] * u)
+
+
+def test_json_at_2_kn_is_real_knots(capsys):
     code, out, err = _run(capsys, "--vehicle", "wl3", "--speed-kn", "2", "--json", "-")
     assert code == 0
     got = json.loads(out)  # stdout is JSON only
     assert KEYS <= set(got)
-    assert got["u_m_s"] == 1.04  # the paper's 2 kn (vehicle file, [speed])
-    assert abs(got["K_simplified"] - 0.194) <= 0.0005 and abs(got["T_simplified"] - 0.695) <= 0.0005
+    assert got["u_m_s"] == pytest.approx(2 * 1852 / 3600, rel=1e-15)  # 1.0289 m/s, every vehicle
+    K, T = closed_form_38(load_vehicle("wl3"), 2 * 1852 / 3600)
+    assert got["K_simplified"] == pytest.approx(K, rel=1e-12)
+    assert got["T_simplified"] == pytest.approx(T, rel=1e-12)
     assert got["T_sway_yaw"] == pytest.approx(got["T1"] + got["T2"] - got["T3"], rel=1e-12)
     assert got["T1"] >= got["T2"] > 0
+
+
+def test_default_speed_is_u0_the_papers_2_kn(capsys):
+    # the paper's "2 kn" is WL-3's u0 = 1.04 m/s (vehicle file, [speed]): K0 = 0.194, T0 = 0.695
+    _, out, _ = _run(capsys, "--json", "-")
+    got = json.loads(out)
+    assert got["u_m_s"] == 1.04
+    assert abs(got["K_simplified"] - 0.194) <= 0.0005 and abs(got["T_simplified"] - 0.695) <= 0.0005
 
 
 def test_speed_m_s_scales_as_6(capsys):
@@ -55,10 +74,11 @@ def test_vehicle_path_table_and_json_file(capsys, tmp_path):
     p = tmp_path / "mine.toml"
     p.write_text(WL3_TEXT, encoding="utf-8")
     dest = tmp_path / "out" / "nomoto.json"
-    code, out, _ = _run(capsys, "--vehicle", str(p), "--speed-kn", "4", "--json", str(dest))
+    dest.parent.mkdir()
+    code, out, _ = _run(capsys, "--vehicle", str(p), "--speed-m-s", "2.08", "--json", str(dest))
     assert code == 0
     got = json.loads(dest.read_text())
-    assert got["u_m_s"] == pytest.approx(2.08)
+    assert got["u_m_s"] == 2.08
     assert "yaw only (38)" in out and "sway-yaw" in out
     assert f"{got['K_simplified']:.4f}" in out and f"{got['T1']:.4f}" in out
 
@@ -102,6 +122,7 @@ def test_bad_vehicle_file_exits_2_naming_it(capsys, tmp_path, case):
         (["--speed-m-s", "-1"], "--speed-m-s"),
         (["--speed-m-s", "nan"], "--speed-m-s"),
         (["--speed-kn", "-2"], "--speed-kn"),
+        (["--speed-kn", "1e160"], "--speed-kn"),  # overflowed the laws before
         (["--vehicle", "wl4"], "unknown vehicle 'wl4'"),
     ],
 )

@@ -126,10 +126,10 @@ def test_plot(capsys, tmp_path):
         (["--controller", "pid"], "unknown controller"),
         (["--plant", "tanker"], "unknown plant"),
         (["--step", "0"], "must not be 0"),
-        (["--ts", "0"], "must be positive"),
+        (["--ts", "0"], "--ts: 0 s is outside (0, 10] s"),
         (["--ts", "0.9"], "time constant"),
         (["--volt", "7"], "outside the propeller"),
-        (["--speed-kn", "0"], "positive speed"),
+        (["--speed-kn", "0"], "--speed-kn: 0 kn is outside [0.0194384, 97.1922] kn"),
         (["--reading", "controller_units=grad"], "choose one of"),
     ],
 )

@@ -3,7 +3,7 @@
 Layers, top to bottom (a module may import its own layer and the layers below it, never above):
 
     cli > reproduction > verify > simulation (plants, controllers, simulator, metrics, ...)
-        > laws (generated) > data (vehicle and paper data, readings, ops, units, errors)
+        > laws (generated) > data (vehicle and paper data, readings, ops, units, limits, errors)
 
 and ``sptoc.derivations`` (SymPy, run by ``sptoc derive``, never at simulation time) may read the
 data layer only. Every import in every module counts, also those inside functions: the CLI's
@@ -39,6 +39,7 @@ LAYERS = (
             "sptoc.readings",
             "sptoc.ops",
             "sptoc.units",
+            "sptoc.limits",
             "sptoc.errors",
             "sptoc.__init__",
         ),

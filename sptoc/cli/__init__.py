@@ -3,7 +3,10 @@
 Each subcommand lives in its own module here (``sptoc/cli/<name>.py``) with ``add_arguments``
 and ``run``; this package is the one place that reaches ``derivations`` and ``verify``, and it
 imports them lazily inside the subcommand. Exit codes: 0 ok, 1 a check failed, 2 bad usage or
-bad input (including an optimisation that did not converge: its status is printed).
+bad input (including an optimisation that did not converge: its status is printed), 130
+interrupted (Ctrl-C). Every error is one line on stderr, never a traceback. Options are checked
+when they are parsed (ranges: :mod:`sptoc.limits`; output paths: :mod:`sptoc.cli.outputs`), so
+bad input fails before any work starts.
 """
 
 from __future__ import annotations
@@ -24,8 +27,15 @@ COMMANDS = {
 }
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with a one-line error (the option and what is wrong), exit 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
 def _parser(available: dict) -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="sptoc",
         description="Derive, simulate and verify the SPTOC heading controller of the WL-3 AUV "
         "paper.",
@@ -62,7 +72,10 @@ def _available() -> dict:
 def main(argv: list[str] | None = None) -> int:
     from sptoc.errors import InputError, SolverFailed
 
-    args = _parser(_available()).parse_args(argv)
+    try:
+        args = _parser(_available()).parse_args(argv)
+    except SystemExit as exc:  # --help, --version, or a usage error already printed
+        return int(exc.code or 0)
     try:
         code = args._run(args)
     except InputError as exc:
@@ -73,6 +86,9 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except BrokenPipeError:
         return 0
+    except KeyboardInterrupt:
+        print(f"sptoc {args.command}: interrupted", file=sys.stderr)
+        return 130
     return int(code or 0)
 
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import sys
 
-from sptoc.cli.common import add_json_arg, write_json
+from sptoc.cli.common import add_json_arg, ranged, write_json
 
 
 def add_arguments(p):
@@ -26,21 +26,21 @@ def add_arguments(p):
     )
     p.add_argument(
         "--steps",
-        type=int,
+        type=ranged("bench_samples"),
         default=250_000,
         metavar="N",
         help="samples of the compiled path's run (default 250000)",
     )
     p.add_argument(
         "--reference-steps",
-        type=int,
+        type=ranged("bench_samples"),
         default=20_000,
         metavar="N",
         help="samples of the reference path's run (default 20000)",
     )
     p.add_argument(
         "--repeats",
-        type=int,
+        type=ranged("repeats"),
         default=3,
         metavar="N",
         help="runs per path; the best is reported (default 3)",

@@ -1,7 +1,8 @@
 """Nomoto K and T of a vehicle at a surge speed: from the yaw-only form (38) (corrected), which
 the paper's controllers use, and from the linearisation of the sway-yaw part of model (3),
 r/delta = K (1 + T3 s)/((1 + T1 s)(1 + T2 s)) with T = T1 + T2 - T3.
-The speed defaults to the vehicle's cruising speed u0 (the paper's 2 kn).
+The speed defaults to the vehicle's cruising speed u0 (on WL-3 the paper's "2 kn", 1.04 m/s);
+--speed-kn is in real knots (1852/3600 m/s) on every vehicle.
 
 JSON keys: vehicle, u_m_s, K_simplified, T_simplified, K_sway_yaw, T_sway_yaw, T1, T2, T3
 (K in 1/s, times in s)."""
@@ -18,13 +19,13 @@ def add_arguments(p):
 
 
 def table(vehicle, params: dict) -> str:
-    """The human-readable table (SI units; the speed also in the paper's knots)."""
+    """The human-readable table (SI units; the speed also in knots)."""
     from sptoc.units import m_s_to_knots
 
     p = params
     rows = [
         f"Nomoto parameters of {vehicle.name} at u = {p['u_m_s']:.4f} m/s "
-        f"({m_s_to_knots(p['u_m_s'], vehicle):.3f} kn, the paper's knot)",
+        f"({m_s_to_knots(p['u_m_s']):.3f} kn)",
         f"{'model':<24}{'K (1/s)':>10}{'T (s)':>10}{'T1 (s)':>10}{'T2 (s)':>10}{'T3 (s)':>10}"
         f"{'K/T (1/s^2)':>13}",
         f"{'yaw only (38)':<24}{p['K_simplified']:>10.4f}{p['T_simplified']:>10.4f}"
@@ -45,6 +46,6 @@ def run(args) -> int:
     vehicle = load_vehicle(args.vehicle)
     params = nomoto_params(vehicle, speed_m_s(args, vehicle))
     write_json({"vehicle": vehicle.name, **params}, args.json)
-    if args.json != "-":
+    if args.json is None or not args.json.stdout:
         sys.stdout.write(table(vehicle, params))
     return 0

@@ -21,7 +21,9 @@ from __future__ import annotations
 
 import sys
 
-from sptoc.cli.common import add_json_arg, add_speed_args, add_vehicle_arg, write_json
+from sptoc.cli import outputs
+from sptoc.cli.common import add_json_arg, add_vehicle_arg, ranged, write_json
+from sptoc.cli.simulate import add_heading_args
 
 
 def add_arguments(p):
@@ -29,10 +31,7 @@ def add_arguments(p):
         "--scenario", metavar="NAME", help="a named paper scenario (sptoc simulate --list)"
     )
     p.add_argument("--plant", metavar="{nomoto,wl3}", help="plant model (default wl3)")
-    p.add_argument("--step", type=float, metavar="DEG", help="heading step (deg; default 30)")
-    p.add_argument("--volt", type=float, metavar="V", help="propeller input voltage (default 3)")
-    add_speed_args(p)
-    p.add_argument("--psi0", type=float, metavar="DEG", help="initial heading (deg)")
+    add_heading_args(p)
     p.add_argument(
         "--reading",
         action="append",
@@ -49,7 +48,7 @@ def add_arguments(p):
     )
     p.add_argument(
         "--n",
-        type=int,
+        type=ranged("intervals"),
         default=100,
         metavar="N",
         help="intervals of the direct method (default 100)",
@@ -60,18 +59,19 @@ def add_arguments(p):
         help="also solve the direct method at N = 25, 50, 100, 200, 400",
     )
     add_json_arg(p)
-    p.add_argument(
-        "--plot", metavar="FILE.png", help="plot the optimum beside the controllers' trajectories"
+    outputs.add_argument(
+        p,
+        "--plot",
+        "plot",
+        "plot the optimum beside the controllers' trajectories",
+        metavar="FILE.png",
     )
 
 
 def run(args) -> int:
     from sptoc.cli.simulate import scenario_from_args
-    from sptoc.errors import InputError
     from sptoc.verify.optimum import convergence, model_from_scenario, solve_optimum
 
-    if args.n < 10:
-        raise InputError(f"--n must be at least 10 (got {args.n})")
     scenario = scenario_from_args(args)
     model = model_from_scenario(scenario)
     opt = solve_optimum(model, args.metric, args.n)
@@ -81,7 +81,7 @@ def run(args) -> int:
     if args.plot:
         from sptoc.verify.plots import plot_optimum
 
-        plot_optimum(opt, scenario, args.plot)
+        outputs.write_with(args.plot, lambda path: plot_optimum(opt, scenario, path))
     write_json(out, args.json)
     failed = [k for k, c in opt.certificate.items() if not c.ok]
     print(

@@ -10,16 +10,21 @@ import os
 import sys
 from pathlib import Path
 
-from sptoc.errors import InputError
+from sptoc.cli import outputs
+from sptoc.cli.common import ranged
 
 
 def add_arguments(p):
-    p.add_argument(
-        "--out", default="reproduction", metavar="DIR", help="output folder (default: reproduction)"
+    outputs.add_dir_argument(
+        p,
+        "--out",
+        "reproduction",
+        "output folder (default: reproduction; created if its parent exists). The files appear "
+        "in it only when the run is complete",
     )
     p.add_argument(
         "--jobs",
-        type=int,
+        type=ranged("jobs"),
         default=min(2, os.cpu_count() or 1),
         metavar="N",
         help="worker processes for the simulations (default: min(2, cores))",
@@ -50,21 +55,20 @@ def run(args) -> int:
     from sptoc.derivations import build
     from sptoc.reproduce import reproduce
 
-    if args.jobs < 1:
-        raise InputError(f"--jobs must be >= 1, got {args.jobs}")
     optimum = None
     if not args.no_optimum:
         from sptoc.verify.reproduction import optima as optimum
-    out = Path(args.out)
-    data = reproduce(
-        out,
-        derivation_record=build.record(),
-        optimum=optimum,
-        jobs=args.jobs,
-        path=args.path,
-        quiet=args.quiet,
-        sensitivity=not args.no_sensitivity,
-    )
+    out = args.out
+    with outputs.staged_dir(out) as staging:
+        data = reproduce(
+            staging,
+            derivation_record=build.record(),
+            optimum=optimum,
+            jobs=args.jobs,
+            path=args.path,
+            quiet=args.quiet,
+            sensitivity=not args.no_sensitivity,
+        )
     if args.readme:
         from sptoc.report import update_readme
 

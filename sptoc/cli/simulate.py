@@ -13,9 +13,9 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from pathlib import Path
 
-from sptoc.cli.common import add_json_arg, add_speed_args, add_vehicle_arg, write_json
+from sptoc.cli import outputs
+from sptoc.cli.common import add_json_arg, add_speed_args, add_vehicle_arg, ranged, write_json
 from sptoc.errors import InputError
 
 #: Option -> Scenario field, for the plain overrides.
@@ -48,34 +48,44 @@ def add_arguments(p):
     p.add_argument(
         "--controller", metavar="{toc,rtoc,mc-adrc,sptoc}", help="controller (default sptoc)"
     )
+    add_heading_args(p)
     p.add_argument(
-        "--step", type=float, metavar="DEG", help="heading step psi_d - psi0 (deg; default 30)"
+        "--ts", type=ranged("ts"), metavar="S", help="controller sample time (default 0.001 s)"
     )
-    p.add_argument("--volt", type=float, metavar="V", help="propeller input voltage (default 3)")
-    add_speed_args(p)
-    p.add_argument("--ts", type=float, metavar="S", help="controller sample time (default 0.001 s)")
-    p.add_argument("--duration", type=float, metavar="S", help="end of the run (s)")
-    p.add_argument("--t-step", type=float, metavar="S", help="time of the setpoint change (s)")
-    p.add_argument("--psi0", type=float, metavar="DEG", help="initial heading (deg)")
-    p.add_argument("--substeps", type=int, metavar="N", help="RK4 steps of the plant per sample")
+    p.add_argument("--duration", type=ranged("duration"), metavar="S", help="end of the run (s)")
+    p.add_argument(
+        "--t-step", type=ranged("time_s"), metavar="S", help="time of the setpoint change (s)"
+    )
+    p.add_argument(
+        "--substeps", type=ranged("substeps"), metavar="N", help="RK4 steps of the plant per sample"
+    )
     p.add_argument(
         "--disturbance",
         action=argparse.BooleanOptionalAction,
         help="sea disturbance tau_rd = b (dist-deg) from --dist-t on",
     )
     p.add_argument(
-        "--dist-t", type=float, metavar="S", help="onset of the disturbance (default 150 s)"
+        "--dist-t",
+        type=ranged("time_s"),
+        metavar="S",
+        help="onset of the disturbance (default 150 s)",
     )
     p.add_argument(
-        "--dist-deg", type=float, metavar="DEG", help="disturbance as a rudder angle (default -5)"
+        "--dist-deg",
+        type=ranged("dist_deg"),
+        metavar="DEG",
+        help="disturbance as a rudder angle (default -5)",
     )
     p.add_argument(
-        "--b-scale", type=float, metavar="X", help="controller's b~ = X b0 (perturbation)"
+        "--b-scale",
+        type=ranged("model_scale"),
+        metavar="X",
+        help="controller's b~ = X b0 (perturbation)",
     )
     p.add_argument(
         "--T-scale",
         dest="t_scale",
-        type=float,
+        type=ranged("model_scale"),
         metavar="X",
         help="controller's T~ = X T0 (perturbation)",
     )
@@ -86,7 +96,7 @@ def add_arguments(p):
     )
     p.add_argument(
         "--rudder-rate-max",
-        type=float,
+        type=ranged("rudder_rate_deg_s"),
         metavar="DEG_S",
         help="rudder rate limit (deg/s; default none, as in the paper)",
     )
@@ -105,17 +115,36 @@ def add_arguments(p):
         help="simulation path (default reference)",
     )
     add_json_arg(p)
-    p.add_argument(
+    outputs.add_argument(
+        p,
         "--csv",
-        metavar="FILE",
-        help="write the sampled signals as CSV (degrees); "
+        "csv",
+        "write the sampled signals as CSV (degrees); "
         "a multi-run scenario writes FILE-1.csv, FILE-2.csv, ...",
     )
-    p.add_argument("--npz", metavar="FILE", help="write the sampled signals as NPZ (SI units)")
-    p.add_argument(
-        "--plot", metavar="FILE.png", help="plot heading, yaw rate, rudder and estimates"
+    outputs.add_argument(p, "--npz", "npz", "write the sampled signals as NPZ (SI units)")
+    outputs.add_argument(
+        p, "--plot", "plot", "plot heading, yaw rate, rudder and estimates", metavar="FILE.png"
     )
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def add_heading_args(p):
+    """--step, --volt, the speed and --psi0: the heading change of a run (also 'sptoc optimum')."""
+    p.add_argument(
+        "--step",
+        type=ranged("step_deg"),
+        metavar="DEG",
+        help="heading step psi_d - psi0 (deg; default 30); the turn made is the step wrapped "
+        "to (-180, 180] deg",
+    )
+    p.add_argument(
+        "--volt", type=ranged("volt"), metavar="V", help="propeller input voltage (default 3)"
+    )
+    add_speed_args(p)
+    p.add_argument(
+        "--psi0", type=ranged("heading_deg"), metavar="DEG", help="initial heading (deg)"
+    )
 
 
 def _readings(base, items):
@@ -147,22 +176,6 @@ def scenario_from_args(args):
         for opt, field in _OVERRIDES.items()
         if getattr(args, opt, None) is not None
     }
-    for name in (
-        "step",
-        "volt",
-        "ts",
-        "duration",
-        "t_step",
-        "psi0",
-        "dist_t",
-        "dist_deg",
-        "b_scale",
-        "t_scale",
-        "rudder_rate_max",
-    ):
-        v = getattr(args, name, None)
-        if v is not None and not math.isfinite(v):
-            raise InputError(f"--{name.replace('_', '-')} must be a finite number, got {v!r}")
     if args.vehicle != sc.vehicle:
         over["vehicle"] = args.vehicle
     if args.speed_kn is not None or args.speed_m_s is not None:
@@ -201,13 +214,6 @@ def _progress(label: str, quiet: bool):
     return report
 
 
-def _numbered(path: str, i: int, n: int) -> str:
-    if n == 1:
-        return path
-    p = Path(path)
-    return str(p.with_name(f"{p.stem}-{i}{p.suffix}"))
-
-
 def run(args) -> int:
     from sptoc.scenarios import SCENARIOS
     from sptoc.simulation import PATHS, simulate
@@ -218,25 +224,30 @@ def run(args) -> int:
         return 0
     if args.path not in PATHS:
         raise InputError(f"unknown --path {args.path!r}; choose one of: {', '.join(PATHS)}")
+    outputs.one_stdout(args.json, args.csv)
     sc = scenario_from_args(args)
     runs = sc.runs()
     for r in runs:
         r.check()
+    if args.csv is not None and args.csv.stdout and len(runs) > 1:
+        raise InputError(
+            f"--csv -: scenario {sc.name} has {len(runs)} runs, one CSV each; give a FILE "
+            "(FILE-1.csv, FILE-2.csv, ... are written)"
+        )
     results = []
     for i, r in enumerate(runs, 1):
         label = f"{r.name} run {i}/{len(runs)} ({r.label})" if len(runs) > 1 else r.name
         long = r.duration / r.ts > PROGRESS_SAMPLES
         results.append(simulate(r, args.path, _progress(label, args.quiet or not long)))
-    docs = [res.to_json_dict() for res in results]
+    docs = [_doc(res) for res in results]
+    for res, d in zip(results, docs, strict=True):
+        _say_aloud(res, d)
     write_json(docs[0] if len(docs) == 1 else {"scenario": sc.name, "runs": docs}, args.json)
     for i, res in enumerate(results, 1):
-        if args.csv:
-            res.to_csv(_numbered(args.csv, i, len(results)))
-        if args.npz:
-            res.to_npz(_numbered(args.npz, i, len(results)))
-    if args.plot:
-        plot(results, args.plot)
-    if not args.json:
+        outputs.write_with(args.csv and args.csv.numbered(i, len(results)), res.to_csv)
+        outputs.write_with(args.npz and args.npz.numbered(i, len(results)), res.to_npz)
+    outputs.write_with(args.plot, lambda path: plot(results, path))
+    if args.json is None:
         for d in docs:
             adj = d["adjusting_time_s"]
             adj = "undefined" if adj is None else f"{adj:.3f} s"
@@ -246,6 +257,47 @@ def run(args) -> int:
                 file=sys.stderr,
             )
     return 0
+
+
+def _doc(res) -> dict:
+    """The run's JSON: its metrics and inputs, and the turn actually made (turn_deg: the step
+    wrapped to (-180, 180] deg; a 350 deg step is the -10 deg turn)."""
+    from sptoc.units import deg
+
+    return {**res.to_json_dict(), "turn_deg": deg(res.step)}
+
+
+#: the metrics whose absence is said aloud (the others are often undefined by design: a
+#: controller that never reverses its rudder, a run without a disturbance)
+_ALOUD = ("adjusting_time_s", "settle_to_rest_s")
+
+
+def _say_aloud(res, doc: dict) -> None:
+    """On stderr: a step that wraps to another turn, and each main metric that is undefined,
+    why, and what to change."""
+    sc = res.scenario
+    name = f"{sc.name} {sc.label}".strip()
+    if not math.isclose(doc["turn_deg"], sc.step_deg, abs_tol=1e-9):
+        print(
+            f"sptoc simulate: {name}: the step of {sc.step_deg:g} deg is the turn of "
+            f"{doc['turn_deg']:g} deg (headings wrap to (-180, 180] deg); turn_deg in the JSON",
+            file=sys.stderr,
+        )
+    missing = [k for k in _ALOUD if doc[k] is None]
+    if not missing:
+        return
+    if res.k_dist is not None and res.k_end == res.k_dist:
+        fix = (
+            f"the step window ends at the disturbance onset {sc.dist_t:g} s: "
+            "move --dist-t later or give --no-disturbance"
+        )
+    else:
+        fix = f"lengthen the run (--duration, now {sc.duration:g} s)"
+    for k in missing:
+        print(
+            f"sptoc simulate: {name}: {k} is undefined (null): {doc['undefined'][k]}; {fix}",
+            file=sys.stderr,
+        )
 
 
 def plot(results, path: str) -> None:
@@ -291,6 +343,5 @@ def plot(results, path: str) -> None:
     axes[-1, 0].set_xlabel("time (s)")
     fig.suptitle(results[0].scenario.name)
     fig.tight_layout()
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=120)
     plt.close(fig)

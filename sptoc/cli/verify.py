@@ -11,22 +11,24 @@ the Nomoto rest-to-rest optimum and the convergence of the direct method in N.
 JSON: rows (plant, controller, volt, step_deg, metric, controller_s, optimal_s, ratio, ok,
 overshoot_deg, rudder_effort (deg s), optimal_rudder_effort, note), optima (each with its
 certificate verdict), checks, convergence, failures, ok. Exit 1 if any check fails (a controller
-faster than the optimum, a certificate that does not hold). --quick: 3 V, 30 deg only (the
-tests' set, well under a minute); the full run takes a few minutes. Progress on stderr."""
+faster than the optimum, a certificate that does not hold). A row without a number (a controller
+that never keeps the band within the run: data, not a failure) is named on stderr with its note.
+--quick: 3 V, 30 deg only (the tests' set, well under a minute); the full run takes a few
+minutes. Progress on stderr."""
 
 from __future__ import annotations
 
 import sys
 import time
 
-from sptoc.cli.common import add_json_arg, write_json
+from sptoc.cli.common import add_json_arg, ranged, write_json
 
 
 def add_arguments(p):
     p.add_argument("--quick", action="store_true", help="the reduced set: 3 V, 30 deg, both plants")
     p.add_argument(
         "--n",
-        type=int,
+        type=ranged("intervals"),
         default=100,
         metavar="N",
         help="intervals of the direct method (default 100)",
@@ -36,12 +38,9 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from sptoc.errors import InputError
     from sptoc.verify.gap import PAPER_CASES, QUICK_CASES, SWEEP_CASES, stderr_progress
     from sptoc.verify.suite import verify
 
-    if args.n < 10:
-        raise InputError(f"--n must be at least 10 (got {args.n})")
     start = time.perf_counter()
     progress = None if args.quiet else stderr_progress("sptoc verify")
     cases = QUICK_CASES if args.quick else PAPER_CASES + SWEEP_CASES
@@ -60,9 +59,17 @@ def run(args) -> int:
             f"sptoc verify: {ctrl:8s} {metric:9s} time / optimum {lo:.4f} .. {hi:.4f}",
             file=sys.stderr,
         )
+    blank = [r for r in out["rows"] if r["ratio"] is None]
+    for r in blank:
+        print(
+            f"sptoc verify: no number: {r['plant']} {r['volt']:g} V {r['step_deg']:g} deg "
+            f"{r['controller']} {r['metric']}: {r['note']}",
+            file=sys.stderr,
+        )
     print(
-        f"sptoc verify: {len(out['rows'])} rows, {len(out['optima'])} optima, "
-        f"{'ok' if out['ok'] else 'FAILED'} ({out['elapsed_s']:.0f} s)",
+        f"sptoc verify: {len(out['rows'])} rows ({len(blank)} without a number, listed above), "
+        f"{len(out['optima'])} optima, checks {'ok' if out['ok'] else 'FAILED'} "
+        f"({out['elapsed_s']:.0f} s)",
         file=sys.stderr,
     )
     return 0 if out["ok"] else 1

@@ -1,0 +1,207 @@
+"""The physical range of every numeric input, in one table: value, unit and reason.
+
+Every number a user can give (a command-line option, a scenario field) is checked here before
+any work starts, so that the laws never see a value that makes them overflow and no run is
+started that cannot finish. The CLI checks its options against :data:`LIMITS` when it parses
+them (the message names the option), :meth:`sptoc.scenarios.Scenario.check` checks a scenario's
+fields through :data:`SCENARIO_FIELDS` (the message names the field), and :func:`check_samples`
+bounds the work of one run. A vehicle file's dimensions and coefficients are checked by its
+loader (:mod:`sptoc.vehicle`), not here.
+
+Use::
+
+    from sptoc import limits
+    u = limits.check("speed_m_s", u, "--speed-m-s")   # InputError naming the input, unit, range
+
+A message reads ``--speed-m-s = 1e+160 m/s is outside [0.01, 50] m/s (surge speed of an
+underwater vehicle: ...)``. The CLI declares its numeric options with
+``sptoc.cli.common.ranged(KEY)``, which runs :func:`check` when the options are parsed.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass
+
+from sptoc.errors import InputError
+from sptoc.units import KNOT_EXACT_M_S
+
+
+@dataclass(frozen=True)
+class Range:
+    """An admissible interval ``lo .. hi`` in ``unit`` (``lo_open``: lo itself excluded)."""
+
+    lo: float
+    hi: float
+    unit: str
+    reason: str
+    lo_open: bool = False
+    integer: bool = False
+
+    def text(self) -> str:
+        """The interval as ``[lo, hi] unit`` (``(lo, hi]`` when lo is excluded)."""
+        unit = f" {self.unit}" if self.unit else ""
+        return f"{'(' if self.lo_open else '['}{self.lo:g}, {self.hi:g}]{unit}"
+
+    def contains(self, x: float) -> bool:
+        return (self.lo < x if self.lo_open else self.lo <= x) and x <= self.hi
+
+
+_SPEED = Range(
+    0.01,
+    50.0,
+    "m/s",
+    "surge speed of an underwater vehicle: below 0.01 m/s its Nomoto time constant T ~ 1/u "
+    "is hours long, above 50 m/s (97 kn) model (3) is far outside its data",
+)
+
+#: name -> admissible range. Names are what a value means, not where it is given.
+LIMITS: dict[str, Range] = {
+    "speed_m_s": _SPEED,
+    "speed_kn": Range(
+        _SPEED.lo / KNOT_EXACT_M_S,
+        _SPEED.hi / KNOT_EXACT_M_S,
+        "kn",
+        "the surge-speed range 0.01 .. 50 m/s in real knots, 1 kn = 1852/3600 m/s",
+    ),
+    "heading_deg": Range(
+        -360.0,
+        360.0,
+        "deg",
+        "a heading within one turn: beyond it is the same heading, and at large magnitudes the "
+        "float no longer resolves a degree",
+    ),
+    "step_deg": Range(
+        -360.0,
+        360.0,
+        "deg",
+        "a heading change within one turn; it is wrapped to the turn actually made, "
+        "in (-180, 180] deg",
+    ),
+    "yaw_rate_deg_s": Range(-360.0, 360.0, "deg/s", "an initial yaw rate within a turn per second"),
+    "volt": Range(
+        0.0,
+        100.0,
+        "V",
+        "propeller input voltage; the vehicle's propeller table narrows it to its own range",
+        lo_open=True,
+    ),
+    "ts": Range(
+        0.0,
+        10.0,
+        "s",
+        "controller sample time; the run also needs Ts below the plant's time constant T, "
+        "and its sample count within the bound on samples",
+        lo_open=True,
+    ),
+    "duration": Range(0.0, 86400.0, "s", "the end of a run of at most one day", lo_open=True),
+    "time_s": Range(
+        0.0, 86400.0, "s", "an instant of a run of at most one day (the step, a disturbance onset)"
+    ),
+    "dist_deg": Range(
+        -90.0, 90.0, "deg", "a sea disturbance stated as the rudder angle that would cause it"
+    ),
+    "model_scale": Range(
+        0.01,
+        100.0,
+        "",
+        "a factor on the controller's model b0 or T0: wrong by up to two orders of magnitude",
+    ),
+    "rudder_rate_deg_s": Range(
+        0.0, 10000.0, "deg/s", "a rudder rate limit (servo speed)", lo_open=True
+    ),
+    "substeps": Range(1, 1000, "", "RK4 steps of the plant per controller sample", integer=True),
+    "samples": Range(
+        1,
+        10_000_000,
+        "samples",
+        "one run keeps every sample (about 10 float64 signals: 0.8 GB at 1e7 on the compiled "
+        "path, several GB and an hour on the reference path); lengthen --ts or shorten "
+        "--duration",
+        integer=True,
+    ),
+    "bench_samples": Range(
+        1000,
+        10_000_000,
+        "samples",
+        "a timed run: fewer samples time the overhead rather than the loop; more exceed the "
+        "bound on one run's samples",
+        integer=True,
+    ),
+    "plant_steps": Range(
+        1,
+        100_000_000,
+        "RK4 steps",
+        "samples x substeps of one run (the plant's work; about a minute on the compiled path "
+        "at 1e8); lower --substeps or the sample count",
+        integer=True,
+    ),
+    "intervals": Range(
+        10,
+        10_000,
+        "intervals",
+        "intervals N of the direct method: fewer cannot place the switches, more make IPOPT's "
+        "problem too large to solve in minutes",
+        integer=True,
+    ),
+    "jobs": Range(1, 64, "processes", "worker processes", integer=True),
+    "repeats": Range(1, 100, "runs", "repetitions of a timed run", integer=True),
+}
+
+#: Scenario field -> its range in :data:`LIMITS` (used by ``Scenario.check``; ``None`` allowed
+#: for the optional fields ``speed_m_s`` and ``rudder_rate_max_deg_s``).
+SCENARIO_FIELDS: dict[str, str] = {
+    "volt": "volt",
+    "speed_m_s": "speed_m_s",
+    "step_deg": "step_deg",
+    "t_step": "time_s",
+    "psi0_deg": "heading_deg",
+    "r0_deg_s": "yaw_rate_deg_s",
+    "duration": "duration",
+    "ts": "ts",
+    "substeps": "substeps",
+    "dist_t": "time_s",
+    "dist_deg": "dist_deg",
+    "b_scale": "model_scale",
+    "T_scale": "model_scale",
+    "rudder_rate_max_deg_s": "rudder_rate_deg_s",
+}
+
+
+def check(key: str, value, name: str = ""):
+    """``value`` if it lies in ``LIMITS[key]``, else InputError naming ``name`` (the option or
+    field; argparse names the option itself, so the CLI leaves it empty), the unit, the range
+    and its reason. Integer ranges refuse non-integers."""
+    rng = LIMITS[key]
+    unit = f" {rng.unit}" if rng.unit else ""
+    who = f"{name} " if name else ""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise InputError(f"{who}must be a number ({rng.text()}), got {value!r}")
+    if rng.integer and not isinstance(value, numbers.Integral):
+        raise InputError(f"{who}must be an integer ({rng.text()}), got {value!r}")
+    if not math.isfinite(value):
+        raise InputError(f"{who}must be a finite number ({rng.text()}), got {value!r}")
+    if not rng.contains(value):
+        raise InputError(
+            f"{name + ' = ' if name else ''}{value:g}{unit} is outside {rng.text()} ({rng.reason})"
+        )
+    return value
+
+
+def check_samples(duration: float, ts: float, substeps: int = 1) -> int:
+    """The sample count of a run, round(duration / Ts) + 1, refused (with the count) above the
+    bounds ``samples`` and ``plant_steps`` of :data:`LIMITS`, before any array is allocated."""
+    count = duration / ts + 1.0
+    for key, n in (("samples", count), ("plant_steps", count * substeps)):
+        rng = LIMITS[key]
+        if not n <= rng.hi:
+            raise InputError(
+                f"the run has {n:.3g} {rng.unit} (duration {duration:g} s / Ts {ts:g} s"
+                + (f" x {substeps} substeps" if key == "plant_steps" else "")
+                + f"), above the bound of {rng.hi:.0e}: {rng.reason}"
+            )
+    return int(round(duration / ts)) + 1
+
+
+__all__ = ["LIMITS", "SCENARIO_FIELDS", "Range", "check", "check_samples"]
