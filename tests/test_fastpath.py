@@ -202,4 +202,4 @@ def test_bench_cli_reports_both_paths(capsys):
 
 def test_bench_rejects_bad_counts(capsys):
     assert main(["bench", "--steps", "10", "--json", "-"]) == 2
-    assert "steps must be an integer >= 1000" in capsys.readouterr().err
+    assert "--steps: 10 samples is outside [1000, " in capsys.readouterr().err
