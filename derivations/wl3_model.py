@@ -28,7 +28,7 @@ from sptoc.derivations.kinematics import psi, rotation
 from sptoc.derivations.record import Equation, Notes, Section, is_zero
 
 from sptoc.readings import FIXED
-from sptoc.vehicle import load_vehicle
+from sptoc.vehicle import CG_FOLD, DIMENSIONAL_UNIT, RIGID_BODY, dimension, load_vehicle
 
 NOTES = Notes("wl3_model")
 
@@ -369,6 +369,91 @@ def solved_form() -> str:
     )
 
 
+# --- the centre-of-gravity offset and the vehicle files' conventions ---------------------------
+
+xG = sp.Symbol("xG", real=True)
+LATEX_NAMES[xG] = "x_G"
+
+
+def equations_with_cg() -> tuple[sp.Eq, sp.Eq, sp.Eq]:
+    """(3) with the centre of gravity x_G ahead of the origin of {B} (I_z about the origin).
+
+    The rigid-body side gains the mass-matrix terms m x_G rdot (sway) and m x_G vdot (yaw) and the
+    Coriolis/centripetal terms -m x_G r^2 (surge) and m x_G u r (yaw); x_G = 0 is (3) as used.
+    """
+    surge_, sway_, yaw_ = MODEL
+    return (
+        sp.Eq(surge_.lhs - m * xG * r**2, surge_.rhs),
+        sp.Eq(sway_.lhs + m * xG * rdot, sway_.rhs),
+        sp.Eq(yaw_.lhs + m * xG * (vdot + u * r), yaw_.rhs),
+    )
+
+
+def primed_rigid_body_term(sign: float, power: int) -> sp.Expr:
+    """sign m' x'G^power in the prime system: m' = m/(rho/2 l^3), x'G = x_G/l."""
+    return sp.nsimplify(sign) * (m / (q * L**3)) * (xG / L) ** power
+
+
+def _shifted(table: dict) -> dict:
+    return {C[k]: C[k] + primed_rigid_body_term(*term) for k, term in table.items()}
+
+
+def cg_fold_holds() -> bool:
+    """(3) with x_G equals (3) at x_G = 0 with the coefficients of ``vehicle.CG_FOLD`` shifted by
+    their sign m' x'G (exactly, as polynomials in every symbol)."""
+    folded = residuals(MODEL).subs(_shifted(CG_FOLD), simultaneous=True)
+    return is_zero(residuals(equations_with_cg()) - folded)
+
+
+def rigid_body_convention_holds() -> bool:
+    """MSS's convention (``vehicle.RIGID_BODY``): its X_vr, X_rr, Y_r, N_r hold the rigid-body
+    Coriolis terms of (3) with x_G. (3) with x_G and hydrodynamic coefficients equals the same
+    equations with those terms dropped from the left and the coefficients shifted (exactly)."""
+    coriolis = sp.Matrix([-m * v * r - m * xG * r**2, m * u * r, m * xG * u * r])
+    with_cg = residuals(equations_with_cg())
+    mss = (with_cg - coriolis).subs(_shifted(RIGID_BODY), simultaneous=True)
+    return is_zero(with_cg - mss)
+
+
+def dimensional_units_hold() -> bool:
+    """The SI unit of each coefficient's dimensional form (``vehicle.DIMENSIONAL_UNIT``) is that of
+    the rho/2 l^k multiplying it in (3): kg m^(k-3)."""
+    states = {s: 1 for s in (u, v, r, udot, vdot, rdot, delta)}
+    M_, L_ = sp.symbols("M_ L_", positive=True)
+    for name, c in C.items():
+        factor = -sum(sp.diff(e, c) for e in residuals(PRINTED)).subs(states)  # rho/2 l^k
+        mass, length, time = dimension(DIMENSIONAL_UNIT[name])
+        ratio = sp.powsimp(factor.subs({rho: M_ / L_**3, L: L_}) / (M_**mass * L_**length))
+        if time != 0 or ratio != sp.Rational(1, 2):
+            return False
+    return True
+
+
+def cg_and_conventions() -> str:
+    """The Markdown on x_G and the coefficient conventions (the three tables checked here)."""
+    assert cg_fold_holds(), "vehicle.CG_FOLD is not (3) with x_G"
+    assert rigid_body_convention_holds(), "vehicle.RIGID_BODY is not the Coriolis terms of (3)"
+    assert dimensional_units_hold(), "vehicle.DIMENSIONAL_UNIT is not the prime system of (3)"
+    mp, xGp = sp.Symbol("m_p"), sp.Symbol("xG_p")
+    names = {mp: "m'", xGp: "x'_G"}
+
+    def shifted(table):
+        return ", ".join(
+            "$" + latex(C[k] + sp.nsimplify(sg) * mp * xGp**p, names) + "$"
+            for k, (sg, p) in table.items()
+        )
+
+    return NOTES(
+        "cg-and-conventions",
+        with_cg=latex_system(equations_with_cg()),
+        fold=shifted(CG_FOLD),
+        folded=", ".join(f"${latex(C[k])}$" for k in CG_FOLD),
+        rigid=", ".join(f"${latex(C[k])}$" for k in RIGID_BODY),
+        rigid_terms=shifted(RIGID_BODY),
+        units=", ".join(f"{k} [{unit}]" for k, unit in DIMENSIONAL_UNIT.items()),
+    )
+
+
 # --- laws handed to the code generator -------------------------------------------------------
 
 
@@ -415,5 +500,5 @@ def build() -> Section:
             check_disturbance(),
         ],
         laws=laws(),
-        extra_md=solved_form(),
+        extra_md=solved_form() + "\n\n" + cg_and_conventions(),
     )

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import inspect
 import math
+from dataclasses import dataclass
 
 from sptoc import limits
 from sptoc.errors import InputError
@@ -65,7 +66,7 @@ def nomoto_params(vehicle, u: float) -> dict[str, float]:
     Keys: u_m_s, K_simplified, T_simplified (yaw-only (38)), K_sway_yaw, T1, T2, T3 and
     T_sway_yaw = T1 + T2 - T3 (sway-yaw linearisation of (3)).
     """
-    u = check_speed(u)
+    u = vehicle.check_speed(check_speed(u))
     K_s, T_s = _evaluate(laws.nomoto_simplified, vehicle, u, "N'_r = 0: the yaw has no damping")
     K, T1, T2, T3, T = _evaluate(
         laws.nomoto_sway_yaw, vehicle, u, "C_H = 0 or C_N = 0 in (5): no static yaw-rate gain"
@@ -87,3 +88,93 @@ def nomoto_params(vehicle, u: float) -> dict[str, float]:
             "check the vehicle's coefficients"
         )
     return out
+
+
+def sway_yaw_poles(params: dict) -> tuple[float, float]:
+    """Poles (1/s) of the sway-yaw linearisation: -1/T1 and -1/T2 (its time constants)."""
+    return (-1.0 / params["T1"], -1.0 / params["T2"])
+
+
+@dataclass(frozen=True)
+class VehicleCheck:
+    """What loading a vehicle found at a speed: the linearisation's poles and the warnings.
+
+    ``initial_yaw_gain`` is K T3 / (T1 T2), the initial yaw acceleration per rudder angle of the
+    sway-yaw linearisation (1/s^2): what a rudder step feels first, whatever the poles.
+    """
+
+    vehicle: str
+    u_m_s: float
+    poles: tuple[float, float] | None  # None: complex (oscillatory) sway-yaw poles
+    straight_line_stable: bool | None
+    initial_yaw_gain: float | None
+    warnings: tuple[str, ...]
+
+
+def _flip_hint(vehicle) -> str:
+    other = {
+        "positive-turns-starboard": "positive-turns-port",
+        "positive-turns-port": "positive-turns-starboard",
+    }[vehicle.conventions.rudder]
+    return (
+        f'set [conventions] rudder = "{other}" in the vehicle file (it says '
+        f'"{vehicle.conventions.rudder}"), or negate its rudder coefficients X_delta, Y_delta, '
+        "N_delta"
+    )
+
+
+def check_vehicle(vehicle, u: float | None = None) -> VehicleCheck:
+    """The load-time checks of a vehicle at speed ``u`` (default u0); InputError when the
+    controllers' assumptions fail, the warnings otherwise.
+
+    Refused (the controllers assume a positive rudder turns to starboard, r > 0, with the
+    first-order model (38): K0 > 0 and T0 > 0; the TOC/RTOC switching curves (15) and the
+    scalings (19), (29) are undefined otherwise):
+
+    - K0 <= 0 of (38): the rudder turns the vehicle the other way (the fix is the rudder
+      convention) or not at all;
+    - T0 <= 0 of (38): no yaw damping (N'_r >= 0);
+    - the sway-yaw linearisation's initial yaw acceleration per rudder angle, or (when it is
+      straight-line stable) its steady turn rate K, has the sign opposite to K0.
+
+    Warned (handled: the controllers are designed on (38), which stays stable; the closed loop
+    has to hold the vehicle): a straight-line unstable sway-yaw linearisation (a pole > 0).
+    """
+    u = vehicle.check_speed(check_speed(vehicle.u0 if u is None else u))
+    K0, T0 = _evaluate(laws.nomoto_simplified, vehicle, u, "N'_r = 0: the yaw has no damping")
+    where = f"vehicle {vehicle.name!r} at u = {u:g} m/s"
+    if T0 <= 0:
+        raise InputError(
+            f"{where}: the yaw-only Nomoto model (38) has T0 = {T0:.4g} s <= 0 (N'_r = "
+            f"{vehicle.coeffs['N_r']:.4g} >= 0: no yaw damping); the controllers' switching "
+            "curves (15) and scalings (19), (29) need T0 > 0, so no controller is built: check N_r "
+            "(and, with the MSS convention, [conventions] coefficients)"
+        )
+    if K0 <= 0:
+        raise InputError(
+            f"{where}: a positive rudder turns the vehicle to port (K0 = {K0:.4g} 1/s in (38)), "
+            "but the controllers assume it turns to starboard (r > 0); " + _flip_hint(vehicle)
+        )
+    try:
+        p = nomoto_params(vehicle, u)
+    except InputError as exc:  # complex sway-yaw poles: oscillatory, T1 and T2 not real
+        return VehicleCheck(vehicle.name, u, None, None, None, (f"{where}: {exc}",))
+    poles = sway_yaw_poles(p)
+    stable = all(x < 0 for x in poles)
+    b_hf = p["K_sway_yaw"] * p["T3"] / (p["T1"] * p["T2"])  # the limit s G(s), derivations/nomoto
+    if b_hf <= 0 or (stable and p["K_sway_yaw"] <= 0):
+        raise InputError(
+            f"{where}: the sway-yaw linearisation of (3) turns the other way from the yaw-only "
+            f"model (38) (K0 = {K0:.4g} 1/s; sway-yaw K = {p['K_sway_yaw']:.4g} 1/s, initial yaw "
+            f"acceleration per rudder angle {b_hf:.4g} 1/s^2): the controllers, designed on (38), "
+            "would steer the wrong way; check the sway coefficients Y_delta, N_v, Y_v"
+        )
+    warnings = []
+    if not stable:
+        bad = ", ".join(f"{x:+.4g} 1/s" for x in poles if x >= 0)
+        warnings.append(
+            f"{where}: the sway-yaw linearisation of (3) is straight-line unstable (pole {bad}; "
+            f"T1 = {p['T1']:.4g} s, T2 = {p['T2']:.4g} s): left alone the vehicle does not hold a "
+            "straight course; the controllers (designed on (38)) must hold it"
+        )
+    return VehicleCheck(vehicle.name, u, poles, stable, b_hf, tuple(warnings))

@@ -28,6 +28,7 @@ import numpy as np
 from sptoc import ops as O
 from sptoc.controllers import Controller, Design, make_controller
 from sptoc.errors import InputError
+from sptoc.nomoto import check_vehicle
 from sptoc.plants import Plant, make_plant, nominal_nomoto
 from sptoc.results import Result
 from sptoc.sampling import sample, schedule
@@ -64,6 +65,9 @@ def build(scenario: Scenario) -> Setup:
     """Check a scenario and build its plant and controller (InputError on bad input)."""
     sc = scenario.check()
     vehicle = load_vehicle(sc.vehicle)
+    check_vehicle(vehicle)  # the controllers' assumptions on the vehicle (InputError if not)
+    if sc.speed_m_s is not None:
+        vehicle.check_speed(sc.speed_m_s, "the scenario's speed_m_s")
     plant = make_plant(sc.plant, vehicle, sc.volt, sc.readings, speed=sc.speed_m_s)
     if sc.ts > plant.T:
         raise InputError(

@@ -20,7 +20,18 @@ from sptoc.errors import InputError
 from sptoc.nomoto import nomoto_params
 from sptoc.vehicle import Vehicle, load_vehicle
 
-KEYS = {"u_m_s", "K_simplified", "T_simplified", "K_sway_yaw", "T_sway_yaw", "T1", "T2", "T3"}
+KEYS = {
+    "u_m_s",
+    "K_simplified",
+    "T_simplified",
+    "K_sway_yaw",
+    "T_sway_yaw",
+    "T1",
+    "T2",
+    "T3",
+    "poles",
+    "straight_line_stable",
+}
 WL3_TEXT = (resources.files("sptoc.vehicles") / "wl3.toml").read_text(encoding="utf-8")
 
 
@@ -49,6 +60,9 @@ def test_json_at_2_kn_is_real_knots(capsys):
     assert got["T_simplified"] == pytest.approx(T, rel=1e-12)
     assert got["T_sway_yaw"] == pytest.approx(got["T1"] + got["T2"] - got["T3"], rel=1e-12)
     assert got["T1"] >= got["T2"] > 0
+    # poles of the sway-yaw linearisation: -1/T1, -1/T2 (both < 0: straight-line stable)
+    assert got["poles"] == [-1 / got["T1"], -1 / got["T2"]] and got["straight_line_stable"] is True
+    assert err == ""
 
 
 def test_default_speed_is_u0_the_papers_2_kn(capsys):
@@ -157,3 +171,29 @@ def test_real_subprocess():
     )
     assert bad.returncode == 2 and bad.stdout == ""
     assert bad.stderr.count("\n") == 1 and "Traceback" not in bad.stderr
+
+
+def test_unstable_pole_is_reported_and_warned(capsys):
+    # REMUS 100 with Prestero's coefficients: C_H = N'_r Y'_v + N'_v (m' - Y'_r) < 0 at u0.
+    code, out, err = _run(capsys, "--vehicle", "remus100", "--json", "-")
+    got = json.loads(out)
+    assert code == 0 and got["straight_line_stable"] is False
+    assert max(got["poles"]) > 0 and got["T2"] < 0
+    assert (
+        "warning" in err and "straight-line unstable" in err and f"{max(got['poles']):+.4g}" in err
+    )
+
+
+def test_wrong_rudder_sign_is_refused_naming_the_fix(capsys, tmp_path):
+    # Table 3's N'_delta negated (as Prestero's and MSS's sign convention would give it).
+    path = _bad_file(
+        tmp_path, "N_delta   = { value = 5.554e-3,", "N_delta   = { value = -5.554e-3,"
+    )
+    code, out, err = _run(capsys, "--vehicle", path, "--json", "-")
+    assert code == 2 and out == ""
+    assert "turns the vehicle to port" in err and 'rudder = "positive-turns-port"' in err
+
+
+def test_speed_outside_the_propeller_table_exits_2(capsys):
+    code, out, err = _run(capsys, "--speed-m-s", "3.0", "--json", "-")
+    assert code == 2 and out == "" and "0.52 to 2.08 m/s" in err

@@ -1,6 +1,8 @@
-"""The vehicle loader: the bundled WL-3 against Tables 1-3, and every kind of bad entry.
+"""The vehicle loader: the bundled WL-3 against Tables 1-3, schema 2's conventions and units, and
+every kind of bad entry.
 
-Expected numbers are the paper's (Tables 1-3, Section IV) converted to SI by hand; each error
+Expected numbers are the paper's (Tables 1-3, Section IV) converted to SI by hand, and hand
+conversions of dimensional and MSS-convention coefficients (written out in each test); each error
 test checks that the message names the offending key, as the loader's contract says.
 """
 
@@ -12,7 +14,7 @@ from importlib import resources
 import pytest
 
 from sptoc.errors import InputError
-from sptoc.vehicle import REQUIRED, load_vehicle, parse_vehicle
+from sptoc.vehicle import COEFFICIENTS, load_vehicle, parse_vehicle
 
 WL3_TEXT = (resources.files("sptoc.vehicles") / "wl3.toml").read_text(encoding="utf-8")
 WL3_DATA = tomllib.loads(WL3_TEXT)
@@ -46,8 +48,9 @@ def test_bundled_wl3_matches_tables_1_to_3():
     assert v.coeffs["N_vv"] == 6.91e-3 and v.coeffs["N_delta"] == 5.554e-3
     # The file's readings: rho = 1025 kg/m^3, u0 = 2 x 0.52 m/s.
     assert v.coeffs["rho"] == 1025.0 and v.u0 == 1.04
-    want = {k for keys in REQUIRED.values() for k in keys} - {"delta_max", "u0"}
+    want = {"L", "m", "Iz", "rho"} | {k for keys in COEFFICIENTS.values() for k in keys}
     assert set(v.coeffs) == want
+    assert v.xG == 0.0 and v.conventions.coefficients == "hydrodynamic"
     assert v.N_r == v.coeffs["N_r"]  # attribute access to coefficients
 
 
@@ -179,3 +182,171 @@ def test_propeller_speed_table():
     assert prop.speed(3.0) == 1.04 and prop.speed(4.0) == pytest.approx(1.56, rel=1e-15)
     with pytest.raises(InputError, match="outside"):
         prop.speed(6.0)
+
+
+# --- schema 2: the file states its schema, conventions and units ---------------------------------
+
+
+def test_schema_1_file_is_refused_with_what_to_add():
+    data = copy.deepcopy(WL3_DATA)
+    del data["vehicle"]["schema"]
+    msg = _error(data)
+    for needle in ("schema = 2", "[conventions]", "xG", 'unit = "primed"', "Your own vehicle"):
+        assert needle in msg, needle
+
+
+@pytest.mark.parametrize(
+    "section,key", [("rudder", "delta_max"), ("main", "L"), ("hydrodynamics", "N_r")]
+)
+def test_a_unit_must_be_stated(section, key):
+    data = copy.deepcopy(WL3_DATA)
+    del data[section][key]["unit"]  # e.g. delta_max = { value = 24.0 }: not 24 rad
+    msg = _error(data)
+    assert f"[{section}] {key}" in msg and "no unit" in msg
+
+
+def test_a_bare_number_is_refused_with_the_form_to_use():
+    data = copy.deepcopy(WL3_DATA)
+    data["rudder"]["delta_max"] = 24.0
+    msg = _error(data)
+    assert "[rudder] delta_max" in msg and 'unit = "rad"' in msg
+
+
+@pytest.mark.parametrize(
+    "key,value,needle",
+    [("coefficients", "mss", "coefficients"), ("rudder", "left", "rudder"), ("extra", 1, "extra")],
+)
+def test_conventions_are_checked(key, value, needle):
+    data = copy.deepcopy(WL3_DATA)
+    data["conventions"][key] = value
+    assert f"[conventions] {needle}" in _error(data)
+    del data["conventions"]
+    assert "[conventions]" in _error(data)
+
+
+def test_zero_rudder_moment_is_refused():
+    msg = _error(_with("rudder", "N_delta", 0.0))
+    assert "[rudder] N_delta" in msg and "authority" in msg
+
+
+def test_speed_table_out_of_order_is_refused():
+    data = copy.deepcopy(WL3_DATA)
+    data["propeller"]["speed_m_s"] = [1.04, 0.52, 2.08]
+    msg = _error(data)
+    assert "[propeller] speed_m_s" in msg and "increasing" in msg
+
+
+def test_u0_must_agree_with_the_propeller_table():
+    msg = _error(_with("speed", "u0", 1.10))  # the table gives 1.04 m/s at cruise_volt = 3 V
+    assert "[speed] u0" in msg and "cruise_volt" in msg and "1.04" in msg
+    data = _with("speed", "u0", 1.10)
+    del data["speed"]["cruise_volt"]  # without cruise_volt, u0 wins (inside the table's speeds)
+    assert parse_vehicle(data).u0 == 1.10
+    data = _with("speed", "u0", 2.5)
+    del data["speed"]["cruise_volt"]
+    assert "[speed] u0" in _error(data) and "2.08" in _error(data)
+
+
+def _remus_like(overrides: dict):
+    """WL-3 with coefficients restated dimensionally (Prestero's units), for the conversions."""
+    data = copy.deepcopy(WL3_DATA)
+    for (section, key), (value, unit) in overrides.items():
+        data[section][key] = {"value": value, "unit": unit}
+    return data
+
+
+def test_dimensional_coefficients_against_a_hand_conversion():
+    # L = 2.55 m, rho = 1025 kg/m^3: rho/2 = 512.5; L^2 = 6.5025, L^3 = 16.581375,
+    # L^4 = 42.28250625, L^5 = 107.8203909 (by hand). Y_ur = 5.22 kg: Y'_r = 5.22/(512.5 L^3);
+    # N_rr = -94 kg m^2: N'_rr = -94/(512.5 L^5); Y_uudr = 9.64 kg/(m rad):
+    # Y'_delta = 9.64/(512.5 L^2).
+    data = _remus_like(
+        {
+            ("hydrodynamics", "Y_r"): (5.22, "kg/rad"),
+            ("hydrodynamics", "N_rr"): (-94.0, "kg m^2/rad^2"),
+            ("rudder", "Y_delta"): (9.64, "kg/(m rad)"),
+            ("main", "m"): (183.0 / (512.5 * 16.581375), "primed"),
+        }
+    )
+    c = parse_vehicle(data).coeffs
+    assert c["Y_r"] == pytest.approx(5.22 / (512.5 * 16.581375), rel=1e-12)
+    assert c["N_rr"] == pytest.approx(-94.0 / (512.5 * 107.8203909), rel=1e-9)
+    assert c["Y_delta"] == pytest.approx(9.64 / (512.5 * 6.5025), rel=1e-12)
+    assert c["m"] == pytest.approx(183.0, rel=1e-12)  # primed mass back to kg
+
+
+@pytest.mark.parametrize(
+    "key,unit", [("Y_v", "kg/s"), ("N_r", "kg"), ("N_delta", "furlong"), ("Y_rdot", "kg/m")]
+)
+def test_dimensional_coefficient_in_the_wrong_unit_names_the_right_one(key, unit):
+    section = "rudder" if key == "N_delta" else "hydrodynamics"
+    msg = _error(_remus_like({(section, key): (1.0, unit)}))
+    want = {"Y_v": "kg/m", "N_r": "kg m", "N_delta": "kg", "Y_rdot": "kg m"}[key]
+    assert f"[{section}] {key}" in msg and f'"{want}"' in msg
+
+
+def test_rigid_body_included_convention_and_cg_offset_by_hand():
+    # MSS's Mariner (primed): m' = 798e-5, x'G = -0.023, Y_r = -499e-5 (contains -m'),
+    # N_r = -166e-5 (contains -m' x'G), X_vr = 798e-5 (= m'), X_rr = 18e-5 (contains m' x'G).
+    # Hydrodynamic: Y_r + m' = 299e-5, N_r + m' x'G = -184.354e-5, X_vr - m' = 0, X_rr - m'x'G.
+    # The CG fold then adds -m' x'G to N_r, N_vdot, Y_rdot and +m' x'G to X_rr (m' x'G =
+    # -18.354e-5): N_r back to -166e-5, N_vdot 4.646e-5 + 18.354e-5 = 23.0e-5,
+    # Y_rdot -9.354e-5 + 18.354e-5 = 9.0e-5, X_rr back to 18e-5.
+    v = load_vehicle("mariner")
+    c = v.coeffs
+    assert v.xG == pytest.approx(-0.023 * 160.93, rel=1e-15)
+    assert c["m"] / (1025.0 / 2 * 160.93**3) == pytest.approx(798e-5, rel=1e-12)
+    assert c["Y_r"] == pytest.approx(299e-5, rel=1e-12)
+    assert c["N_r"] == pytest.approx(-166e-5, rel=1e-12)
+    assert c["X_vr"] == pytest.approx(0.0, abs=1e-18)
+    assert c["X_rr"] == pytest.approx(18e-5, rel=1e-12)
+    assert c["N_vdot"] == pytest.approx(23.0e-5, rel=1e-12)
+    assert c["Y_rdot"] == pytest.approx(9.0e-5, rel=1e-12)
+    # positive-turns-port: MSS's Yd = 278e-5, Nd = -139e-5 negated for the model's rudder.
+    assert (c["Y_delta"], c["N_delta"]) == (-278e-5, 139e-5)
+
+
+def test_wl3_is_unchanged_by_the_conversions():
+    # primed, hydrodynamic, starboard rudder, xG = 0: every coefficient exactly as in the file.
+    v = load_vehicle("wl3")
+    for section, keys in COEFFICIENTS.items():
+        for key in keys:
+            assert v.coeffs[key] == WL3_DATA[section][key]["value"], key
+
+
+def test_speed_range_propeller_refuses_a_voltage_and_checks_speeds():
+    v = load_vehicle("remus100")
+    assert v.propeller.speed_range == (0.5, 2.5)
+    with pytest.raises(InputError, match="--speed-m-s"):
+        v.propeller.speed(3.0)
+    assert v.check_speed(2.0) == 2.0
+    with pytest.raises(InputError, match="0.5 to 2.5 m/s"):
+        v.check_speed(3.0)
+
+
+# --- the loader's conversion tables are read off (3) with x_G (derivations/wl3_model.py) --------
+
+
+@pytest.mark.parametrize(
+    "table,key,wrong",
+    [
+        ("CG_FOLD", "N_r", (1.0, 1)),
+        ("RIGID_BODY", "Y_r", (1.0, 0)),
+        ("DIMENSIONAL_UNIT", "N_r", "kg"),
+    ],
+)
+def test_conversion_tables_are_those_of_3_and_a_wrong_entry_is_caught(
+    monkeypatch, table, key, wrong
+):
+    from sptoc.derivations import wl3_model as W
+
+    from sptoc import vehicle
+
+    checks = {
+        "CG_FOLD": W.cg_fold_holds,
+        "RIGID_BODY": W.rigid_body_convention_holds,
+        "DIMENSIONAL_UNIT": W.dimensional_units_hold,
+    }
+    assert checks[table]()
+    monkeypatch.setitem(getattr(vehicle, table), key, wrong)
+    assert not checks[table]()

@@ -19,6 +19,7 @@ import sys
 COMMANDS = {
     "derive": "re-derive the paper's equations, write the generated laws and docs/derivations.md",
     "nomoto": "Nomoto K and T of a vehicle at a speed, from (38) and the sway-yaw linearisation",
+    "vehicles": "the bundled vehicle library: conventions, Nomoto parameters, coefficient sources",
     "simulate": "simulate one closed-loop run (a named paper scenario or plant/controller options)",
     "optimum": "solve the true minimum-time heading change (CasADi/IPOPT) with its PMP certificate",
     "verify": "optimality gap of every controller against the optimum, with pass/fail checks",

@@ -5,7 +5,10 @@ The speed defaults to the vehicle's cruising speed u0 (on WL-3 the paper's "2 kn
 --speed-kn is in real knots (1852/3600 m/s) on every vehicle.
 
 JSON keys: vehicle, u_m_s, K_simplified, T_simplified, K_sway_yaw, T_sway_yaw, T1, T2, T3
-(K in 1/s, times in s)."""
+(K in 1/s, times in s), poles (the sway-yaw linearisation's -1/T1, -1/T2 in 1/s; null when
+complex) and straight_line_stable (both poles < 0). An unstable pole is warned about on stderr; a
+rudder that turns the vehicle the wrong way, or a speed outside the vehicle's propeller table, is
+refused (exit 2) with the fix."""
 
 from __future__ import annotations
 
@@ -40,12 +43,20 @@ def table(vehicle, params: dict) -> str:
 def run(args) -> int:
     import sys
 
-    from sptoc.nomoto import nomoto_params
+    from sptoc.nomoto import check_vehicle, nomoto_params
     from sptoc.vehicle import load_vehicle
 
     vehicle = load_vehicle(args.vehicle)
-    params = nomoto_params(vehicle, speed_m_s(args, vehicle))
-    write_json({"vehicle": vehicle.name, **params}, args.json)
+    u = speed_m_s(args, vehicle)
+    check = check_vehicle(vehicle, u)
+    params = nomoto_params(vehicle, u)
+    for warning in check.warnings:
+        print(f"sptoc nomoto: warning: {warning}", file=sys.stderr)
+    stability = {
+        "poles": None if check.poles is None else list(check.poles),
+        "straight_line_stable": check.straight_line_stable,
+    }
+    write_json({"vehicle": vehicle.name, **params, **stability}, args.json)
     if args.json is None or not args.json.stdout:
         sys.stdout.write(table(vehicle, params))
     return 0
