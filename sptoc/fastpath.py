@@ -1,7 +1,8 @@
 """The compiled simulation path: the closed-loop sample as one CasADi function, rolled out.
 
-The sample is the one the reference loop runs (:func:`sptoc.sampling.schedule` and
-:func:`sptoc.sampling.sample`), traced once on CasADi SX symbols. Its state is
+The sample is the one the reference loop (:mod:`sptoc.reference`) runs
+(:func:`sptoc.sampling.schedule` and :func:`sptoc.sampling.sample`), traced once on CasADi SX
+symbols. Its state is
 
     z = (plant state x, controller state, rudder of the last sample, psi_s0 (35), sample index k)
 
@@ -48,11 +49,12 @@ from pathlib import Path
 import numpy as np
 
 from sptoc import ops as O
-from sptoc.controllers import Controller
-from sptoc.controllers.base import Design
+from sptoc.binding import Bound
+from sptoc.controllers import Controller, Design
 from sptoc.controllers.observer import MCRESO
 from sptoc.plants import Plant
-from sptoc.results import Result
+from sptoc.results import ROWS, Result
+from sptoc.runsetup import Setup, build
 from sptoc.sampling import sample, schedule
 from sptoc.scenarios import Scenario
 
@@ -61,10 +63,9 @@ from sptoc.scenarios import Scenario
 CHUNK = 1000
 #: Flags of the JIT compilation.
 CFLAGS = ("-O2", "-fPIC", "-shared")
-#: Rows of the per-sample log before the controller's signals.
-LOG_ROWS = ("psi", "r", "delta", "u", "psi_d")
-#: Objects whose float attributes become parameters of the traced sample.
-LIFTED_TYPES = (Plant, Controller, MCRESO, Design)
+#: Objects whose float attributes become parameters of the traced sample (a plant's bound
+#: vehicle coefficients included).
+LIFTED_TYPES = (Plant, Controller, MCRESO, Design, Bound)
 
 
 @dataclass(frozen=True)
@@ -119,8 +120,8 @@ class _Params:
         return value
 
 
-def trace(su) -> Traced:
-    """The closed-loop sample of a :class:`~sptoc.simulation.Setup` on SX symbols."""
+def trace(su: Setup) -> Traced:
+    """The closed-loop sample of a :class:`~sptoc.runsetup.Setup` on SX symbols."""
     import casadi as ca
 
     C = O.casadi_ops()
@@ -159,7 +160,7 @@ def trace(su) -> Traced:
     )
     z1 = ca.vertcat(*x1, *cs1, d, psi_s0, k + 1)
     log = ca.vertcat(x[plant.HEADING], x[plant.RATE], d, plant.surge(x), psi_d, *sig)
-    if log.numel() != len(LOG_ROWS) + len(ctrl.signal_names):
+    if log.numel() != len(ROWS) + len(ctrl.signal_names):
         raise RuntimeError(f"{ctrl.name}: {len(sig)} signals for names {ctrl.signal_names}")
     p = ca.vertcat(*par.symbols)
     step = ca.Function("sptoc_sample", [z, p], [z1, log], ["z", "p"], ["z_next", "log"])
@@ -250,30 +251,14 @@ def rollout(tr: Traced, fn: Compiled, n1: int, progress=None) -> np.ndarray:
     return logs[:n1]
 
 
-def run_fast(su, progress=None, jit: bool = True) -> Result:
+def run_fast(su: Setup, progress=None, jit: bool = True) -> Result:
     """A Setup run on the compiled path: the reference path's Result, with path="fast"."""
     start = time.perf_counter()
     tr = trace(su)
     log = np.ascontiguousarray(rollout(tr, compiled(tr, jit), su.n + 1, progress).T)
-    rows = dict(zip(LOG_ROWS, log, strict=False))
-    signals = {name: log[len(LOG_ROWS) + i] for i, name in enumerate(su.controller.signal_names)}
-    return Result(
-        scenario=su.scenario,
-        t=np.arange(su.n + 1) * su.ts,
-        psi=rows["psi"],
-        r=rows["r"],
-        delta=rows["delta"],
-        u=rows["u"],
-        psi_d=rows["psi_d"],
-        signals=signals,
-        plant=dict(su.plant.describe(), controller=su.controller.name),
-        step=su.step,
-        k_step=su.k_step,
-        k_end=su.k_end,
-        k_dist=su.k_dist,
-        path="fast",
-        elapsed_s=time.perf_counter() - start,
-    )
+    rows = dict(zip(ROWS, log, strict=False))
+    signals = {name: log[len(ROWS) + i] for i, name in enumerate(su.controller.signal_names)}
+    return Result.from_setup(su, rows, signals, "fast", time.perf_counter() - start)
 
 
 def simulate_fast(scenario: Scenario, progress=None, jit: bool = True) -> Result:
@@ -282,6 +267,4 @@ def simulate_fast(scenario: Scenario, progress=None, jit: bool = True) -> Result
     ``jit``: compile the rollout with the system C compiler (falls back to the CasADi VM with a
     warning when that fails); False runs the VM directly (no compilation).
     """
-    from sptoc.simulation import build
-
     return run_fast(build(scenario), progress, jit)

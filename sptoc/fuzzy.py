@@ -25,31 +25,17 @@ from operator import mul
 
 from sptoc.laws import fuzzy as fuzzy_laws
 from sptoc.laws import scaling
+from sptoc.paper import paper
 from sptoc.readings import PAPER, Readings, validate
 
 TERMS = ("NB", "NS", "Z", "PS", "PB")
-#: Membership peaks (X1, X2) of the normalised inputs (Sec. III-C, Fig. 9).
-PSI_PEAKS = (0.15, 0.3)
-R_PEAKS = (0.25, 0.5)
-
-_ = None  # an empty cell
-#: Table 4, omega_PD, rows as printed (first index) NB..PB, columns NB..PB (OCR: I, l = 1).
-TABLE4_PD = (
-    (0, 0, 1, 1, _),
-    (0, 0.5, 0.5, 1, _),
-    (0, 0.5, 1, 0.5, 0),
-    (_, _, 0.5, 0.5, 0),
-    (_, _, _, 0, 0),
-)
+#: Membership peaks (X1, X2) of the normalised inputs (Sec. III-C, Fig. 9; sptoc/paper.toml).
+PSI_PEAKS = paper().fuzzy.psi_peaks
+R_PEAKS = paper().fuzzy.r_peaks
+#: Table 4, omega_PD, rows as printed (first index) NB..PB, columns NB..PB; None: an empty cell.
+TABLE4_PD = paper().table4_pd
 #: Table 5, omega_RT, same layout.
-TABLE5_RT = (
-    (1, 1, _, 1, 1),
-    (1, 0.5, 0.5, 1, 1),
-    (1, 0.5, 0, 0.5, 1),
-    (_, _, 0.5, 0.5, 1),
-    (_, _, _, 1, 1),
-)
-del _
+TABLE5_RT = paper().table5_rt
 
 #: Guard of the wtaver division (the denominator is a sum of strengths in [0, 25]).
 _TINY = 1e-300

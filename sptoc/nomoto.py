@@ -7,41 +7,26 @@ Two models (see docs/derivations.md, section "Nomoto models"):
   with its first-order reduction T = T1 + T2 - T3 (Nomoto (4)-(5)).
 
 Every formula is in :mod:`sptoc.laws.nomoto`; this module only feeds it a vehicle's
-coefficients and checks the input and the result.
+coefficients (:func:`sptoc.binding.bind`) and checks the input and the result.
 """
 
 from __future__ import annotations
 
-import inspect
 import math
 from dataclasses import dataclass
 
 from sptoc import limits
+from sptoc.binding import bind
 from sptoc.errors import InputError
 from sptoc.laws import nomoto as laws
 from sptoc.ops import FLOAT
 
 
-def _coefficients(vehicle, law) -> dict[str, float]:
-    """The vehicle coefficients a generated law takes (every argument after ``ops`` and ``u``)."""
-    names = list(inspect.signature(law).parameters)[2:]
-    missing = [n for n in names if n not in vehicle.coeffs]
-    if missing:
-        raise InputError(
-            f"vehicle {vehicle.name!r} has no coefficient {missing[0]} (needed by {law.__name__})"
-        )
-    out = {n: vehicle.coeffs[n] for n in names}
-    for n, x in out.items():
-        if not math.isfinite(x):
-            raise InputError(f"vehicle {vehicle.name!r}: coefficient {n} is not finite ({x!r})")
-    return out
-
-
 def _evaluate(law, vehicle, u, degenerate: str):
     """Call a generated law with the vehicle's coefficients; bad numbers become InputError."""
-    coeffs = _coefficients(vehicle, law)  # outside the try: InputError is a ValueError
+    bound = bind(law, vehicle, "u")  # outside the try: InputError is a ValueError
     try:
-        return law(FLOAT, u, **coeffs)
+        return bound(FLOAT, u)
     except ZeroDivisionError:
         raise InputError(
             f"vehicle {vehicle.name!r}: {law.__name__} at u = {u:g} m/s is degenerate "

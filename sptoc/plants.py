@@ -22,26 +22,34 @@ sample, and ``f(ops, x, held)`` is the dynamics with them held (what RK4 evaluat
 
 from __future__ import annotations
 
-import inspect
 import math
 
 from sptoc import ops as O
+from sptoc.binding import bind
 from sptoc.errors import InputError
 from sptoc.laws import nomoto as nomoto_laws
 from sptoc.laws import scaling, wl3_model
 from sptoc.laws import toc as toc_laws
 from sptoc.readings import PAPER, Readings, validate
 
-PLANTS = ("nomoto", "wl3")
+#: The inputs of the WL-3 model (3) (``wl3_model.wl3_rhs``) before its vehicle coefficients.
+WL3_INPUTS = ("psi", "u", "v", "r", "delta", "delta_surge", "tau_u", "dist_r")
 
 
 def nominal_nomoto(vehicle, u: float | None = None) -> tuple[float, float]:
     """(K, T) of the simplified Nomoto form (38) at speed ``u`` (default: the vehicle's u0)."""
-    c = vehicle.coeffs
     u = vehicle.u0 if u is None else u
-    return nomoto_laws.nomoto_simplified(
-        O.FLOAT, u, c["L"], c["Iz"], c["rho"], c["N_rdot"], c["N_r"], c["N_delta"]
-    )
+    return bind(nomoto_laws.nomoto_simplified, vehicle, "u")(O.FLOAT, u)
+
+
+def run_speed(plant: str, vehicle, volt: float, speed: float | None) -> float:
+    """The plant's speed (m/s): ``speed`` if given, else the propeller's steady speed at
+    ``volt`` (InputError outside the propeller's range)."""
+    if speed is None:
+        return vehicle.propeller.speed(volt)
+    if not (math.isfinite(speed) and speed > 0):
+        raise InputError(f"{plant} plant: the speed must be positive, got {speed!r} m/s")
+    return float(speed)
 
 
 class Plant:
@@ -72,6 +80,14 @@ class Plant:
         if self._rudder_offset:
             return d + dist_r * (1.0 / self.b_nominal), 0.0
         return d, dist_r
+
+    @classmethod
+    def from_vehicle(
+        cls, vehicle, volt: float, readings: Readings = PAPER, speed: float | None = None
+    ) -> Plant:  # pragma: no cover - abstract
+        """The plant of ``vehicle`` at propeller voltage ``volt`` (or the steady ``speed``): the
+        one constructor :func:`sptoc.registry.make_plant` calls."""
+        raise NotImplementedError
 
     def rhs(self, ops, x: tuple, delta, dist_r) -> tuple:
         """x_dot at rudder command ``delta`` (clipped here) and disturbance ``dist_r``."""
@@ -127,6 +143,13 @@ class NomotoPlant(Plant):
         self.delta_max, self.speed = float(delta_max), float(speed)
         self.b_nominal = nomoto_laws.control_gain(O.FLOAT, self.K, self.T, self.speed, self.speed)
 
+    @classmethod
+    def from_vehicle(cls, vehicle, volt, readings=PAPER, speed=None) -> NomotoPlant:
+        """K, T from (38) at the run's speed (default: the propeller's speed at ``volt``)."""
+        speed = run_speed("Nomoto", vehicle, volt, speed)
+        K, T = nominal_nomoto(vehicle, speed)
+        return cls(K, T, vehicle.delta_max, speed, readings)
+
     def hold(self, ops, delta, dist_r):
         return self._rudder(ops, delta, dist_r)
 
@@ -153,31 +176,26 @@ class WL3Plant(Plant):
         self, vehicle, volt: float, readings: Readings = PAPER, speed: float | None = None
     ):
         super().__init__(readings)
-        if speed is None:
-            speed = vehicle.propeller.speed(volt)  # InputError outside the propeller's range
-        elif not (math.isfinite(speed) and speed > 0):
-            raise InputError(f"WL-3 plant: the speed must be positive, got {speed!r} m/s")
-        c = vehicle.coeffs
-        self.vehicle, self.volt, self.speed = vehicle, float(volt), float(speed)
+        self.vehicle, self.volt = vehicle, float(volt)
+        self.speed = run_speed("WL-3", vehicle, volt, speed)
         self.delta_max = vehicle.delta_max
-        self.tau_u = wl3_model.straight_thrust(O.FLOAT, self.speed, c["L"], c["rho"], c["X_uu"])
+        self.tau_u = bind(wl3_model.straight_thrust, vehicle, "u")(O.FLOAT, self.speed)
         K0, T0 = nominal_nomoto(vehicle)
         self.K, self.T = nomoto_laws.nomoto_scaled(O.FLOAT, K0, T0, vehicle.u0, self.speed)
         self.b_nominal = nomoto_laws.control_gain(O.FLOAT, K0, T0, vehicle.u0, self.speed)
-        # The coefficients are passed positionally after the state arguments, in the law's order.
-        params = list(inspect.signature(wl3_model.wl3_rhs).parameters)[1:]
-        state_args = ("psi", "u", "v", "r", "delta", "delta_surge", "tau_u", "dist_r")
-        if tuple(params[: len(state_args)]) != state_args:
-            raise RuntimeError(f"wl3_rhs arguments changed: {params[: len(state_args)]}")
-        self._coeffs = tuple(c[name] for name in params[len(state_args) :])
+        self._rhs = bind(wl3_model.wl3_rhs, vehicle, *WL3_INPUTS)
         self._squared = readings.rudder_surge == "delta-squared"
+
+    @classmethod
+    def from_vehicle(cls, vehicle, volt, readings=PAPER, speed=None) -> WL3Plant:
+        return cls(vehicle, volt, readings, speed)
 
     def hold(self, ops, delta, dist_r):
         d, dist = self._rudder(ops, delta, dist_r)
-        return (d, d * d if self._squared else d, self.tau_u, dist) + self._coeffs
+        return (d, d * d if self._squared else d, self.tau_u, dist)
 
     def f(self, ops, x, held):
-        return wl3_model.wl3_rhs(ops, x[2], x[3], x[4], x[5], *held)
+        return self._rhs(ops, x[2], x[3], x[4], x[5], *held)
 
     def initial_state(self, psi0: float, r0: float = 0.0) -> tuple:
         """At rest in sway (and in yaw unless r0), surging at the propeller's steady speed."""
@@ -190,32 +208,3 @@ class WL3Plant(Plant):
         return dict(
             super().describe(), volt=self.volt, tau_u_N=self.tau_u, vehicle=self.vehicle.name
         )
-
-
-def make_plant(
-    name: str,
-    vehicle,
-    volt: float,
-    readings: Readings = PAPER,
-    K: float | None = None,
-    T: float | None = None,
-    speed: float | None = None,
-) -> Plant:
-    """A plant by name. Nomoto: K, T from (38) at ``speed`` (default: the propeller's speed at
-    ``volt``) unless given. WL-3: the propeller at ``volt`` (or the steady ``speed``)."""
-    if name == "nomoto":
-        if speed is None:
-            speed = vehicle.propeller.speed(volt)
-        elif not (math.isfinite(speed) and speed > 0):
-            raise InputError(f"Nomoto plant: the speed must be positive, got {speed!r} m/s")
-        K_v, T_v = nominal_nomoto(vehicle, speed)
-        return NomotoPlant(
-            K_v if K is None else K, T_v if T is None else T, vehicle.delta_max, speed, readings
-        )
-    if name == "wl3":
-        if K is not None or T is not None:
-            raise InputError(
-                "the WL-3 plant takes its dynamics from the vehicle file; K and T are for 'nomoto'"
-            )
-        return WL3Plant(vehicle, volt, readings, speed)
-    raise InputError(f"unknown plant {name!r}; choose one of: {', '.join(PLANTS)}")

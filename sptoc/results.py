@@ -13,14 +13,22 @@ NPZ keeps SI. A metric that is undefined in the run is ``None`` (JSON null) with
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from sptoc import metrics as M
 from sptoc.scenarios import Scenario
 from sptoc.units import deg
+
+if TYPE_CHECKING:
+    from sptoc.runsetup import Setup
+
+#: The sampled rows of every run, before the controller's signals (the compiled path's log).
+ROWS = ("psi", "r", "delta", "u", "psi_d")
 
 #: Units of the controllers' signals: (CSV/JSON suffix, SI -> report conversion).
 SIGNAL_UNITS = {
@@ -52,6 +60,31 @@ class Result:
     k_dist: int | None = None
     path: str = "reference"
     elapsed_s: float = 0.0
+
+    @classmethod
+    def from_setup(
+        cls,
+        setup: Setup,
+        rows: Mapping[str, np.ndarray],
+        signals: Mapping[str, np.ndarray],
+        path: str,
+        elapsed_s: float,
+    ) -> Result:
+        """The Result of a run of ``setup`` on either path: its :data:`ROWS` and the
+        controller's ``signals`` at t_k = k Ts, k = 0..n."""
+        return cls(
+            scenario=setup.scenario,
+            t=np.arange(setup.n + 1) * setup.ts,
+            **{name: rows[name] for name in ROWS},
+            signals=dict(signals),
+            plant=dict(setup.plant.describe(), controller=setup.controller.name),
+            step=setup.step,
+            k_step=setup.k_step,
+            k_end=setup.k_end,
+            k_dist=setup.k_dist,
+            path=path,
+            elapsed_s=elapsed_s,
+        )
 
     def metrics(self) -> dict:
         """The run's metrics, keyed as in the JSON (degrees), with ``undefined`` reasons."""

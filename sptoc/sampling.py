@@ -1,6 +1,6 @@
 """One sample of the sampled-data closed loop, written once for both simulation paths.
 
-The reference loop (:func:`sptoc.simulation.run_reference`) calls these functions on floats
+The reference loop (:func:`sptoc.reference.run_reference`) calls these functions on floats
 (:data:`sptoc.ops.FLOAT`); the compiled path (:mod:`sptoc.fastpath`) calls the very same
 functions on CasADi SX symbols and rolls the result out with ``mapaccum``. Nothing here branches
 in Python on a signal value (``ops.if_else`` does), so both paths have one semantics.

@@ -23,10 +23,14 @@ from dataclasses import asdict, dataclass, fields, replace
 
 from sptoc import limits
 from sptoc.errors import InputError
+from sptoc.paper import paper
 from sptoc.readings import PAPER, Readings
+from sptoc.registry import CONTROLLERS, PLANTS, lookup
 
-CONTROLLER_NAMES = ("toc", "rtoc", "mc-adrc", "sptoc")
-PLANT_NAMES = ("nomoto", "wl3")
+#: The cases of Section IV and the TOC run of Sec. IV-A (sptoc/paper.toml).
+CASES, TOC_RUN = paper().cases, paper().toc_nomoto
+#: Sec. IV: case 1 runs at the middle voltage (3 V), case 2 at the two outer ones (1 V, 5 V).
+LOW_VOLT, CASE1_VOLT, HIGH_VOLT = sorted(CASES.volts)
 #: fields that may be None (not given); the others are checked against sptoc.limits always
 _OPTIONAL = ("speed_m_s", "rudder_rate_max_deg_s")
 
@@ -34,21 +38,21 @@ _OPTIONAL = ("speed_m_s", "rudder_rate_max_deg_s")
 @dataclass(frozen=True)
 class Scenario:
     name: str = "custom"
-    plant: str = "wl3"  # "nomoto" | "wl3"
-    controller: str = "sptoc"  # "toc" | "rtoc" | "mc-adrc" | "sptoc"
+    plant: str = "wl3"  # a name of sptoc.registry.PLANTS
+    controller: str = "sptoc"  # a name of sptoc.registry.CONTROLLERS
     vehicle: str = "wl3"  # bundled vehicle name or path to a vehicle TOML file
-    volt: float = 3.0  # propeller input voltage (V)
+    volt: float = CASE1_VOLT  # propeller input voltage (V)
     speed_m_s: float | None = None  # overrides the propeller: steady surge speed (m/s)
-    step_deg: float = 30.0  # setpoint change psi_d - psi0 (deg), wrapped to (-180, 180]
+    step_deg: float = CASES.step_deg  # setpoint change psi_d - psi0 (deg), wrapped to (-180, 180]
     t_step: float = 0.0  # time of the setpoint change (s)
     psi0_deg: float = 0.0  # initial heading (deg)
     r0_deg_s: float = 0.0  # initial yaw rate (deg/s); the paper's runs start at rest
     duration: float = 30.0  # end of the run (s)
-    ts: float = 1e-3  # controller sample time (s); the rudder is held over it
+    ts: float = TOC_RUN.ts  # controller sample time (s), Sec. IV-A's; the rudder is held over it
     substeps: int = 1  # RK4 steps of the plant per sample
     disturbance: bool = False  # tau_rd = b (dist_deg) for t >= dist_t (Sec. IV)
-    dist_t: float = 150.0
-    dist_deg: float = -5.0
+    dist_t: float = CASES.dist_t_s
+    dist_deg: float = CASES.dist_deg
     b_scale: float = 1.0  # controller's b~ = b_scale b0 (perturbation, Sec. IV-B)
     T_scale: float = 1.0  # controller's T~ = T_scale T0
     self_tuning: bool = False  # schedule the controller on the measured speed (29), (36)
@@ -73,17 +77,10 @@ class Scenario:
     def check(self) -> Scenario:
         """Raise InputError on values no run can have: every number outside its range of
         :mod:`sptoc.limits`, a run longer than the bound on samples (the plant-dependent checks
-        are in :func:`sptoc.simulation.build`: the propeller's range and Ts against the plant's
+        are in :func:`sptoc.runsetup.build`: the propeller's range and Ts against the plant's
         T)."""
-        if self.plant not in PLANT_NAMES:
-            raise InputError(
-                f"unknown plant {self.plant!r}; choose one of: {', '.join(PLANT_NAMES)}"
-            )
-        if self.controller not in CONTROLLER_NAMES:
-            raise InputError(
-                f"unknown controller {self.controller!r}; choose one of: "
-                f"{', '.join(CONTROLLER_NAMES)}"
-            )
+        lookup(PLANTS, "plant", self.plant)
+        lookup(CONTROLLERS, "controller", self.controller)
         for name, key in limits.SCENARIO_FIELDS.items():
             if getattr(self, name) is not None or name not in _OPTIONAL:
                 limits.check(key, getattr(self, name), f"scenario {name}")
@@ -125,8 +122,16 @@ def _perturbations(*fractions: float) -> tuple[dict, ...]:
     return tuple(out)
 
 
-_WL3 = Scenario(plant="wl3", t_step=100.0, duration=200.0, disturbance=True)
+#: A run with the disturbance ends this long after its onset; the TOC run this long after its step.
+_AFTER_DIST_S, _AFTER_TOC_STEP_S = 50.0, 10.0
+_WL3 = Scenario(
+    plant="wl3",
+    t_step=CASES.step_t_s,
+    duration=CASES.dist_t_s + _AFTER_DIST_S,
+    disturbance=True,
+)
 _BESIDE_MCADRC = ({}, {"controller": "mc-adrc"})
+_LOW, _HIGH = CASES.perturbation
 
 SCENARIOS: dict[str, Scenario] = {
     s.name: s
@@ -135,33 +140,33 @@ SCENARIOS: dict[str, Scenario] = {
             name="toc-nomoto",
             plant="nomoto",
             controller="toc",
-            step_deg=30.0,
-            t_step=50.0,
-            duration=60.0,
+            step_deg=TOC_RUN.step_deg,
+            t_step=TOC_RUN.step_t_s,
+            duration=TOC_RUN.step_t_s + _AFTER_TOC_STEP_S,
             description="Sec. IV-A, Fig. 11: TOC (17)+(39) on the Nomoto model "
             "(K0, T0 from (38)), 0 -> 30 deg at 50 s, Ts = 1 ms",
         ),
         _WL3.with_(
             name="mcadrc-3v",
             controller="mc-adrc",
-            step_deg=3.0,
+            step_deg=CASES.mcadrc_step_deg,
             description="Sec. IV-B case 1, Fig. 12: MC-ADRC on WL-3 at 3 V, 3 deg at 100 s, "
             "disturbance from 150 s, b~ = b0, T~ = T0",
         ),
         _WL3.with_(
             name="mcadrc-perturbed",
             controller="mc-adrc",
-            step_deg=3.0,
-            sweep=({}, {"b_scale": 0.7, "T_scale": 0.7}, {"b_scale": 1.3, "T_scale": 1.3}),
+            step_deg=CASES.mcadrc_step_deg,
+            sweep=({}, {"b_scale": _LOW, "T_scale": _LOW}, {"b_scale": _HIGH, "T_scale": _HIGH}),
             description="Sec. IV-B case 1, Fig. 12: as mcadrc-3v with b~, T~ scaled by 0.7 and 1.3",
         ),
         _WL3.with_(
             name="mcadrc-selftuning",
             controller="mc-adrc",
-            step_deg=3.0,
-            volt=1.0,
+            step_deg=CASES.mcadrc_step_deg,
+            volt=LOW_VOLT,
             self_tuning=True,
-            sweep=({"volt": 1.0}, {"volt": 5.0}),
+            sweep=({"volt": LOW_VOLT}, {"volt": HIGH_VOLT}),
             description="Sec. IV-B case 2, Fig. 13: self-tuning MC-ADRC (29) at 1 V and "
             "5 V, 3 deg step",
         ),
@@ -182,7 +187,7 @@ SCENARIOS: dict[str, Scenario] = {
         _WL3.with_(
             name="sptoc-1v",
             controller="sptoc",
-            volt=1.0,
+            volt=LOW_VOLT,
             self_tuning=True,
             sweep=_BESIDE_MCADRC,
             description="Sec. IV-C case 2, Fig. 16: self-tuning SPTOC and MC-ADRC at 1 V, 30 deg",
@@ -190,7 +195,7 @@ SCENARIOS: dict[str, Scenario] = {
         _WL3.with_(
             name="sptoc-5v",
             controller="sptoc",
-            volt=5.0,
+            volt=HIGH_VOLT,
             self_tuning=True,
             sweep=_BESIDE_MCADRC,
             description="Sec. IV-C case 2, Fig. 17: self-tuning SPTOC and MC-ADRC at 5 V, 30 deg",
@@ -216,12 +221,17 @@ PAPER_TOC = {
 }
 
 
+#: The Table 8 run at each of its volts (Figs. 14, 16, 17).
+_TABLE8_BASE = {SCENARIOS[n].volt: SCENARIOS[n] for n in ("sptoc-1v", "sptoc-3v", "sptoc-5v")}
+
+
 def table8_scenario(controller: str, volt: float) -> Scenario:
     """The Table 8 run: Fig. 14 (3 V, b~ = b0) or Figs. 16-17 (1 V, 5 V, self-tuning)."""
-    base = {1.0: "sptoc-1v", 3.0: "sptoc-3v", 5.0: "sptoc-5v"}.get(float(volt))
+    base = _TABLE8_BASE.get(float(volt))
     if base is None:
-        raise InputError(f"Table 8 has 1, 3 and 5 V, not {volt!r} V")
-    return SCENARIOS[base].with_(
+        have = ", ".join(f"{v:g}" for v in sorted(_TABLE8_BASE))
+        raise InputError(f"Table 8 has {have} V, not {volt!r} V")
+    return base.with_(
         name=f"table8-{controller}-{volt:g}v",
         controller=controller,
         sweep=(),
@@ -239,10 +249,8 @@ def get_scenario(name: str) -> Scenario:
 
 
 __all__ = [
-    "CONTROLLER_NAMES",
     "PAPER_TABLE8",
     "PAPER_TOC",
-    "PLANT_NAMES",
     "SCENARIOS",
     "Scenario",
     "get_scenario",

@@ -5,12 +5,13 @@ import math
 import pytest
 
 from sptoc import ops as O
-from sptoc.controllers import CONTROLLERS, Design, make_controller
+from sptoc.controllers import Design
 from sptoc.errors import InputError
 from sptoc.fuzzy import TABLE4_PD, TABLE5_RT, SoftSwitch
 from sptoc.laws import toc as toc_laws
 from sptoc.plants import nominal_nomoto
 from sptoc.readings import PAPER
+from sptoc.registry import CONTROLLERS, make_controller
 from sptoc.units import rad, wrap
 from sptoc.vehicle import load_vehicle
 

@@ -35,6 +35,7 @@ LAYERS = (
         (
             "sptoc.vehicle",
             "sptoc.vehicles",
+            "sptoc.binding",
             "sptoc.paper",
             "sptoc.readings",
             "sptoc.ops",

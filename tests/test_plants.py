@@ -6,8 +6,9 @@ import pytest
 
 from sptoc import ops as O
 from sptoc.errors import InputError
-from sptoc.plants import NomotoPlant, WL3Plant, make_plant, nominal_nomoto
+from sptoc.plants import NomotoPlant, WL3Plant, nominal_nomoto
 from sptoc.readings import PAPER
+from sptoc.registry import make_plant
 from sptoc.sampling import rk4
 from sptoc.units import rad
 from sptoc.vehicle import load_vehicle

@@ -23,8 +23,8 @@ from sptoc.cli import main
 from sptoc.errors import InputError
 from sptoc.nomoto import check_vehicle, nomoto_params
 from sptoc.ops import FLOAT
-from sptoc.plants import make_plant
-from sptoc.scenarios import CONTROLLER_NAMES, Scenario
+from sptoc.registry import CONTROLLERS, make_plant
+from sptoc.scenarios import Scenario
 from sptoc.simulation import simulate
 from sptoc.vehicle import load_vehicle, parse_vehicle
 
@@ -112,7 +112,7 @@ def test_reversed_rudder_convention_is_refused_naming_the_fix():
 STEP = {"wl3": (0.01, 30.0), "mariner": (0.05, 300.0), "remus100": (0.05, 60.0)}
 
 
-@pytest.mark.parametrize("controller", CONTROLLER_NAMES)
+@pytest.mark.parametrize("controller", list(CONTROLLERS))
 @pytest.mark.parametrize("name", LIBRARY)
 def test_30_deg_step_settles_or_is_refused(name, controller):
     v = load_vehicle(name)

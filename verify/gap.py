@@ -33,11 +33,12 @@ import numpy as np
 from sptoc.verify.optimum import Optimum, model_from_scenario, solve_optimum
 
 from sptoc import metrics as M
-from sptoc.scenarios import table8_scenario
+from sptoc import registry
+from sptoc.scenarios import CASE1_VOLT, CASES, table8_scenario
 from sptoc.units import deg
 
-CONTROLLERS = ("toc", "rtoc", "mc-adrc", "sptoc")
-PLANTS = ("nomoto", "wl3")
+#: every registered controller and plant (sptoc.registry), in its order
+CONTROLLERS, PLANTS = tuple(registry.CONTROLLERS), tuple(registry.PLANTS)
 RATIO_TOL = 1e-4
 #: row metric -> the OCP metric it is compared with
 OPTIMUM_OF = {"adjusting": "adjusting", "rest": "settle"}
@@ -51,23 +52,23 @@ class Case:
 
     def scenario(self, controller: str = "sptoc"):
         """The Table 8 set-up of this case (step at 100 s), disturbance off."""
-        base = table8_scenario(controller, 3.0)
+        base = table8_scenario(controller, CASE1_VOLT)
         return base.with_(
             name=f"gap-{self.plant}-{controller}-{self.volt:g}v-{self.step_deg:g}deg",
             plant=self.plant,
             volt=float(self.volt),
             step_deg=float(self.step_deg),
-            self_tuning=self.volt != 3.0,
+            self_tuning=self.volt != CASE1_VOLT,
             disturbance=False,
         )
 
 
 #: the paper's cases (Table 8) and the sweeps through them
-PAPER_CASES = tuple(Case(p, v, 30.0) for p in PLANTS for v in (1.0, 3.0, 5.0))
+PAPER_CASES = tuple(Case(p, v, CASES.step_deg) for p in PLANTS for v in CASES.volts)
 SWEEP_CASES = tuple(
-    Case(p, 3.0, s) for p in PLANTS for s in (5.0, 15.0, 60.0, 90.0, 150.0)
-) + tuple(Case(p, v, 30.0) for p in PLANTS for v in (2.0, 4.0))
-QUICK_CASES = tuple(Case(p, 3.0, 30.0) for p in PLANTS)
+    Case(p, CASE1_VOLT, s) for p in PLANTS for s in (5.0, 15.0, 60.0, 90.0, 150.0)
+) + tuple(Case(p, v, CASES.step_deg) for p in PLANTS for v in (2.0, 4.0))
+QUICK_CASES = tuple(Case(p, CASE1_VOLT, CASES.step_deg) for p in PLANTS)
 
 
 def rest_time(res, rate_band: float) -> float | None:

@@ -223,7 +223,7 @@ def convergence(
 
 def model_from_scenario(scenario) -> HeadingModel:
     """The OCP of a scenario's heading change, on the very plant its simulation builds."""
-    from sptoc.simulation import build
+    from sptoc.runsetup import build
 
     su = build(scenario.with_(sweep=()))
     plant = su.plant

@@ -30,7 +30,9 @@ def add_arguments(p):
     p.add_argument(
         "--scenario", metavar="NAME", help="a named paper scenario (sptoc simulate --list)"
     )
-    p.add_argument("--plant", metavar="{nomoto,wl3}", help="plant model (default wl3)")
+    p.add_argument(
+        "--plant", metavar="NAME", help="plant model (default wl3; sptoc simulate --list)"
+    )
     add_heading_args(p)
     p.add_argument(
         "--reading",

@@ -43,11 +43,13 @@ PROGRESS_SAMPLES = 50_000
 
 def add_arguments(p):
     p.add_argument("--scenario", metavar="NAME", help="a named paper scenario (see --list)")
-    p.add_argument("--list", action="store_true", help="list the named scenarios and exit")
-    p.add_argument("--plant", metavar="{nomoto,wl3}", help="plant model (default wl3)")
     p.add_argument(
-        "--controller", metavar="{toc,rtoc,mc-adrc,sptoc}", help="controller (default sptoc)"
+        "--list",
+        action="store_true",
+        help="list the plants, the controllers and the named scenarios, and exit",
     )
+    p.add_argument("--plant", metavar="NAME", help="plant model (default wl3; see --list)")
+    p.add_argument("--controller", metavar="NAME", help="controller (default sptoc; see --list)")
     add_heading_args(p)
     p.add_argument(
         "--ts", type=ranged("ts"), metavar="S", help="controller sample time (default 0.001 s)"
@@ -214,13 +216,26 @@ def _progress(label: str, quiet: bool):
     return report
 
 
+def list_names(scenarios) -> None:
+    """The registered plants and controllers and the named scenarios, one per line."""
+    from sptoc.registry import CONTROLLERS, PLANTS
+
+    for title, rows in (
+        ("plants (--plant)", {n: e.description for n, e in PLANTS.items()}),
+        ("controllers (--controller)", {n: e.description for n, e in CONTROLLERS.items()}),
+        ("scenarios (--scenario)", {n: sc.description for n, sc in scenarios.items()}),
+    ):
+        print(f"{title}:")
+        for name, text in rows.items():
+            print(f"  {name:20s} {text}")
+
+
 def run(args) -> int:
     from sptoc.scenarios import SCENARIOS
     from sptoc.simulation import PATHS, simulate
 
     if args.list:
-        for name, sc in SCENARIOS.items():
-            print(f"{name:20s} {sc.description}")
+        list_names(SCENARIOS)
         return 0
     if args.path not in PATHS:
         raise InputError(f"unknown --path {args.path!r}; choose one of: {', '.join(PATHS)}")

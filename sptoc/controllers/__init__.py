@@ -4,6 +4,8 @@
 - ``rtoc``: RTOC (30), (31), (33) on MC-RESO (22) estimates;
 - ``mc-adrc``: MC-ADRC (23)-(25) with self-tuning (29);
 - ``sptoc``: the soft-switching PTOC (34)-(37).
+
+They are registered by name in :mod:`sptoc.registry` (``make_controller``).
 """
 
 from __future__ import annotations
@@ -13,29 +15,5 @@ from sptoc.controllers.mcadrc import MCADRC
 from sptoc.controllers.rtoc import RTOC
 from sptoc.controllers.sptoc import SPTOC
 from sptoc.controllers.toc import TOC
-from sptoc.errors import InputError
 
-CONTROLLERS = {c.name: c for c in (TOC, RTOC, MCADRC, SPTOC)}
-
-
-def make_controller(name: str, design: Design) -> Controller:
-    """A controller by its CLI name (``toc``, ``rtoc``, ``mc-adrc``, ``sptoc``)."""
-    try:
-        cls = CONTROLLERS[name]
-    except KeyError:
-        raise InputError(
-            f"unknown controller {name!r}; choose one of: {', '.join(CONTROLLERS)}"
-        ) from None
-    return cls(design)
-
-
-__all__ = [
-    "CONTROLLERS",
-    "Controller",
-    "Design",
-    "MCADRC",
-    "RTOC",
-    "SPTOC",
-    "TOC",
-    "make_controller",
-]
+__all__ = ["Controller", "Design", "MCADRC", "RTOC", "SPTOC", "TOC"]

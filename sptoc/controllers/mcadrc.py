@@ -8,14 +8,14 @@ speed by (29) when self-tuning is on (Table 6: kp_bar 2.97, kd_bar 4.17).
 
 from __future__ import annotations
 
-from sptoc.controllers.observer import TABLE6, ObserverController
+from sptoc.controllers.observer import T6, ObserverController
 from sptoc.laws import scaling
 
 
 class MCADRC(ObserverController):
     name = "mc-adrc"
-    kp_bar = TABLE6["kp_bar"]
-    kd_bar = TABLE6["kd_bar"]
+    kp_bar = T6.kp_bar
+    kd_bar = T6.kd_bar
 
     def command(self, ops, psi_e, r_hat, b, T, kp, kd, u, psi_e0):
         return scaling.pd_u(ops, psi_e, r_hat, kp, kd), ()

@@ -20,23 +20,19 @@ RTOC (30), the soft switch (37)) and compensates the disturbance (23)/(33)/(34):
 
 from __future__ import annotations
 
+from dataclasses import asdict
+
 from sptoc import ops as O
 from sptoc.controllers.base import Controller, Design
 from sptoc.laws import observer as observer_laws
 from sptoc.laws import scaling
+from sptoc.paper import paper
 from sptoc.units import wrap
 
-#: Table 6: MC-ADRC parameters (the observer's are shared by SPTOC, Sec. IV-C).
-TABLE6 = {
-    "kp_bar": 2.97,
-    "kd_bar": 4.17,
-    "beta01": 6.0,
-    "beta02": 1.5,
-    "alpha1": 0.5,
-    "sigma1": 0.05,
-    "alpha2": 0.25,
-    "sigma2": 0.05,
-}
+#: Table 6 (sptoc/paper.toml): MC-ADRC's parameters; the observer's are SPTOC's too (Sec. IV-C).
+T6 = paper().table6
+#: Table 6 as a name -> value dict (the report's parameter table reads it).
+TABLE6 = asdict(T6)
 
 
 class MCRESO:
@@ -45,12 +41,12 @@ class MCRESO:
     def __init__(
         self,
         design: Design,
-        beta1=TABLE6["beta01"],
-        alpha1=TABLE6["alpha1"],
-        sigma1=TABLE6["sigma1"],
-        beta2=TABLE6["beta02"],
-        alpha2=TABLE6["alpha2"],
-        sigma2=TABLE6["sigma2"],
+        beta1=T6.beta01,
+        alpha1=T6.alpha1,
+        sigma1=T6.sigma1,
+        beta2=T6.beta02,
+        alpha2=T6.alpha2,
+        sigma2=T6.sigma2,
     ):
         r = design.readings
         self.ts = design.ts

@@ -11,9 +11,10 @@ from __future__ import annotations
 from sptoc.controllers.base import Design
 from sptoc.controllers.observer import ObserverController
 from sptoc.laws import rtoc as rtoc_laws
+from sptoc.paper import paper
 
-#: Table 7: the slab parameter of RTOC (SPTOC's RTOC part).
-GAMMA = 20.0
+#: Table 7 (sptoc/paper.toml): the slab parameter of RTOC (SPTOC's RTOC part).
+GAMMA = paper().table7.gamma
 
 
 class RTOC(ObserverController):

@@ -13,31 +13,35 @@ heading is the PD's region.
 
 from __future__ import annotations
 
+from dataclasses import asdict
+
 from sptoc import ops as O
 from sptoc.controllers.base import Design
 from sptoc.controllers.observer import ObserverController
-from sptoc.controllers.rtoc import GAMMA
 from sptoc.fuzzy import SoftSwitch, normalised
 from sptoc.laws import fuzzy as fuzzy_laws
 from sptoc.laws import rtoc as rtoc_laws
 from sptoc.laws import scaling
+from sptoc.paper import paper
 from sptoc.units import rad
 
-#: Table 7: SPTOC parameters (the observer's are Table 6's).
-TABLE7 = {"gamma": GAMMA, "r_max0_deg_s": 5.0, "kp_bar": 20.43, "kd_bar": 16.0}
+#: Table 7 (sptoc/paper.toml): SPTOC's parameters (the observer's are Table 6's).
+T7 = paper().table7
+#: Table 7 as a name -> value dict (the report's parameter table reads it).
+TABLE7 = asdict(T7)
 
 
 class SPTOC(ObserverController):
     name = "sptoc"
-    kp_bar = TABLE7["kp_bar"]
-    kd_bar = TABLE7["kd_bar"]
+    kp_bar = T7.kp_bar
+    kd_bar = T7.kd_bar
     extra_signals = ("w_pd", "w_rt")
 
     def __init__(
         self,
         design: Design,
-        gamma: float = TABLE7["gamma"],
-        r_max0_deg_s: float = TABLE7["r_max0_deg_s"],
+        gamma: float = T7.gamma,
+        r_max0_deg_s: float = T7.r_max0_deg_s,
         **observer_gains,
     ):
         super().__init__(design, **observer_gains)

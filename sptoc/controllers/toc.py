@@ -13,11 +13,12 @@ from __future__ import annotations
 from sptoc.controllers.base import Controller, Design
 from sptoc.laws import nomoto as nomoto_laws
 from sptoc.laws import toc as toc_laws
+from sptoc.paper import paper
 from sptoc.units import rad, wrap
 
-#: The relaxed stop of (39), as printed (degrees, degrees per second).
-PSI_TOL_DEG = 5e-3
-R_TOL_DEG_S = 5e-9
+#: The relaxed stop of (39), as printed (sptoc/paper.toml; degrees, degrees per second).
+PSI_TOL_DEG = paper().stop39.psi_tol_deg
+R_TOL_DEG_S = paper().stop39.r_tol_deg_s
 
 
 class TOC(Controller):
