@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 
 #: subcommand -> one-line help. Each has a module sptoc/cli/<name>.py.
@@ -29,7 +30,14 @@ COMMANDS = {
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with a one-line error (the option and what is wrong), exit 2."""
+    """argparse with a one-line error (the option and what is wrong), exit 2, and negative
+    numbers in every notation (``--psi0 -1e300``, ``--step -inf``) taken as values."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(
+            r"^-(\d+\.?\d*|\.\d+)(e[-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE
+        )
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
@@ -40,8 +48,9 @@ def _parser(available: dict) -> argparse.ArgumentParser:
         prog="sptoc",
         description="Derive, simulate and verify the SPTOC heading controller of the WL-3 AUV "
         "paper.",
-        epilog="Angles on the command line are in degrees, speeds in knots or m/s as named. "
-        "Run 'sptoc COMMAND --help' for a command's options.",
+        epilog="Angles on the command line are in degrees, speeds in knots (1852/3600 m/s) or "
+        "m/s as named. Exit codes: 0 ok, 1 a check failed, 2 bad usage or input, 130 "
+        "interrupted. Run 'sptoc COMMAND --help' for a command's options.",
     )
     parser.add_argument(
         "--version", action="version", version=f"sptoc {__import__('sptoc').__version__}"
@@ -71,6 +80,15 @@ def _available() -> dict:
 
 
 def main(argv: list[str] | None = None) -> int:
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:  # before the command's own handler is in place (or after it)
+        print("sptoc: interrupted", file=sys.stderr)
+        return 130
+
+
+def _main(argv: list[str] | None) -> int:
+    from sptoc.cli.interrupt import guarded
     from sptoc.errors import InputError, SolverFailed
 
     try:
@@ -78,11 +96,9 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:  # --help, --version, or a usage error already printed
         return int(exc.code or 0)
     try:
-        code = args._run(args)
-    except InputError as exc:
-        print(f"sptoc {args.command}: error: {exc}", file=sys.stderr)
-        return 2
-    except SolverFailed as exc:
+        with guarded():
+            code = args._run(args)
+    except (InputError, SolverFailed) as exc:
         print(f"sptoc {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except BrokenPipeError:

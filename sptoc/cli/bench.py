@@ -56,6 +56,9 @@ def add_arguments(p):
 
 def run(args) -> int:
     from sptoc.bench import bench, table
+    from sptoc.scenarios import get_scenario
+
+    get_scenario(args.scenario)  # an unknown name is refused before the timing starts
 
     res = bench(
         args.scenario,

@@ -23,7 +23,7 @@ import sys
 
 from sptoc.cli import outputs
 from sptoc.cli.common import add_json_arg, add_vehicle_arg, ranged, write_json
-from sptoc.cli.simulate import add_heading_args
+from sptoc.cli.simulate import add_heading_args, say_turn
 
 
 def add_arguments(p):
@@ -72,10 +72,14 @@ def add_arguments(p):
 
 def run(args) -> int:
     from sptoc.cli.simulate import scenario_from_args
+    from sptoc.units import deg
     from sptoc.verify.optimum import convergence, model_from_scenario, solve_optimum
 
     scenario = scenario_from_args(args)
     model = model_from_scenario(scenario)
+    say_turn(
+        "sptoc optimum", scenario.name, scenario.step_deg, deg(model.step), "step_deg in the JSON"
+    )
     opt = solve_optimum(model, args.metric, args.n)
     out = {"scenario": scenario.name, **opt.as_json()}
     if args.convergence:

@@ -232,7 +232,7 @@ def list_names(scenarios) -> None:
 
 def run(args) -> int:
     from sptoc.scenarios import SCENARIOS
-    from sptoc.simulation import PATHS, simulate
+    from sptoc.simulation import PATHS, build, simulate
 
     if args.list:
         list_names(SCENARIOS)
@@ -242,8 +242,8 @@ def run(args) -> int:
     outputs.one_stdout(args.json, args.csv)
     sc = scenario_from_args(args)
     runs = sc.runs()
-    for r in runs:
-        r.check()
+    for r in runs:  # every run's input (and its plant: propeller range, Ts < T) before any work
+        build(r)
     if args.csv is not None and args.csv.stdout and len(runs) > 1:
         raise InputError(
             f"--csv -: scenario {sc.name} has {len(runs)} runs, one CSV each; give a FILE "
@@ -282,6 +282,16 @@ def _doc(res) -> dict:
     return {**res.to_json_dict(), "turn_deg": deg(res.step)}
 
 
+def say_turn(command: str, name: str, step_deg: float, turn_deg: float, where: str) -> None:
+    """On stderr, when the step wraps: the turn actually made (350 deg is the -10 deg turn)."""
+    if not math.isclose(turn_deg, step_deg, abs_tol=1e-9):
+        print(
+            f"{command}: {name}: the step of {step_deg:g} deg is the turn of {turn_deg:g} deg "
+            f"(headings wrap to (-180, 180] deg); {where}",
+            file=sys.stderr,
+        )
+
+
 #: the metrics whose absence is said aloud (the others are often undefined by design: a
 #: controller that never reverses its rudder, a run without a disturbance)
 _ALOUD = ("adjusting_time_s", "settle_to_rest_s")
@@ -292,12 +302,7 @@ def _say_aloud(res, doc: dict) -> None:
     why, and what to change."""
     sc = res.scenario
     name = f"{sc.name} {sc.label}".strip()
-    if not math.isclose(doc["turn_deg"], sc.step_deg, abs_tol=1e-9):
-        print(
-            f"sptoc simulate: {name}: the step of {sc.step_deg:g} deg is the turn of "
-            f"{doc['turn_deg']:g} deg (headings wrap to (-180, 180] deg); turn_deg in the JSON",
-            file=sys.stderr,
-        )
+    say_turn("sptoc simulate", name, sc.step_deg, doc["turn_deg"], "turn_deg in the JSON")
     missing = [k for k in _ALOUD if doc[k] is None]
     if not missing:
         return
