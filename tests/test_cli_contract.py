@@ -11,6 +11,7 @@ its range in ``sptoc.limits.LIMITS`` (or the scenario's own checks refuse it, wi
 
 from __future__ import annotations
 
+import importlib
 import json
 import math
 import os
@@ -47,6 +48,8 @@ def alarm(monkeypatch):
     def reached(*args, **kwargs):
         raise Reached
 
+    for target in WORK:  # import them all first: a module imported while a target is patched
+        importlib.import_module(target.rpartition(".")[0])  # would keep the alarm for good
     for target in WORK:
         monkeypatch.setattr(target, reached)
 
