@@ -18,6 +18,7 @@ import os
 import signal
 import subprocess
 import sys
+from importlib import resources
 from pathlib import Path
 
 import pytest
@@ -200,6 +201,44 @@ NAMES = [
 ]
 
 
+#: vehicle files: (text of wl3.toml, its replacement, what the message must name)
+WL3_TEXT = (resources.files("sptoc.vehicles") / "wl3.toml").read_text(encoding="utf-8")
+VEHICLE_FILES = {
+    "unit left out": (
+        'delta_max = { value = 24.0, unit = "deg",',
+        "delta_max = { value = 24.0,",
+        "[rudder] delta_max",
+    ),
+    "bare number": (
+        'delta_max = { value = 24.0, unit = "deg", source = "Section IV, delta_max = 24 deg" }',
+        "delta_max = 24.0",
+        "[rudder] delta_max",
+    ),
+    "no rudder authority": (
+        "N_delta   = { value = 5.554e-3,",
+        "N_delta   = { value = 0.0,",
+        "[rudder] N_delta",
+    ),
+    "table out of order": (
+        "speed_m_s = [0.52, 1.04, 2.08]",
+        "speed_m_s = [1.04, 0.52, 2.08]",
+        "[propeller] speed_m_s",
+    ),
+    "u0 against the table": ("u0 = { value = 1.04,", "u0 = { value = 1.10,", "[speed] u0"),
+}
+
+
+@pytest.mark.parametrize("command", ["nomoto", "simulate", "optimum"])
+@pytest.mark.parametrize("case", sorted(VEHICLE_FILES))
+def test_bad_vehicle_file_exits_2_naming_the_key(capsys, alarm, tmp_path, command, case):
+    old, new, needle = VEHICLE_FILES[case]
+    assert old in WL3_TEXT
+    path = tmp_path / "bad.toml"
+    path.write_text(WL3_TEXT.replace(old, new), encoding="utf-8")
+    code, out, err = run(capsys, [command, "--vehicle", str(path)])
+    assert_refused(code, out, err, needle)
+
+
 def _fill(items, paths):
     return [s.format(**paths) for s in items]
 
@@ -216,7 +255,7 @@ def test_bad_input_exits_2_naming_it_before_the_work(capsys, alarm, paths, argv,
 
 def test_there_are_at_least_60_bad_inputs_over_every_command():
     cases = OUTPUT_PATHS + NUMBERS + NAMES
-    assert len(cases) >= 60
+    assert len(cases) + 3 * len(VEHICLE_FILES) >= 60
     commands = {argv[0] for argv, _ in cases}
     assert {"derive", "nomoto", "simulate", "optimum", "verify", "reproduce", "bench"} <= commands
 
