@@ -67,7 +67,9 @@ def run(args) -> int:
             file=sys.stderr,
         )
     print(
-        f"sptoc verify: {len(out['rows'])} rows ({len(blank)} without a number, listed above), "
+        f"sptoc verify: {len(out['rows'])} rows"
+        + (f" ({len(blank)} without a number, listed above)" if blank else "")
+        + ", "
         f"{len(out['optima'])} optima, checks {'ok' if out['ok'] else 'FAILED'} "
         f"({out['elapsed_s']:.0f} s)",
         file=sys.stderr,
