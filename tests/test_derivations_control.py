@@ -21,10 +21,17 @@ from sptoc.derivations import toc as d_toc
 
 from sptoc import ops as O
 from sptoc.laws import fuzzy, observer, rtoc, scaling, toc
+from sptoc.paper import paper
 
 F = O.FLOAT
-DMAX = math.radians(24.0)
-K0, T0 = d_toc.UNROUNDED_KT
+DMAX = math.radians(24.0)  # Sec. IV: delta_max = 24 deg
+K0, T0 = d_toc.unrounded_KT()
+#: Table 6 observer gains and Sec. IV's T0, b0 (paper.toml)
+TABLE6 = paper().table6
+OBS_GAINS = tuple(
+    getattr(TABLE6, k) for k in ("beta01", "alpha1", "sigma1", "beta02", "alpha2", "sigma2")
+)
+T0_PAPER, B0_PAPER = paper().nomoto38.T0, paper().nomoto38.b0
 
 SECTIONS = {
     m.__name__.split(".")[-1]: m.build() for m in (d_toc, d_rtoc, d_observer, d_scaling, d_fuzzy)
@@ -243,10 +250,92 @@ def test_f_s_is_shifted_f_T_and_jumps_at_zero(r, b, T, gamma):
 
 
 def test_rtoc_saturates_outside_the_slab():
-    # (32): far in S+ the law is +delta_max, far in S- it is -delta_max
+    # (32): far in S+ the law is +delta_max, far in S- it is -delta_max (no disturbance)
     b, gamma = K0 / T0, 20.0
-    assert rtoc.rtoc_u(F, 1.0, 0.0, b, T0, DMAX, gamma) == DMAX
-    assert rtoc.rtoc_u(F, -1.0, 0.0, b, T0, DMAX, gamma) == -DMAX
+    assert rtoc.robust_rtoc(F, 1.0, 0.0, 0.0, b, T0, DMAX, gamma) == (DMAX, DMAX)
+    assert rtoc.robust_rtoc(F, -1.0, 0.0, 0.0, b, T0, DMAX, gamma) == (-DMAX, -DMAX)
+
+
+# --- (33): one composed law ------------------------------------------------------------------
+
+
+def _two_step_33(psi_e, r_hat, f_hat, b, T, d, gamma):
+    """(33) typed here from the paper in NumPy, as the runtime composed it before: the RTOC law
+    (30) at r_hat with f_s of (31), then the compensation sat(u - f_hat/b, d) of (23)."""
+    f_s = np.sign(r_hat) * (T**2 * b * d * np.log1p(np.abs(r_hat) / (T * b * d)) - d / gamma)
+    u_rt = d * np.clip(gamma * (f_s - T * r_hat + psi_e), -1.0, 1.0)
+    return u_rt, np.clip(u_rt - f_hat / b, -d, d)
+
+
+def _law_points(n, seed):
+    law = next(law for law in SECTIONS["rtoc"].laws if law.name == "robust_rtoc")
+    rng = np.random.default_rng(seed)
+    return law, [rng.uniform(lo, hi, n) for lo, hi in law.sample_box()]
+
+
+def test_robust_rtoc_matches_the_paper_and_the_composed_sympy_expression():
+    # independent: the two lines of (33) typed in NumPy, and lambdify of the composition
+    # (30) o (23) as SymPy expressions (steps substituted, no CSE, no custom printer)
+    law, pts = _law_points(20000, 33)
+    got = rtoc.robust_rtoc(O.NUMPY, *pts)
+    ref = law.lambdify_reference()(*pts)
+    for g, want, lam in zip(got, _two_step_33(*pts), ref, strict=True):
+        np.testing.assert_allclose(g, want, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(g, lam, rtol=1e-12, atol=1e-12)
+    assert np.all(np.abs(got[0]) <= pts[5]) and np.all(np.abs(got[1]) <= pts[5])
+
+
+def test_robust_rtoc_is_bit_identical_to_the_former_two_laws():
+    # the runtime composed (33) from two generated laws: (30) at r_hat, then
+    # scaling.compensated_rudder; the one law must give the same bits (the reproduction's
+    # numbers stay identical). The former (30) law is regenerated here from its derivation.
+    from sptoc.derivations.codegen import Law, render_function
+
+    former = Law(
+        "rtoc_u",
+        (d_rtoc.psi_e, d_rtoc.r, d_rtoc.b, d_rtoc.T, d_rtoc.dmax, d_rtoc.gamma),
+        d_rtoc.rtoc_law(d_rtoc.psi_e, d_toc.to_log1p(d_rtoc.f_s())),
+        "(30)",
+        "former law",
+    )
+    space = {}
+    exec(render_function(former), space)  # the generated code of the derivation
+    rtoc_u = space["rtoc_u"]
+    _, pts = _law_points(20000, 7)
+    psi_e, r_hat, f_hat, b, T, d, gamma = pts
+    u_rt, delta = rtoc.robust_rtoc(O.NUMPY, *pts)
+    old_u = rtoc_u(O.NUMPY, psi_e, r_hat, b, T, d, gamma)
+    np.testing.assert_array_equal(u_rt, old_u)
+    np.testing.assert_array_equal(delta, scaling.compensated_rudder(O.NUMPY, old_u, f_hat, b, d))
+    for i in range(0, 20000, 97):  # the scalar path too
+        x = [float(p[i]) for p in pts]
+        old = rtoc_u(F, x[0], x[1], x[3], x[4], x[5], x[6])
+        assert rtoc.robust_rtoc(F, *x) == (
+            old,
+            scaling.compensated_rudder(F, old, x[2], x[3], x[5]),
+        )
+
+
+def test_check_33_can_fail():
+    # the composition check is not vacuous: with the offset y_s = 1/gamma the derived law is
+    # not the printed (33)
+    assert d_rtoc.check_33().verdict == "confirmed"
+    assert d_rtoc.check_33("unit").verdict == "erratum"
+
+
+def test_rtoc_and_sptoc_apply_the_one_law():
+    # RTOC's rudder is the delta of robust_rtoc; far from the target SPTOC's RTOC weight is 1
+    # and its rudder is the compensation of robust_rtoc's u_RT, i.e. the same delta
+    from sptoc.controllers import RTOC, SPTOC, Design
+
+    d = Design(K0=K0, T0=T0, u0=1.04, delta_max=DMAX, ts=1e-3)
+    b, T, _, _ = scaling.self_tuning(F, d.b0, d.T0, d.u0, d.u0, 1.0, 1.0)
+    state, psi_d = (0.0, 0.01, 0.02), math.radians(30.0)  # psi_prev, r_hat, f_hat
+    want = rtoc.robust_rtoc(F, psi_d, 0.01, 0.02, b, T, DMAX, paper().table7.gamma)[1]
+    for cls in (RTOC, SPTOC):
+        c = cls(d)
+        _, delta, _ = c.step(F, state, 0.0, 0.0, d.u0, psi_d, 0.0, 0.0)
+        assert delta == want
 
 
 @settings(max_examples=200)
@@ -263,8 +352,7 @@ def test_fal_odd_and_continuous(e, alpha, sigma):
 def _mc_reso_jacobian(sign_e):
     """Finite-difference Jacobian of plant (4) + MC-RESO (22) at rest, Table 6 gains: the state
     is (r, r_hat, f_hat), the rate is measured exactly (r_tilde = r), the disturbance f1 = 0."""
-    g = d_observer.TABLE6
-    b, T = d_observer.B0, d_observer.T0
+    b, T = B0_PAPER, T0_PAPER
 
     def rhs(z):
         r, r_hat, f_hat = (float(v) for v in z)
@@ -277,12 +365,7 @@ def _mc_reso_jacobian(sign_e):
             0.0,
             b,
             T,
-            g["beta1"],
-            g["alpha1"],
-            g["sigma1"],
-            g["beta2"],
-            g["alpha2"],
-            g["sigma2"],
+            *OBS_GAINS,
             sign_e,
         )
         return np.array([dr, dr_hat, df_hat])
@@ -299,7 +382,7 @@ def test_mc_reso_stability_numerically():
     printed = np.sort(np.linalg.eigvals(_mc_reso_jacobian(-1)).real)
     assert np.all(stable < 0)
     assert printed.max() > 20.0  # the printed (22) has a fast unstable pole (25.94 1/s)
-    obs = sorted(set(np.round(stable, 3)) - {round(-1 / d_observer.T0, 3)})
+    obs = sorted(set(np.round(stable, 3)) - {round(-1 / T0_PAPER, 3)})
     assert obs == pytest.approx([-27.761, -0.511], abs=2e-3)
     md = SECTIONS["observer"].extra_md
     assert "-27.761, -0.511" in md and "-0.547, 25.941" in md
@@ -307,8 +390,6 @@ def test_mc_reso_stability_numerically():
 
 def test_reso_stable_with_printed_sign():
     # (20): Jacobian of the observer error (r_hat, f_hat) at fixed r_tilde: eigenvalues < 0
-    g = d_observer.TABLE6
-
     def rhs(z):
         return np.array(
             observer.reso_rates(
@@ -318,12 +399,7 @@ def test_reso_stable_with_printed_sign():
                 0.0,
                 0.0,
                 0.28,
-                g["beta1"],
-                g["alpha1"],
-                g["sigma1"],
-                g["beta2"],
-                g["alpha2"],
-                g["sigma2"],
+                *OBS_GAINS,
             )
         )
 
@@ -332,7 +408,11 @@ def test_reso_stable_with_printed_sign():
     assert np.all(np.linalg.eigvals(J).real < 0)
 
 
-@pytest.mark.parametrize("kbar", list(d_scaling.GAINS.values()))
+# (kp_bar, kd_bar) of Table 6 (MC-ADRC) and Table 7 (SPTOC)
+GAINS = [(t.kp_bar, t.kd_bar) for t in (paper().table6, paper().table7)]
+
+
+@pytest.mark.parametrize("kbar", GAINS)
 def test_self_tuning_keeps_damping(kbar):
     # independent: closed-loop poles of (24) + (25),
     # psi'' = -psi'/T + b (kp (psi_d - psi) - kd psi'), by numpy.roots at three speeds:

@@ -7,18 +7,35 @@ values are closed forms of the two readings.
 """
 
 import dataclasses
+import inspect
 import math
 
 import pytest
 import sympy as sp
-from sptoc.derivations import wl3_model
+from sptoc.derivations import rtoc, scaling, toc, wl3_model
 
 from sptoc import readings as RD
+from sptoc.laws import rtoc as RL
+from sptoc.laws import scaling as SL
+from sptoc.laws import toc as TL
 from sptoc.laws import wl3_model as WL
 from sptoc.ops import FLOAT
 from sptoc.vehicle import load_vehicle
 
 CO = load_vehicle("wl3").coeffs
+DMAX = math.radians(24.0)
+
+#: field -> (the derivation function that reads it, what it derives under a reading)
+DERIVED = {
+    "surge_drag": (wl3_model.model, lambda v: wl3_model.model(v)[0].rhs),
+    "b0": (scaling.self_tuning, lambda v: scaling.self_tuning(v)["b"]),
+    "rtoc_offset": (rtoc.y_s, lambda v: rtoc.f_s(reading=v)),
+    "stop_box": (toc.stop_box, lambda v: toc.toc_39(v)),
+    "compensation_limit": (
+        scaling.compensation_limit,
+        lambda v: scaling.compensate(scaling.u_c, reading=v),
+    ),
+}
 
 
 def test_every_fixed_reading_is_registered():
@@ -48,3 +65,49 @@ def test_surge_drag_reading_decides_model_3():
     assert sp.simplify((printed - chosen).subs(u, sp.Symbol("p", positive=True))) == 0
     assert wl3_model.check_surge_drag("u^2").verdict == "confirmed"
     assert wl3_model.check_surge_drag().verdict == "ambiguous"
+
+
+@pytest.mark.parametrize("name", sorted(DERIVED))
+def test_the_derivation_reads_the_register(name):
+    reader, derived = DERIVED[name]
+    default = getattr(RD.FIXED, name)
+    # the derivation's default is the register's (not a value of its own)
+    (param,) = (p for p in inspect.signature(reader).parameters.values() if p.default != p.empty)
+    assert param.default == default
+    # and another reading derives another law
+    for alternative in RD.FIXED_CHOICES[name][1:]:
+        assert sp.simplify(derived(alternative) - derived(default)) != 0
+
+
+def test_b0_reading_reaches_self_tuning():
+    # b0 = K0/T0 (Sec. IV): b~ = b0 (u/u0)^2, kp = kp_bar/(b0 T0^2) (closed form of (29))
+    b0, T0, u0, u = 0.28, 0.695, 1.04, 2.08
+    b, T, kp, kd = SL.self_tuning(FLOAT, b0, T0, u0, u, 20.43, 16.0)
+    assert (b, T) == pytest.approx((b0 * (u / u0) ** 2, T0 * u0 / u), rel=1e-14)
+    assert kp == pytest.approx(20.43 / (b0 * T0**2), rel=1e-14)
+    assert scaling.check_29().verdict == "ambiguous"  # right under one meaning of b0 only
+
+
+def test_rtoc_offset_reading_reaches_f_s():
+    # y_s = delta_max/gamma as printed: f_s jumps by -2 delta_max/gamma at r = 0
+    b, T, gamma, eps = 0.28, 0.695, 20.0, 1e-12
+    jump = RL.f_s(FLOAT, eps, b, T, DMAX, gamma) - RL.f_s(FLOAT, -eps, b, T, DMAX, gamma)
+    assert jump == pytest.approx(-2 * DMAX / gamma, abs=1e-9)
+
+
+def test_stop_box_reading_reaches_toc_rudder():
+    # |psi_e| <= psi_tol: a negative error at rest turns the rudder (the printed box would stop)
+    K, T, tol = 0.194, 0.695, (math.radians(5e-3), math.radians(5e-9))
+    assert TL.toc_rudder(FLOAT, -0.5, 0.0, K, T, DMAX, *tol) == -DMAX
+    stop_printed = toc.toc_39("printed").subs(
+        {toc.psi_e: -0.5, toc.r: 0, toc.psi_tol: tol[0], toc.r_tol: tol[1]}
+    )
+    assert stop_printed == 0
+    assert toc.check_39().verdict == "ambiguous"
+
+
+def test_compensation_limit_reading_reaches_the_rudder():
+    # sat(u - f^/b~) is limited at delta_max (rad), not at 1
+    assert SL.compensated_rudder(FLOAT, 0.9, 0.0, 0.28, DMAX) == DMAX
+    _, delta = RL.robust_rtoc(FLOAT, 1.0, 0.0, -0.2, 0.28, 0.695, DMAX, 20.0)
+    assert delta == DMAX

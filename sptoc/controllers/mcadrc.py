@@ -17,5 +17,6 @@ class MCADRC(ObserverController):
     kp_bar = T6.kp_bar
     kd_bar = T6.kd_bar
 
-    def command(self, ops, psi_e, r_hat, b, T, kp, kd, u, psi_e0):
-        return scaling.pd_u(ops, psi_e, r_hat, kp, kd), ()
+    def rudder(self, ops, psi_e, r_hat, f_hat, b, T, kp, kd, u, psi_e0):
+        u_pd = scaling.pd_u(ops, psi_e, r_hat, kp, kd)
+        return scaling.compensated_rudder(ops, u_pd, f_hat, b, self.delta_max_c), ()

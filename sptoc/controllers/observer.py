@@ -13,9 +13,10 @@ controller's sample time Ts, ``z[k+1] = z[k] + Ts * rates(z[k], r~[k], delta[k])
 (Readings.rate_measurement = "difference"; at the first sample the previous heading is the
 initial one, so r~ = 0), or the measured yaw rate ("gyro").
 
-Every observer-based controller then computes a virtual control u_c from psi_e and r^ (PD (25),
-RTOC (30), the soft switch (37)) and compensates the disturbance (23)/(33)/(34):
-``delta = sat(u_c - f^/b~)`` (generated ``scaling.compensated_rudder``).
+Every observer-based controller then computes its rudder from psi_e, r^ and f^: a virtual
+control u_c compensated by (23), ``delta = sat(u_c - f^/b~)``: MC-ADRC (34) with the PD law (25)
+(generated ``scaling.compensated_rudder``), RTOC (33) as one generated law
+(``rtoc.robust_rtoc``), SPTOC the blend (37) of both virtual controls, compensated.
 """
 
 from __future__ import annotations
@@ -77,7 +78,7 @@ class MCRESO:
 
 
 class ObserverController(Controller):
-    """Estimate (MC-RESO), command u_c (subclass), compensate: ``delta = sat(u_c - f^/b~)``.
+    """Estimate (MC-RESO), then the subclass's compensated rudder ``delta = sat(u_c - f^/b~)``.
 
     State: ``(psi_prev, r_hat, f_hat)``: the previous measured heading (rad) and the estimates
     (controller units). Signals: ``r_hat`` (rad/s), ``f_hat`` (rad/s^2), then the subclass's.
@@ -102,8 +103,8 @@ class ObserverController(Controller):
     def initial_state(self, psi0: float) -> tuple[float, ...]:
         return (float(psi0), 0.0, 0.0)
 
-    def command(self, ops, psi_e, r_hat, b, T, kp, kd, u, psi_e0):
-        """Virtual control u_c (controller units) and extra signals.
+    def rudder(self, ops, psi_e, r_hat, f_hat, b, T, kp, kd, u, psi_e0):
+        """The compensated rudder delta = sat(u_c - f^/b~) (controller units) and extra signals.
 
         psi_e0 = |psi_d - psi_s0| (35), in controller units.
         """
@@ -115,8 +116,9 @@ class ObserverController(Controller):
         b, T, kp, kd = self._fixed if self._fixed is not None else self.schedule(ops, u_meas)
         psi_e = wrap(ops, psi_d - psi_meas) * s
         psi_e0 = ops.fabs(wrap(ops, psi_d - psi_s0)) * s
-        u_c, extra = self.command(ops, psi_e, r_hat, b, T, kp, kd, self.speed(u_meas), psi_e0)
-        delta = scaling.compensated_rudder(ops, u_c, f_hat, b, self.delta_max_c)
+        delta, extra = self.rudder(
+            ops, psi_e, r_hat, f_hat, b, T, kp, kd, self.speed(u_meas), psi_e0
+        )
         r_tilde = self.observer.rate(ops, psi_meas, psi_prev, r_meas)
         r_hat1, f_hat1 = self.observer.advance(ops, r_hat, f_hat, r_tilde, delta, b, T)
         signals = (r_hat * (1.0 / s), f_hat * (1.0 / s)) + extra

@@ -1,7 +1,7 @@
 """SPTOC: the soft-switching PTOC (34)-(37) on MC-RESO estimates.
 
     u_PD = kp psi_e - kd r^                     (34), Table 7 gains scaled by (29)
-    u_RT = delta_max sat[gamma (f_s(r^) + psi_e)] (33), gamma = 20
+    u_RT = delta_max sat[gamma (f_s(r^) + psi_e)] (33), gamma = 20 (rtoc.robust_rtoc)
     (omega_PD, omega_RT) = T-S switch of (psi_e/psi_e0, r^/r_max), Tables 4-5 (sptoc.fuzzy)
     u_sp = (omega_PD u_PD + omega_RT u_RT) / (omega_PD + omega_RT)   (37)
     delta = sat(u_sp - f^/b~)
@@ -55,7 +55,7 @@ class SPTOC(ObserverController):
             else fuzzy_laws.rmax_scaled(O.FLOAT, self.r_max0, design.u0, design.u0)
         )
 
-    def command(self, ops, psi_e, r_hat, b, T, kp, kd, u, psi_e0):
+    def rudder(self, ops, psi_e, r_hat, f_hat, b, T, kp, kd, u, psi_e0):
         r_max = (
             self._r_max_fixed
             if self._r_max_fixed is not None
@@ -65,5 +65,8 @@ class SPTOC(ObserverController):
             ops, normalised(ops, psi_e, psi_e0), normalised(ops, r_hat, r_max)
         )
         u_pd = scaling.pd_u(ops, psi_e, r_hat, kp, kd)
-        u_rt = rtoc_laws.rtoc_u(ops, psi_e, r_hat, b, T, self.delta_max_c, self.gamma)
-        return fuzzy_laws.sptoc_blend(ops, w_pd, w_rt, u_pd, u_rt), (w_pd, w_rt)
+        u_rt, _ = rtoc_laws.robust_rtoc(
+            ops, psi_e, r_hat, f_hat, b, T, self.delta_max_c, self.gamma
+        )  # the u_RT of (33); the blend (37) is compensated as a whole
+        u_sp = fuzzy_laws.sptoc_blend(ops, w_pd, w_rt, u_pd, u_rt)
+        return scaling.compensated_rudder(ops, u_sp, f_hat, b, self.delta_max_c), (w_pd, w_rt)
