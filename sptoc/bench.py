@@ -12,22 +12,82 @@ Each rate is the best of ``repeats`` runs, timed end to end as a user calls them
 the rollout and the Result; the build is cached). ``build_s`` is the build of the compiled path
 (hoisting, mapaccum, C compilation) from scratch, timed apart. With the JIT the CasADi VM is
 measured too (``vm_steps_per_s``), and both paths are checked to agree on the short run.
+
+The controller's step alone, per sample, in Python and as exported C (:mod:`sptoc.export`),
+side by side: the inputs the controller received in the short reference run are recorded, then
+replayed, from its initial state, through the Python step (a Python loop) and through the C step
+(a C loop calling ``<prefix>_step``, compiled with -O2 beside the exported files, called once
+through ctypes per pass). Each time is the best of ``repeats``; the C loop replays the inputs
+:data:`C_PASSES` times per call, re-initialising the state at each pass, and its last pass's
+rudder commands are compared with Python's (``c_step_max_rudder_diff_rad``). Without a C
+compiler the C step is not measured (``c_step_us`` null).
 """
 
 from __future__ import annotations
 
+import ctypes
 import os
 import platform
+import tempfile
 import time
+from dataclasses import replace
+from pathlib import Path
+from string import Template
 
 import numpy as np
 
 from sptoc import fastpath, limits
+from sptoc import ops as O
+from sptoc.export import export_c
+from sptoc.export.c import prefix_of
+from sptoc.export.native import build as build_c
+from sptoc.export.step import INPUTS
 from sptoc.scenarios import get_scenario
 from sptoc.simulation import build, run_reference
 
-#: The issue's target: the compiled path's rate and its ratio to the reference path's.
-TARGET = {"fast_steps_per_s": 500_000.0, "ratio": 20.0}
+#: The targets: the compiled path's rate and its ratio to the reference path's; the C step's
+#: time per sample.
+TARGET = {"fast_steps_per_s": 500_000.0, "ratio": 20.0, "c_step_us": 1.0}
+#: Replays of the recorded inputs per call of the C timing loop.
+C_PASSES = 20
+
+#: The C timing loop: ``passes`` replays of ``n`` recorded inputs (rows of ``m``) from the
+#: initial state at ``psi0``; the rudder commands of the last pass in ``out``.
+C_LOOP = Template("""\
+#include "${pre}.h"
+
+void ${pre}_replay(const double *m, long n, long passes, double psi0, double *out);
+
+void ${pre}_replay(const double *m, long n, long passes, double psi0, double *out)
+{
+    ${pre}_params p;
+    ${pre}_state s;
+    long i, k;
+    ${pre}_params_default(&p);
+    for (k = 0; k < passes; ++k) {
+        ${pre}_init(&s, &p, psi0);
+        for (i = 0; i < n; ++i) {
+            const double *x = m + ${nm} * i;
+            out[i] = ${pre}_step(&s, &p, ${args}, 0);
+        }
+    }
+}
+""")
+
+
+class _Recorder:
+    """A controller that passes every call to ``inner`` and records the step's inputs."""
+
+    def __init__(self, inner):
+        self.inner, self.inputs = inner, []
+        self.name, self.signal_names = inner.name, inner.signal_names
+
+    def initial_state(self, psi0):
+        return self.inner.initial_state(psi0)
+
+    def step(self, ops, state, *inputs):
+        self.inputs.append(inputs)
+        return self.inner.step(ops, state, *inputs)
 
 
 def _run(scenario, steps: int):
@@ -44,6 +104,48 @@ def _best_rate(fn, samples: int, repeats: int) -> float:
         fn()
         best = min(best, time.perf_counter() - start)
     return samples / best
+
+
+def step_times(su, repeats: int) -> dict:
+    """The controller's step per sample in Python and in exported C, on the same inputs."""
+    rec = _Recorder(su.controller)
+    run_reference(replace(su, controller=rec))
+    inputs = np.ascontiguousarray(rec.inputs, dtype=float)
+    ctrl, n = su.controller, len(inputs)
+
+    def python_replay():
+        state, out = ctrl.initial_state(su.psi0), []
+        for m in rec.inputs:
+            state, delta, _ = ctrl.step(O.FLOAT, state, *m)
+            out.append(delta)
+        return out
+
+    py_delta = np.asarray(python_replay())
+    out = {
+        "python_step_us": 1e6 / _best_rate(python_replay, n, repeats),
+        "c_step_us": None,
+        "c_step_samples": n * C_PASSES,
+    }
+    if fastpath.compiler() is None:
+        return out
+    ex = export_c(ctrl, su.vehicle)
+    pre = prefix_of(ctrl.name)
+    loop = C_LOOP.substitute(
+        pre=pre, nm=len(INPUTS), args=", ".join(f"x[{i}]" for i in range(len(INPUTS)))
+    )
+    c_delta = np.empty(n)
+    with tempfile.TemporaryDirectory(prefix="sptoc-bench-") as tmp:
+        lib_path, _ = build_c({**ex.files, f"{pre}_replay.c": loop}, Path(tmp))
+        replay = ctypes.CDLL(str(lib_path))[f"{pre}_replay"]
+        dp = ctypes.POINTER(ctypes.c_double)
+        replay.argtypes = [dp, ctypes.c_long, ctypes.c_long, ctypes.c_double, dp]
+        replay.restype = None
+        args = (inputs.ctypes.data_as(dp), n, C_PASSES, su.psi0, c_delta.ctypes.data_as(dp))
+        c_rate = _best_rate(lambda: replay(*args), n * C_PASSES, repeats)
+    out["c_step_us"] = 1e6 / c_rate
+    out["c_step_ratio"] = out["python_step_us"] / out["c_step_us"]
+    out["c_step_max_rudder_diff_rad"] = float(np.max(np.abs(c_delta - py_delta)))
+    return out
 
 
 def bench(
@@ -97,9 +199,13 @@ def bench(
         )
     fast_short = fastpath.run_fast(su_ref, jit=jit)
     out["paths_max_heading_diff_rad"] = float(np.max(np.abs(fast_short.psi - ref.psi)))
+    out.update(step_times(su_ref, repeats))
     out["target"] = dict(TARGET)
     out["target_met"] = bool(
         fast_rate >= TARGET["fast_steps_per_s"] and out["ratio"] >= TARGET["ratio"]
+    )
+    out["c_step_target_met"] = (
+        None if out["c_step_us"] is None else bool(out["c_step_us"] <= TARGET["c_step_us"])
     )
     return out
 
@@ -131,4 +237,18 @@ def table(res: dict) -> str:
         f"  target >= {t['fast_steps_per_s']:,.0f} steps/s and >= {t['ratio']:g}x: "
         f"{'met' if res['target_met'] else 'NOT met'}"
     )
+    lines.append(f"  controller step alone   {'us/sample':>14}")
+    lines.append(f"  {'Python (floats)':<28}{res['python_step_us']:>14.3f}")
+    if res["c_step_us"] is None:
+        lines.append("  C (exported)              not measured: no C compiler")
+    else:
+        lines.append(
+            f"  {'C (exported, -O2)':<28}{res['c_step_us']:>14.3f}   "
+            f"{res['c_step_ratio']:.0f}x faster, max rudder difference "
+            f"{res['c_step_max_rudder_diff_rad']:.1e} rad"
+        )
+        lines.append(
+            f"  target <= {t['c_step_us']:g} us/sample: "
+            f"{'met' if res['c_step_target_met'] else 'NOT met'}"
+        )
     return "\n".join(lines)

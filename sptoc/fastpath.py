@@ -7,9 +7,9 @@ symbols. Its state is
     z = (plant state x, controller state, rudder of the last sample, psi_s0 (35), sample index k)
 
 and its parameters p are every number the plant and the controller hold (their float
-attributes, lifted to symbols: coefficients, thrust, K~, T~, gains, Ts, ...) plus the run's
-schedule (k_step, k_dist, psi0, psi_target, the disturbance, the rate limit). The traced sample
-``F(z, p) -> (z_next, log)`` logs (psi, r, delta, u, psi_d, signals...) at t_k.
+attributes, lifted to symbols by :mod:`sptoc.lifting`: coefficients, thrust, K~, T~, gains, Ts,
+...) plus the run's schedule (k_step, k_dist, psi0, psi_target, the disturbance, the rate limit).
+The traced sample ``F(z, p) -> (z_next, log)`` logs (psi, r, delta, u, psi_d, signals...) at t_k.
 
 Build (:func:`compiled`): the parts of F that depend on p alone (1/T~, the scheduled gains, ...)
 are hoisted out (``casadi.extract_parametric``) into q = Q(p), evaluated once per run; the rest,
@@ -36,7 +36,6 @@ says so).
 
 from __future__ import annotations
 
-import copy
 import hashlib
 import shutil
 import subprocess
@@ -49,10 +48,7 @@ from pathlib import Path
 import numpy as np
 
 from sptoc import ops as O
-from sptoc.binding import Bound
-from sptoc.controllers import Controller, Design
-from sptoc.controllers.observer import MCRESO
-from sptoc.plants import Plant
+from sptoc.lifting import Params
 from sptoc.results import ROWS, Result
 from sptoc.runsetup import Setup, build
 from sptoc.sampling import sample, schedule
@@ -63,9 +59,6 @@ from sptoc.scenarios import Scenario
 CHUNK = 1000
 #: Flags of the JIT compilation.
 CFLAGS = ("-O2", "-fPIC", "-shared")
-#: Objects whose float attributes become parameters of the traced sample (a plant's bound
-#: vehicle coefficients included).
-LIFTED_TYPES = (Plant, Controller, MCRESO, Design, Bound)
 
 
 @dataclass(frozen=True)
@@ -92,41 +85,13 @@ class Compiled:
 _CACHE: dict[tuple[str, bool], Compiled] = {}
 
 
-class _Params:
-    """Lifts numbers to fresh SX symbols and remembers their values, in order."""
-
-    def __init__(self, ca):
-        self.ca, self.symbols, self.values = ca, [], []
-
-    def __call__(self, value: float):
-        s = self.ca.SX.sym(f"p{len(self.values)}")
-        self.symbols.append(s)
-        self.values.append(float(value))
-        return s
-
-    def lift(self, value):
-        """``value`` with its floats replaced by symbols (a plant, controller...: a lifted copy)."""
-        if isinstance(value, float):
-            return self(value)
-        if isinstance(value, tuple) and value and all(isinstance(v, float) for v in value):
-            return tuple(self(v) for v in value)
-        if isinstance(value, LIFTED_TYPES):
-            twin = copy.copy(value)
-            for name, attr in vars(value).items():
-                lifted = self.lift(attr)
-                if lifted is not attr:
-                    object.__setattr__(twin, name, lifted)  # also on frozen dataclasses (Design)
-            return twin
-        return value
-
-
 def trace(su: Setup) -> Traced:
     """The closed-loop sample of a :class:`~sptoc.runsetup.Setup` on SX symbols."""
     import casadi as ca
 
     C = O.casadi_ops()
-    par = _Params(ca)
-    plant, ctrl = par.lift(su.plant), par.lift(su.controller)
+    par = Params(ca)
+    plant, ctrl = par.lift(su.plant, "plant"), par.lift(su.controller, "controller")
     k_dist = su.n + 1 if su.k_dist is None else su.k_dist
     k_step, k_dist, psi0, psi_target, dist_on, ts = (
         par(v) for v in (su.k_step, k_dist, su.psi0, su.psi_target, su.dist_r, su.ts)

@@ -68,6 +68,8 @@ class Controller:
     name: str = ""
     #: names of the internal signals :meth:`step` returns (SI units), e.g. ("r_hat", "f_hat").
     signal_names: tuple[str, ...] = ()
+    #: names of the entries of the state tuple :meth:`step` carries from sample to sample.
+    state_names: tuple[str, ...] = ()
 
     def __init__(self, design: Design):
         self.design = design
@@ -79,7 +81,9 @@ class Controller:
         """The speed the parameters are scheduled on: measured u with self-tuning, else u0."""
         return u_meas if self.design.self_tuning else self.design.u0
 
-    def initial_state(self, psi0: float) -> tuple[float, ...]:
+    def initial_state(self, psi0) -> tuple:
+        """The state before the first sample, at heading ``psi0`` (rad; ops-generic: a float or
+        a symbol)."""
         return ()
 
     def step(self, ops, state, t, psi_meas, u_meas, psi_d, psi_s0, r_meas):

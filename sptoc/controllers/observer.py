@@ -22,6 +22,7 @@ control u_c compensated by (23), ``delta = sat(u_c - f^/b~)``: MC-ADRC (34) with
 from __future__ import annotations
 
 from dataclasses import asdict
+from typing import NamedTuple
 
 from sptoc import ops as O
 from sptoc.controllers.base import Controller, Design
@@ -34,6 +35,26 @@ from sptoc.units import wrap
 T6 = paper().table6
 #: Table 6 as a name -> value dict (the report's parameter table reads it).
 TABLE6 = asdict(T6)
+
+
+class Gains(NamedTuple):
+    """The gains of MC-RESO (22): its two fal terms (beta, alpha, sigma each)."""
+
+    beta1: float
+    alpha1: float
+    sigma1: float
+    beta2: float
+    alpha2: float
+    sigma2: float
+
+
+class Schedule(NamedTuple):
+    """(b~, T~, kp, kd) at one speed: the self-tuning (29) of the controller's model and gains."""
+
+    b: float
+    T: float
+    kp: float
+    kd: float
 
 
 class MCRESO:
@@ -52,7 +73,7 @@ class MCRESO:
         r = design.readings
         self.ts = design.ts
         self.scale = design.scale
-        self.gains = (
+        self.gains = Gains(
             float(beta1),
             float(alpha1),
             float(sigma1),
@@ -88,6 +109,7 @@ class ObserverController(Controller):
     kp_bar = 0.0
     kd_bar = 0.0
     extra_signals: tuple[str, ...] = ()
+    state_names = ("psi_prev", "r_hat", "f_hat")
 
     def __init__(self, design: Design, **observer_gains):
         super().__init__(design)
@@ -98,10 +120,10 @@ class ObserverController(Controller):
     def schedule(self, ops, u):
         """(b~, T~, kp, kd) at speed u (29)."""
         d = self.design
-        return scaling.self_tuning(ops, d.b0, d.T0, d.u0, u, self.kp_bar, self.kd_bar)
+        return Schedule(*scaling.self_tuning(ops, d.b0, d.T0, d.u0, u, self.kp_bar, self.kd_bar))
 
-    def initial_state(self, psi0: float) -> tuple[float, ...]:
-        return (float(psi0), 0.0, 0.0)
+    def initial_state(self, psi0) -> tuple:
+        return (psi0, 0.0, 0.0)
 
     def rudder(self, ops, psi_e, r_hat, f_hat, b, T, kp, kd, u, psi_e0):
         """The compensated rudder delta = sat(u_c - f^/b~) (controller units) and extra signals.

@@ -10,6 +10,8 @@ observer): Section IV-A runs it on the Nomoto model with its true state.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 from sptoc.controllers.base import Controller, Design
 from sptoc.laws import nomoto as nomoto_laws
 from sptoc.laws import toc as toc_laws
@@ -21,6 +23,13 @@ PSI_TOL_DEG = paper().stop39.psi_tol_deg
 R_TOL_DEG_S = paper().stop39.r_tol_deg_s
 
 
+class NomotoKT(NamedTuple):
+    """The controller's Nomoto model (K in 1/s, T in s) at one speed."""
+
+    K: float
+    T: float
+
+
 class TOC(Controller):
     name = "toc"
 
@@ -30,7 +39,7 @@ class TOC(Controller):
         super().__init__(design)
         self.psi_tol = rad(psi_tol_deg) * self.scale
         self.r_tol = rad(r_tol_deg_s) * self.scale
-        self._fixed = None if design.self_tuning else (design.K0, design.T0)
+        self._fixed = None if design.self_tuning else NomotoKT(design.K0, design.T0)
 
     def step(self, ops, state, t, psi_meas, u_meas, psi_d, psi_s0, r_meas):
         d, s = self.design, self.scale

@@ -1,0 +1,89 @@
+"""A controller's sample step exported as C99 (``sptoc export --lang c``).
+
+Why CasADi's code generator and not SymPy's C printer: the laws are written once in SymPy and
+reach the runtime as generated, ops-generic Python (:mod:`sptoc.laws`); a controller's step
+composes them (the observer, the soft switch, the units, the wrap of the heading error) in
+ops-generic Python too, and that composition exists nowhere in SymPy. Tracing the runtime step
+on CasADi SX, as the compiled closed loop already does (:mod:`sptoc.fastpath`, with the same
+lifting of the numbers, :mod:`sptoc.lifting`), keeps the laws and their composition the single
+source, and prints C with the one C printer the project uses, CasADi's ``CodeGenerator``. SymPy's
+printer would need the composition re-typed in SymPy (a second source) and would be a second C
+printer.
+
+- :mod:`sptoc.export.step`: the traced init and step (:func:`trace_step`);
+- :mod:`sptoc.export.c`: the header and source text;
+- :mod:`sptoc.export.native`: compile with the system C compiler, call through ctypes.
+
+:func:`design_controller` builds a controller for a vehicle as a simulation would (its Nomoto
+K0, T0 (38) at the vehicle's u0, its rudder limit, Ts); :func:`export_c` gives its files' texts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from sptoc.controllers import Controller
+from sptoc.export.c import c_sources, prefix_of
+from sptoc.export.step import TracedStep, trace_step
+from sptoc.scenarios import Scenario
+from sptoc.simulation import build
+from sptoc.units import deg
+from sptoc.vehicle import Vehicle, load_vehicle
+
+LANGUAGES = ("c",)
+
+
+def design_controller(
+    name: str, vehicle: str, ts: float = 1e-3, self_tuning: bool = False
+) -> tuple[Controller, Vehicle]:
+    """The controller ``name`` designed for ``vehicle`` (bundled name or file) at its u0."""
+    veh = load_vehicle(vehicle)
+    sc = Scenario(
+        name=f"export-{name}",
+        plant="nomoto",
+        controller=name,
+        vehicle=vehicle,
+        speed_m_s=veh.u0,
+        ts=ts,
+        self_tuning=self_tuning,
+    )
+    su = build(sc)
+    return su.controller, su.vehicle
+
+
+def about(controller: Controller, vehicle: Vehicle) -> list[str]:
+    """The head comment's lines: what the step was designed for."""
+    d = controller.design
+    where = f" ({vehicle.path})" if vehicle.path else ""
+    return [
+        f"Designed for the vehicle {vehicle.name}{where} at u0 = {d.u0!r} m/s:",
+        f"K0 = {d.K0!r} 1/s, T0 = {d.T0!r} s (Nomoto (38)), delta_max = {deg(d.delta_max)!r} deg,",
+        f"Ts = {d.ts!r} s, self-tuning {'on' if d.self_tuning else 'off'}, controller units "
+        f"{d.readings.controller_units}.",
+    ]
+
+
+@dataclass(frozen=True)
+class CExport:
+    """The C export of one controller: its traced step and the files' texts by name."""
+
+    traced: TracedStep
+    files: dict[str, str]
+
+
+def export_c(controller: Controller, vehicle: Vehicle) -> CExport:
+    """``<prefix>.h`` and ``<prefix>.c`` of the controller's step (texts; the caller writes)."""
+    tr = trace_step(controller)
+    return CExport(tr, c_sources(tr, about(controller, vehicle)))
+
+
+__all__ = [
+    "LANGUAGES",
+    "CExport",
+    "TracedStep",
+    "about",
+    "design_controller",
+    "export_c",
+    "prefix_of",
+    "trace_step",
+]
