@@ -46,19 +46,29 @@ OPTIMUM_OF = {"adjusting": "adjusting", "rest": "settle"}
 
 @dataclass(frozen=True)
 class Case:
+    """One heading change: plant, propeller voltage, step; by default on WL-3 (its file), at the
+    voltage's speed, self-tuning away from the design voltage of 3 V. ``speed_m_s`` replaces the
+    voltage's speed (the propeller table) and ``self_tuning`` the default (``sptoc design``)."""
+
     plant: str
     volt: float
     step_deg: float
+    vehicle: str = "wl3"
+    speed_m_s: float | None = None
+    self_tuning: bool | None = None
 
     def scenario(self, controller: str = "sptoc"):
         """The Table 8 set-up of this case (step at 100 s), disturbance off."""
         base = table8_scenario(controller, CASE1_VOLT)
+        where = "" if self.speed_m_s is None else f"-{self.speed_m_s:g}m_s"
         return base.with_(
-            name=f"gap-{self.plant}-{controller}-{self.volt:g}v-{self.step_deg:g}deg",
+            name=f"gap-{self.plant}-{controller}-{self.volt:g}v{where}-{self.step_deg:g}deg",
             plant=self.plant,
+            vehicle=self.vehicle,
             volt=float(self.volt),
+            speed_m_s=self.speed_m_s,
             step_deg=float(self.step_deg),
-            self_tuning=self.volt != CASE1_VOLT,
+            self_tuning=self.volt != CASE1_VOLT if self.self_tuning is None else self.self_tuning,
             disturbance=False,
         )
 
@@ -79,12 +89,15 @@ def rest_time(res, rate_band: float) -> float | None:
     return M.adjusting_time(res.t[w], worst, 1.0, float(res.t[res.k_step]))
 
 
-def run_case(case: Case, controllers=CONTROLLERS, n: int = 100, progress=None):
-    """(rows, optima) of one case: two optima and one row per controller and metric."""
+def run_case(
+    case: Case, controllers=CONTROLLERS, n: int = 100, progress=None, metrics=tuple(OPTIMUM_OF)
+):
+    """(rows, optima) of one case: the optima of ``metrics`` (default both) and one row per
+    controller and metric."""
     from sptoc.simulation import simulate
 
-    model = model_from_scenario(case.scenario())
-    optima = {m: solve_optimum(model, OPTIMUM_OF[m], n) for m in OPTIMUM_OF}
+    model = model_from_scenario(case.scenario(controllers[0]))
+    optima = {m: solve_optimum(model, OPTIMUM_OF[m], n) for m in metrics}
     horizon = max(30.0, 3.0 * max(o.tf for o in optima.values()))
     rows = []
     for ctrl in controllers:

@@ -15,7 +15,10 @@ from sptoc.verify.optimum import Optimum
 from sptoc.units import deg
 
 
-def plot_optimum(opt: Optimum, scenario, path: str, controllers=CONTROLLERS) -> None:
+def plot_optimum(
+    opt: Optimum, scenario, path: str, controllers=CONTROLLERS, title: str | None = None
+) -> None:
+    """The figure of the module doc; ``title`` names the plant (default: the model's name)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -102,7 +105,7 @@ def plot_optimum(opt: Optimum, scenario, path: str, controllers=CONTROLLERS) -> 
     a_psi.legend(fontsize=8)
     a_ph.legend(fontsize=7, loc="best")
     fig.suptitle(
-        f"{model.plant}: {deg(model.step):g} deg step, optimum ({opt.metric}) and the "
+        f"{title or model.plant}: {deg(model.step):g} deg step, optimum ({opt.metric}) and the "
         "controllers on the same plant"
     )
     fig.tight_layout()

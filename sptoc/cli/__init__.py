@@ -26,6 +26,7 @@ COMMANDS = {
     "verify": "optimality gap of every controller against the optimum, with pass/fail checks",
     "reproduce": "regenerate the paper's figures and tables beside the paper's numbers",
     "bench": "steps per second of the reference and the compiled closed-loop paths",
+    "design": "design every controller for a vehicle and measure its gap to the optimum",
     "export": "write a controller's sample step as C99 source for the vehicle's computer",
 }
 

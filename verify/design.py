@@ -1,0 +1,176 @@
+"""``sptoc design``: one vehicle from its coefficients to its controllers' gap to the optimum.
+
+For a vehicle (bundled or a file) at a surge speed U (default its u0):
+
+1. Nomoto K and T in both forms (:func:`sptoc.nomoto.nomoto_params`): the yaw-only (38), on
+   which the controllers are designed, and the sway-yaw linearisation of (3);
+2. the controllers scaled to U, each by its own schedule: (b~, T~, kp, kd) by (29) for the
+   observer controllers (Tables 6, 7 gains), r_max by (36) for SPTOC, K~, T~ by (6) for TOC. At
+   U = u0 the scaling is the identity and the controllers are run without self-tuning;
+   elsewhere they are self-tuning on the measured speed (as Sec. IV-C case 2);
+3. the gap (:func:`sptoc.verify.gap.run_case`, the ``adjusting`` metric): each controller's
+   30 deg step on the vehicle's model (3) at U (compiled path, Table 8 set-up, no disturbance)
+   against the certified minimum 2 % adjusting time of the same plant.
+
+A row is ``controller, adjusting_time_s, optimal_s, ratio, overshoot_deg``, or ``controller,
+refused`` with the reason: the design is refused when the simulation's input checks reject the
+controller on this vehicle (the message of the check), or when its step never keeps the 2 %
+band within the run (no adjusting time). A controller faster than the optimum (ratio below
+1 - RATIO_TOL) or a certificate that does not hold is a failure, as in ``sptoc verify``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+from sptoc.verify.gap import RATIO_TOL, Case, run_case
+from sptoc.verify.optimum import Optimum
+
+from sptoc import ops as O
+from sptoc.controllers import RTOC, SPTOC, TOC
+from sptoc.errors import InputError
+from sptoc.laws import fuzzy as fuzzy_laws
+from sptoc.laws import nomoto as nomoto_laws
+from sptoc.nomoto import nomoto_params
+from sptoc.scenarios import CONTROLLER_NAMES
+from sptoc.units import deg
+from sptoc.vehicle import load_vehicle
+
+
+@dataclass(frozen=True)
+class Row:
+    """One controller's line of the gap table: its times, or why it was refused."""
+
+    controller: str
+    adjusting_time_s: float | None = None
+    optimal_s: float | None = None
+    ratio: float | None = None
+    overshoot_deg: float | None = None
+    refused: str | None = None
+
+    def as_json(self) -> dict:
+        if self.refused is not None:
+            return {"controller": self.controller, "refused": self.refused}
+        return {k: v for k, v in asdict(self).items() if k != "refused"}
+
+
+@dataclass(frozen=True)
+class VehicleDesign:
+    """What ``sptoc design`` found for one vehicle at one speed (see the module doc)."""
+
+    vehicle: str
+    speed_m_s: float
+    u0_m_s: float
+    step_deg: float
+    case: Case
+    nomoto: dict[str, float]
+    scaling: dict[str, dict[str, float]]
+    rows: tuple[Row, ...]
+    optimum: Optimum | None  # the adjusting optimum; None when every controller is refused
+    failures: tuple[str, ...]
+
+    @property
+    def ok(self) -> bool:
+        return not self.failures
+
+    @property
+    def accepted(self) -> list[str]:
+        return [r.controller for r in self.rows if r.refused is None]
+
+    def as_json(self) -> dict:
+        opt = self.optimum
+        bad = [] if opt is None else [k for k, c in opt.certificate.items() if not c.ok]
+        return {
+            "vehicle": self.vehicle,
+            "speed_m_s": self.speed_m_s,
+            "u0_m_s": self.u0_m_s,
+            "self_tuning": self.case.self_tuning,
+            "step_deg": self.step_deg,
+            "nomoto": self.nomoto,
+            "scaling": self.scaling,
+            "optimum": None
+            if opt is None
+            else {
+                "metric": "adjusting",
+                "tf_s": opt.tf,
+                "switch_times_s": opt.switch_times,
+                "ipopt_status": opt.refined.status,
+                "certificate_ok": not bad,
+                "failed_checks": bad,
+                "solve_s": opt.elapsed_s,
+            },
+            "rows": [r.as_json() for r in self.rows],
+            "ratio_tolerance": RATIO_TOL,
+            "failures": list(self.failures),
+            "ok": self.ok,
+        }
+
+
+def scaled(controller, u: float) -> dict[str, float]:
+    """The controller's scheduled numbers at speed ``u``: TOC's K~, T~ (6); b~, T~ (29) and, with
+    a PD part, kp, kd (29) (controller units) of the observer controllers; SPTOC's r_max (36)."""
+    d = controller.design
+    if isinstance(controller, TOC):
+        K, T = nomoto_laws.nomoto_scaled(O.FLOAT, d.K0, d.T0, d.u0, u)
+        return {"K": K, "T": T}
+    out = dict(controller.schedule(O.FLOAT, u)._asdict())
+    if isinstance(controller, RTOC):  # no PD part: its kp_bar, kd_bar are 0
+        return {"b": out["b"], "T": out["T"]}
+    if isinstance(controller, SPTOC):
+        r_max = fuzzy_laws.rmax_scaled(O.FLOAT, controller.r_max0, d.u0, u)
+        out["r_max_deg_s"] = deg(r_max / controller.scale)
+    return out
+
+
+def design(
+    vehicle: str = "wl3",
+    speed_m_s: float | None = None,
+    step_deg: float = 30.0,
+    n: int = 100,
+    progress=None,
+) -> VehicleDesign:
+    """Every controller designed for ``vehicle`` at ``speed_m_s`` (default u0) and its gap."""
+    from sptoc.simulation import build
+
+    veh = load_vehicle(vehicle)
+    u = veh.u0 if speed_m_s is None else speed_m_s
+    nomoto = nomoto_params(veh, u)
+    case = Case("wl3", 3.0, step_deg, vehicle=vehicle, speed_m_s=u, self_tuning=u != veh.u0)
+    case.scenario().check()  # the run's own inputs (the step...): bad input, not a refusal
+    refused, scaling = {}, {}
+    for name in CONTROLLER_NAMES:
+        try:
+            scaling[name] = scaled(build(case.scenario(name)).controller, u)
+        except InputError as exc:
+            refused[name] = str(exc)
+    accepted = [c for c in CONTROLLER_NAMES if c not in refused]
+    gap, optimum = {}, None
+    if accepted:
+        rows, optima = run_case(case, accepted, n, progress, metrics=("adjusting",))
+        gap, optimum = {r["controller"]: r for r in rows}, optima["adjusting"]
+    out, failures = [], []
+    for name in CONTROLLER_NAMES:
+        r = gap.get(name)
+        if r is not None and r["controller_s"] is None:
+            refused[name] = (
+                f"its {step_deg:g} deg step never keeps the 2 % band within the run "
+                "(no adjusting time)"
+            )
+        if name in refused:
+            out.append(Row(name, refused=refused[name]))
+            continue
+        out.append(Row(name, r["controller_s"], r["optimal_s"], r["ratio"], r["overshoot_deg"]))
+        if not r["ok"]:
+            failures.append(
+                f"{name}: ratio {r['ratio']:.6f} < 1 - {RATIO_TOL:g}: the controller beats the "
+                "optimum, so the OCP or the simulation is wrong"
+            )
+    if optimum is not None:
+        failures += [
+            f"the optimum's certificate check {k} failed"
+            for k, c in optimum.certificate.items()
+            if not c.ok
+        ]
+    return VehicleDesign(
+        veh.name, u, veh.u0, step_deg, case, nomoto, scaling, tuple(out), optimum, tuple(failures)
+    )
