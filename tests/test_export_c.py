@@ -169,3 +169,16 @@ def test_export_refuses_a_file_as_out_dir(tmp_path, capsys):
     f.write_text("")
     assert main(["export", "--controller", "toc", "--lang", "c", "--out", str(f)]) == 2
     assert "not a directory" in capsys.readouterr().err
+
+
+def test_bench_times_both_steps_on_the_same_inputs():
+    from sptoc.bench import step_times
+
+    res = step_times(loop("sptoc"), repeats=1)
+    assert res["python_step_us"] > 0.0
+    if compiler() is None:
+        assert res["c_step_us"] is None
+        return
+    assert 0.0 < res["c_step_us"] and res["c_step_samples"] > 10_000
+    assert res["c_step_ratio"] == pytest.approx(res["python_step_us"] / res["c_step_us"])
+    assert res["c_step_max_rudder_diff_rad"] <= TOL_RAD
