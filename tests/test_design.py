@@ -148,12 +148,12 @@ class _FakeOptimum:
 @pytest.mark.parametrize(
     "argv, message",
     [
-        (["--speed-m-s", "-1"], "positive"),
+        (["--speed-m-s", "-1"], "outside [0.01, 50] m/s"),
         (["--step", "0"], "must not be 0 deg"),
         (["--step", "nan"], "finite"),
         (["--vehicle", "nowhere.toml"], "unknown vehicle"),
-        (["--n", "5"], "--n must be at least 10"),
-        (["--plot", "fig.pdf"], "PNG"),
+        (["--n", "5"], "outside [10, 10000]"),
+        (["--plot", "fig.txt"], "writes .png"),
     ],
 )
 def test_design_rejects_bad_input_before_the_work(argv, message, capsys):

@@ -168,7 +168,7 @@ def test_export_refuses_a_file_as_out_dir(tmp_path, capsys):
     f = tmp_path / "file"
     f.write_text("")
     assert main(["export", "--controller", "toc", "--lang", "c", "--out", str(f)]) == 2
-    assert "not a directory" in capsys.readouterr().err
+    assert "is a file, not a folder" in capsys.readouterr().err
 
 
 def test_bench_times_both_steps_on_the_same_inputs():

@@ -20,28 +20,38 @@ with its status."""
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
-from sptoc.cli.common import add_json_arg, add_speed_args, add_vehicle_arg, speed_m_s, write_json
-from sptoc.errors import InputError
+from sptoc.cli import outputs
+from sptoc.cli.common import (
+    add_json_arg,
+    add_speed_args,
+    add_vehicle_arg,
+    ranged,
+    speed_m_s,
+    write_json,
+)
 
 
 def add_arguments(p):
     add_vehicle_arg(p)
     add_speed_args(p)
     p.add_argument(
-        "--step", type=float, default=30.0, metavar="DEG", help="heading step (deg; default 30)"
+        "--step",
+        type=ranged("step_deg"),
+        default=30.0,
+        metavar="DEG",
+        help="heading step (deg; default 30)",
     )
     p.add_argument(
         "--n",
-        type=int,
+        type=ranged("intervals"),
         default=100,
         metavar="N",
         help="intervals of the optimum's direct method (default 100)",
     )
     add_json_arg(p)
-    p.add_argument(
-        "--plot", metavar="FILE.png", help="the controllers' responses beside the optimum"
+    outputs.add_argument(
+        p, "--plot", "plot", "the controllers' responses beside the optimum", metavar="FILE.png"
     )
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
@@ -68,31 +78,17 @@ def table(res) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _check_plot_path(path: str | None) -> None:
-    if path is None:
-        return
-    p = Path(path)
-    if p.suffix.lower() != ".png":
-        raise InputError(f"--plot {path}: the figure is written as PNG; name a .png file")
-    if p.is_dir() or not p.resolve().parent.is_dir():
-        raise InputError(f"--plot {path}: not a file in an existing directory")
-
-
 def run(args) -> int:
-    from sptoc.nomoto import check_speed
     from sptoc.vehicle import load_vehicle
     from sptoc.verify.design import design
     from sptoc.verify.gap import stderr_progress
 
-    if args.n < 10:
-        raise InputError(f"--n must be at least 10 (got {args.n})")
-    _check_plot_path(args.plot)
     vehicle = load_vehicle(args.vehicle)
-    u = check_speed(speed_m_s(args, vehicle))
+    u = speed_m_s(args, vehicle)
     progress = None if args.quiet else stderr_progress("sptoc design")
     res = design(args.vehicle, u, args.step, args.n, progress)
     write_json(res.as_json(), args.json)
-    if args.json != "-":
+    if args.json is None or not args.json.stdout:
         sys.stdout.write(table(res))
     if args.plot and res.optimum is None:
         print("sptoc design: no figure: every controller is refused", file=sys.stderr)
@@ -101,7 +97,10 @@ def run(args) -> int:
 
         title = f"{res.vehicle} at {res.speed_m_s:.4g} m/s"
         scenario = res.case.scenario(res.accepted[0])
-        plot_optimum(res.optimum, scenario, args.plot, res.accepted, title)
+        outputs.write_with(
+            args.plot,
+            lambda path: plot_optimum(res.optimum, scenario, str(path), res.accepted, title),
+        )
     for f in res.failures:
         print(f"sptoc design: FAILED: {f}", file=sys.stderr)
     return 0 if res.ok else 1

@@ -16,10 +16,9 @@ inputs, parameters (C field -> designed value)."""
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
-from sptoc.cli.common import add_json_arg, add_vehicle_arg, write_json
-from sptoc.errors import InputError
+from sptoc.cli import outputs
+from sptoc.cli.common import add_json_arg, add_vehicle_arg, ranged, write_json
 
 
 def add_arguments(p):
@@ -31,9 +30,14 @@ def add_arguments(p):
     )
     add_vehicle_arg(p)
     p.add_argument("--lang", required=True, choices=("c",), help="the output language")
-    p.add_argument("--out", required=True, metavar="DIR", help="directory for the files")
     p.add_argument(
-        "--ts", type=float, default=1e-3, metavar="S", help="sample time (default 0.001 s)"
+        "--out",
+        required=True,
+        metavar="DIR",
+        help="folder for the files (created if its parent exists)",
+    )
+    p.add_argument(
+        "--ts", type=ranged("ts"), default=1e-3, metavar="S", help="sample time (default 0.001 s)"
     )
     p.add_argument(
         "--self-tuning",
@@ -43,34 +47,20 @@ def add_arguments(p):
     add_json_arg(p)
 
 
-def _out_dir(path: str) -> Path:
-    out = Path(path)
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out {path}: exists and is not a directory; name a directory")
-    return out
-
-
-def _write_text(path: Path, text: str) -> None:
-    path.write_text(text, encoding="utf-8")
-
-
 def run(args) -> int:
     from sptoc.export import design_controller, export_c
     from sptoc.export.c import field_name, prefix_of
     from sptoc.export.step import INPUTS
 
-    out = _out_dir(args.out)
+    out = outputs.output_dir(args.out, "--out")
     controller, vehicle = design_controller(
         args.controller, args.vehicle, args.ts, args.self_tuning
     )
     ex = export_c(controller, vehicle)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        paths = [out / name for name in ex.files]
-        for path in paths:
-            _write_text(path, ex.files[path.name])
-    except OSError as exc:
-        raise InputError(f"--out {args.out}: cannot write ({exc.strerror or exc})") from None
+    with outputs.staged_dir(out) as tmp:
+        for name, text in ex.files.items():
+            (tmp / name).write_text(text, encoding="utf-8")
+    paths = [out / name for name in ex.files]
     tr = ex.traced
     write_json(
         {
