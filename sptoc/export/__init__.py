@@ -57,7 +57,8 @@ def about(controller: Controller, vehicle: Vehicle) -> list[str]:
     where = f" ({vehicle.path})" if vehicle.path else ""
     return [
         f"Designed for the vehicle {vehicle.name}{where} at u0 = {d.u0!r} m/s:",
-        f"K0 = {d.K0!r} 1/s, T0 = {d.T0!r} s (Nomoto (38)), delta_max = {deg(d.delta_max)!r} deg,",
+        f"K0 = {d.K0!r} 1/s, T0 = {d.T0!r} s (Nomoto (38)), delta_max = "
+        f"{deg(d.delta_max):.12g} deg,",
         f"Ts = {d.ts!r} s, self-tuning {'on' if d.self_tuning else 'off'}, controller units "
         f"{d.readings.controller_units}.",
     ]

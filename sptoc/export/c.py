@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 import re
+import textwrap
 from string import Template
 
 from sptoc.export.step import INPUTS, TracedStep
@@ -232,7 +233,7 @@ def c_sources(tr: TracedStep, about: list[str]) -> dict[str, str]:
             f"    p->{f} = {_literal(v)};" for f, v in zip(fields, tr.param_values, strict=True)
         ),
         np=len(fields),
-        pv=", ".join(f"p->{f}" for f in fields),
+        pv="\n        ".join(textwrap.wrap(", ".join(f"p->{f}" for f in fields), 80)),
         nm=len(INPUTS),
         inputs=", ".join(n for n, _ in INPUTS),
         init_work=_work(init),
