@@ -120,8 +120,9 @@ def test_refusals_carry_their_reasons(monkeypatch):
             raise InputError("rtoc cannot steer this vehicle (test)")
         return build(sc)
 
-    def run_case(case, controllers, n, progress, metrics):
+    def run_case(case, controllers, n, progress, metrics, min_horizon_s):
         assert controllers == ["toc", "mc-adrc", "sptoc"] and metrics == ("adjusting",)
+        assert min_horizon_s == 30.0  # WL-3: 10 T1 = 28.6 s is below Table 8's 30 s
         rows = [
             {"controller": c, "controller_s": None if c == "toc" else 9.0, "optimal_s": 7.0,
              "ratio": None if c == "toc" else 9.0 / 7.0, "ok": True, "overshoot_deg": 0.0}
@@ -138,6 +139,45 @@ def test_refusals_carry_their_reasons(monkeypatch):
     assert by["sptoc"].refused is None and by["sptoc"].ratio == 9.0 / 7.0
     assert res.accepted == ["mc-adrc", "sptoc"]
     assert res.as_json()["rows"][1] == {"controller": "rtoc", "refused": by["rtoc"].refused}
+
+
+def test_a_vehicle_no_controller_can_steer_is_refused_by_every_one(tmp_path, capsys):
+    """WL-3 with its rudder convention flipped: K0 < 0 in (38), which every controller refuses
+    (the vehicle check names the convention to set); exit 2, the JSON still says why."""
+    bad = tmp_path / "port.toml"
+    bad.write_text(WL3.read_text().replace("positive-turns-starboard", "positive-turns-port"))
+    dest = tmp_path / "d.json"
+    assert main(["design", "--vehicle", str(bad), "--quiet", "--json", str(dest)]) == 2
+    err = capsys.readouterr().err
+    assert "no controller can be designed" in err and "rudder" in err
+    res = json.loads(dest.read_text())
+    assert [r["controller"] for r in res["rows"]] == ["toc", "rtoc", "mc-adrc", "sptoc"]
+    assert all("turns the vehicle to port" in r["refused"] for r in res["rows"])
+    assert res["optimum"] is None
+
+
+def test_a_speed_outside_the_propeller_is_bad_input(capsys):
+    assert main(["design", "--quiet", "--speed-m-s", "9"]) == 2
+    assert "outside the speeds vehicle 'WL-3' is given for" in capsys.readouterr().err
+
+
+def test_a_slow_vehicle_is_run_for_ten_of_its_slowest_time_constants(monkeypatch):
+    """The Mariner's slowest pole is T1 = 118 s (MSS): its runs last 1180 s after the step."""
+    seen = {}
+
+    def run_case(case, controllers, n, progress, metrics, min_horizon_s):
+        seen["horizon"] = min_horizon_s
+        rows = [
+            {"controller": c, "controller_s": 50.0, "optimal_s": 28.0, "ratio": 50.0 / 28.0,
+             "ok": True, "overshoot_deg": 0.0}
+            for c in controllers
+        ]  # fmt: skip
+        return rows, {"adjusting": _FakeOptimum()}
+
+    monkeypatch.setattr(design_mod, "run_case", run_case)
+    res = design("mariner", n=N)
+    assert res.nomoto["T1"] == pytest.approx(118.0, abs=0.05)
+    assert seen["horizon"] == pytest.approx(10.0 * res.nomoto["T1"], rel=1e-15)
 
 
 class _FakeOptimum:

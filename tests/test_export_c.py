@@ -26,8 +26,10 @@ from sptoc.fastpath import compiler
 from sptoc.scenarios import SCENARIOS
 from sptoc.simulation import build as build_setup
 from sptoc.simulation import run_reference
+from sptoc.vehicle import load_vehicle
 
 CONTROLLERS = ("toc", "rtoc", "mc-adrc", "sptoc")
+MARINER_U0 = load_vehicle("mariner").u0
 TOL_RAD = 1e-12
 needs_cc = pytest.mark.skipif(
     compiler() is None, reason="no C compiler (cc or gcc) on PATH: the exported C is not compiled"
@@ -36,10 +38,8 @@ needs_cc = pytest.mark.skipif(
 
 def loop(controller="sptoc", **kw):
     """sptoc-3v shortened: 30 deg step at 1 s, the disturbance from 8 s, end at 11 s."""
-    sc = SCENARIOS["sptoc-3v"].with_(
-        sweep=(), controller=controller, t_step=1.0, dist_t=8.0, duration=11.0, **kw
-    )
-    return build_setup(sc)
+    short = {"t_step": 1.0, "dist_t": 8.0, "duration": 11.0, **kw}
+    return build_setup(SCENARIOS["sptoc-3v"].with_(sweep=(), controller=controller, **short))
 
 
 def native(su, tmp_path):
@@ -77,8 +77,16 @@ def test_c_step_drives_the_closed_loop_as_the_python_step(controller, tmp_path):
     [
         {"volt": 5.0, "self_tuning": True},  # scheduled on the measured speed (29), (36)
         {"readings": SCENARIOS["sptoc-3v"].readings.with_(controller_units="deg")},
+        # another vehicle: the Mariner at its 15 kn, Ts = 50 ms, 60 s of its 30 deg turn
+        {
+            "vehicle": "mariner",
+            "speed_m_s": MARINER_U0,
+            "ts": 0.05,
+            "dist_t": 40.0,
+            "duration": 61.0,
+        },
     ],
-    ids=["self-tuning-5v", "degrees"],
+    ids=["self-tuning-5v", "degrees", "mariner"],
 )
 def test_c_step_matches_in_the_other_designs(kw, tmp_path):
     assert_same_loop(loop("sptoc", **kw), tmp_path)

@@ -10,13 +10,18 @@ For a vehicle (bundled or a file) at a surge speed U (default its u0):
    elsewhere they are self-tuning on the measured speed (as Sec. IV-C case 2);
 3. the gap (:func:`sptoc.verify.gap.run_case`, the ``adjusting`` metric): each controller's
    30 deg step on the vehicle's model (3) at U (compiled path, Table 8 set-up, no disturbance)
-   against the certified minimum 2 % adjusting time of the same plant.
+   against the certified minimum 2 % adjusting time of the same plant. The runs last
+   :data:`HORIZON_T` times the slowest of |T0|, |T1|, |T2| after the step (at least 30 s and 3
+   times the optimum): WL-3's 30 s of Table 8, but 1180 s on the Mariner (T1 = 118 s), whose
+   RTOC settles after 109 s.
 
 A row is ``controller, adjusting_time_s, optimal_s, ratio, overshoot_deg``, or ``controller,
-refused`` with the reason: the design is refused when the simulation's input checks reject the
-controller on this vehicle (the message of the check), or when its step never keeps the 2 %
-band within the run (no adjusting time). A controller faster than the optimum (ratio below
-1 - RATIO_TOL) or a certificate that does not hold is a failure, as in ``sptoc verify``.
+refused`` with the reason: the design is refused when the simulation's checks reject the
+controller on this vehicle (the message of the check: the controllers' assumptions on the vehicle,
+:func:`sptoc.nomoto.check_vehicle`), or when its step never keeps the 2 % band within the run (no
+adjusting time). Input errors (the vehicle file, the speed, the step) are raised, not refused.
+A controller faster than the optimum (ratio below 1 - RATIO_TOL) or a certificate that does not
+hold is a failure, as in ``sptoc verify``.
 """
 
 from __future__ import annotations
@@ -35,6 +40,10 @@ from sptoc.nomoto import nomoto_params
 from sptoc.scenarios import CONTROLLER_NAMES
 from sptoc.units import deg
 from sptoc.vehicle import load_vehicle
+
+#: Each run lasts at least this many times the vehicle's slowest Nomoto time constant after the
+#: step (and 30 s, and 3 times the optimum, as in the gap table).
+HORIZON_T = 10.0
 
 
 @dataclass(frozen=True)
@@ -133,7 +142,7 @@ def design(
     from sptoc.simulation import build
 
     veh = load_vehicle(vehicle)
-    u = veh.u0 if speed_m_s is None else speed_m_s
+    u = veh.u0 if speed_m_s is None else veh.check_speed(speed_m_s, "the design speed")
     nomoto = nomoto_params(veh, u)
     case = Case("wl3", 3.0, step_deg, vehicle=vehicle, speed_m_s=u, self_tuning=u != veh.u0)
     case.scenario().check()  # the run's own inputs (the step...): bad input, not a refusal
@@ -146,7 +155,10 @@ def design(
     accepted = [c for c in CONTROLLER_NAMES if c not in refused]
     gap, optimum = {}, None
     if accepted:
-        rows, optima = run_case(case, accepted, n, progress, metrics=("adjusting",))
+        slowest = max(abs(nomoto[k]) for k in ("T_simplified", "T1", "T2"))
+        rows, optima = run_case(
+            case, accepted, n, progress, ("adjusting",), max(30.0, HORIZON_T * slowest)
+        )
         gap, optimum = {r["controller"]: r for r in rows}, optima["adjusting"]
     out, failures = [], []
     for name in CONTROLLER_NAMES:

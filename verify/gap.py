@@ -90,15 +90,20 @@ def rest_time(res, rate_band: float) -> float | None:
 
 
 def run_case(
-    case: Case, controllers=CONTROLLERS, n: int = 100, progress=None, metrics=tuple(OPTIMUM_OF)
+    case: Case,
+    controllers=CONTROLLERS,
+    n: int = 100,
+    progress=None,
+    metrics=tuple(OPTIMUM_OF),
+    min_horizon_s: float = 30.0,
 ):
     """(rows, optima) of one case: the optima of ``metrics`` (default both) and one row per
-    controller and metric."""
+    controller and metric. Each run lasts max(``min_horizon_s``, 3 t_opt) after the step."""
     from sptoc.simulation import simulate
 
     model = model_from_scenario(case.scenario(controllers[0]))
     optima = {m: solve_optimum(model, OPTIMUM_OF[m], n) for m in metrics}
-    horizon = max(30.0, 3.0 * max(o.tf for o in optima.values()))
+    horizon = max(min_horizon_s, 3.0 * max(o.tf for o in optima.values()))
     rows = []
     for ctrl in controllers:
         sc = case.scenario(ctrl)

@@ -7,7 +7,8 @@ TOC by (6), self-tuning on the measured speed when U differs from u0; a --step (
 step with each controller on the vehicle's model (3) (compiled path, no disturbance); the
 certified minimum 2 % adjusting time of the same plant (CasADi/IPOPT, as 'sptoc optimum
 --metric adjusting'); and the gap table. A controller is refused, with the reason, when the
-simulation's checks reject it on this vehicle or its step never keeps the 2 % band.
+simulation's checks reject it on this vehicle or its step never keeps the 2 % band; when
+every controller is refused, the command exits 2 with the reason (the JSON is still written).
 
 JSON keys: vehicle, speed_m_s, u0_m_s, self_tuning, step_deg, nomoto (the keys of 'sptoc
 nomoto'), scaling (per controller), optimum (metric, tf_s, switch_times_s, ipopt_status,
@@ -30,6 +31,7 @@ from sptoc.cli.common import (
     speed_m_s,
     write_json,
 )
+from sptoc.errors import InputError
 
 
 def add_arguments(p):
@@ -103,4 +105,6 @@ def run(args) -> int:
         )
     for f in res.failures:
         print(f"sptoc design: FAILED: {f}", file=sys.stderr)
+    if not res.accepted:
+        raise InputError(f"no controller can be designed for {res.vehicle}: {res.rows[0].refused}")
     return 0 if res.ok else 1
