@@ -113,7 +113,7 @@ def test_a_wl3_copy_at_another_speed(tmp_path):
 
 def test_refusals_carry_their_reasons(monkeypatch):
     """A controller the simulation rejects, and one that never settles, are refused."""
-    import sptoc.simulation
+    import sptoc.runsetup
 
     def rejecting(sc):
         if sc.controller == "rtoc":
@@ -130,7 +130,7 @@ def test_refusals_carry_their_reasons(monkeypatch):
         ]  # fmt: skip
         return rows, {"adjusting": _FakeOptimum()}
 
-    monkeypatch.setattr(sptoc.simulation, "build", rejecting)
+    monkeypatch.setattr(sptoc.runsetup, "build", rejecting)
     monkeypatch.setattr(design_mod, "run_case", run_case)
     res = design("wl3", n=N)
     by = {r.controller: r for r in res.rows}

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
-from sptoc.verify.gap import RATIO_TOL, Case, run_case
+from sptoc.verify.gap import CONTROLLERS, RATIO_TOL, Case, run_case
 from sptoc.verify.optimum import Optimum
 
 from sptoc import ops as O
@@ -37,7 +37,7 @@ from sptoc.errors import InputError
 from sptoc.laws import fuzzy as fuzzy_laws
 from sptoc.laws import nomoto as nomoto_laws
 from sptoc.nomoto import nomoto_params
-from sptoc.scenarios import CONTROLLER_NAMES
+from sptoc.scenarios import CASE1_VOLT
 from sptoc.units import deg
 from sptoc.vehicle import load_vehicle
 
@@ -139,20 +139,20 @@ def design(
     progress=None,
 ) -> VehicleDesign:
     """Every controller designed for ``vehicle`` at ``speed_m_s`` (default u0) and its gap."""
-    from sptoc.simulation import build
+    from sptoc.runsetup import build
 
     veh = load_vehicle(vehicle)
     u = veh.u0 if speed_m_s is None else veh.check_speed(speed_m_s, "the design speed")
     nomoto = nomoto_params(veh, u)
-    case = Case("wl3", 3.0, step_deg, vehicle=vehicle, speed_m_s=u, self_tuning=u != veh.u0)
+    case = Case("wl3", CASE1_VOLT, step_deg, vehicle=vehicle, speed_m_s=u, self_tuning=u != veh.u0)
     case.scenario().check()  # the run's own inputs (the step...): bad input, not a refusal
     refused, scaling = {}, {}
-    for name in CONTROLLER_NAMES:
+    for name in CONTROLLERS:
         try:
             scaling[name] = scaled(build(case.scenario(name)).controller, u)
         except InputError as exc:
             refused[name] = str(exc)
-    accepted = [c for c in CONTROLLER_NAMES if c not in refused]
+    accepted = [c for c in CONTROLLERS if c not in refused]
     gap, optimum = {}, None
     if accepted:
         slowest = max(abs(nomoto[k]) for k in ("T_simplified", "T1", "T2"))
@@ -161,7 +161,7 @@ def design(
         )
         gap, optimum = {r["controller"]: r for r in rows}, optima["adjusting"]
     out, failures = [], []
-    for name in CONTROLLER_NAMES:
+    for name in CONTROLLERS:
         r = gap.get(name)
         if r is not None and r["controller_s"] is None:
             refused[name] = (

@@ -25,8 +25,8 @@ from dataclasses import dataclass
 from sptoc.controllers import Controller
 from sptoc.export.c import c_sources, prefix_of
 from sptoc.export.step import TracedStep, trace_step
+from sptoc.runsetup import build
 from sptoc.scenarios import Scenario
-from sptoc.simulation import build
 from sptoc.units import deg
 from sptoc.vehicle import Vehicle, load_vehicle
 
