@@ -25,8 +25,8 @@ def add_arguments(p):
     p.add_argument(
         "--controller",
         required=True,
-        metavar="{toc,rtoc,mc-adrc,sptoc}",
-        help="the controller to export",
+        metavar="NAME",
+        help="the controller to export (sptoc simulate --list names them)",
     )
     add_vehicle_arg(p)
     p.add_argument("--lang", required=True, choices=("c",), help="the output language")
