@@ -44,7 +44,5 @@ def test_every_note_is_read_by_the_build():
     build.sections()
     for name in build.MODULES:
         mod = importlib.import_module(f"sptoc.derivations.{name}")
-        if not hasattr(mod, "NOTES"):
-            continue
         assert mod.NOTES.path == NOTES_DIR / f"{name}.md"
         assert mod.NOTES.unused() == set(), name
