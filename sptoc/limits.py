@@ -147,6 +147,13 @@ LIMITS: dict[str, Range] = {
     ),
     "jobs": Range(1, 64, "processes", "worker processes", integer=True),
     "repeats": Range(1, 100, "runs", "repetitions of a timed run", integer=True),
+    "runs": Range(
+        1,
+        100_000_000,
+        "runs",
+        "random draws of a sweep (more than 1e6 runs need --yes: about 4 h on 2 cores)",
+        integer=True,
+    ),
 }
 
 #: Scenario field -> its range in :data:`LIMITS` (used by ``Scenario.check``; ``None`` allowed

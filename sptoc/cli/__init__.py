@@ -23,6 +23,7 @@ COMMANDS = {
     "vehicles": "the bundled vehicle library: conventions, Nomoto parameters, coefficient sources",
     "simulate": "simulate one closed-loop run (a named paper scenario or plant/controller options)",
     "optimum": "solve the true minimum-time heading change (CasADi/IPOPT) with its PMP certificate",
+    "sweep": "many runs over a grid or random draws of scenario fields (local pool or Dask)",
     "verify": "optimality gap of every controller against the optimum, with pass/fail checks",
     "reproduce": "regenerate the paper's figures and tables beside the paper's numbers",
     "bench": "steps per second of the reference and the compiled closed-loop paths",

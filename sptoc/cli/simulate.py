@@ -42,12 +42,31 @@ PROGRESS_SAMPLES = 50_000
 
 
 def add_arguments(p):
-    p.add_argument("--scenario", metavar="NAME", help="a named paper scenario (see --list)")
+    add_run_arguments(p)
     p.add_argument(
         "--list",
         action="store_true",
         help="list the plants, the controllers and the named scenarios, and exit",
     )
+    add_json_arg(p)
+    outputs.add_argument(
+        p,
+        "--csv",
+        "csv",
+        "write the sampled signals as CSV (degrees); "
+        "a multi-run scenario writes FILE-1.csv, FILE-2.csv, ...",
+    )
+    outputs.add_argument(p, "--npz", "npz", "write the sampled signals as NPZ (SI units)")
+    outputs.add_argument(
+        p, "--plot", "plot", "plot heading, yaw rate, rudder and estimates", metavar="FILE.png"
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def add_run_arguments(p, path: str = "reference"):
+    """The options that describe a run (``--scenario`` and its overrides, ``--path``): also
+    the base of a sweep ('sptoc sweep')."""
+    p.add_argument("--scenario", metavar="NAME", help="a named paper scenario (see --list)")
     p.add_argument("--plant", metavar="NAME", help="plant model (default wl3; see --list)")
     p.add_argument("--controller", metavar="NAME", help="controller (default sptoc; see --list)")
     add_heading_args(p)
@@ -112,23 +131,10 @@ def add_arguments(p):
     add_vehicle_arg(p)
     p.add_argument(
         "--path",
-        default="reference",
+        default=path,
         metavar="{reference,fast}",
-        help="simulation path (default reference)",
+        help=f"simulation path (default {path})",
     )
-    add_json_arg(p)
-    outputs.add_argument(
-        p,
-        "--csv",
-        "csv",
-        "write the sampled signals as CSV (degrees); "
-        "a multi-run scenario writes FILE-1.csv, FILE-2.csv, ...",
-    )
-    outputs.add_argument(p, "--npz", "npz", "write the sampled signals as NPZ (SI units)")
-    outputs.add_argument(
-        p, "--plot", "plot", "plot heading, yaw rate, rudder and estimates", metavar="FILE.png"
-    )
-    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
 def add_heading_args(p):

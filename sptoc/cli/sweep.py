@@ -1,0 +1,140 @@
+"""Run many closed-loop runs: a base run (--scenario NAME and any 'sptoc simulate' option; a
+multi-run scenario gives its first run) over a grid (--grid FIELD=V1,V2,...; repeatable; the
+product is run) and/or random draws (--random FIELD=uniform:LO:HI; repeatable; --n draws from
+--seed; every grid point runs the same draws), or a TOML spec (--spec FILE).
+
+FIELD is a field of a scenario (step_deg, volt, speed_m_s, b_scale, T_scale, disturbance,
+dist_t, dist_deg, rudder_rate_max_deg_s, controller, plant, duration, ...) or readings.NAME.
+--out DIR writes DIR/runs.json ({"spec": ..., "runs": [...]}: one row per run, its varied inputs
+and its metrics, "undefined" naming why a metric is null) and DIR/runs.csv (the same rows),
+atomically after each batch; run again with the same spec and --out, a killed sweep goes on
+where it stopped. Runs on --jobs local processes, or on the Dask cluster at --scheduler ADDRESS
+(pip install 'sptoc[cluster]'). Progress and ETA on stderr."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+from sptoc.cli import outputs
+from sptoc.cli.common import dumps, ranged
+from sptoc.cli.simulate import add_run_arguments, scenario_from_args
+from sptoc.errors import InputError
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer seed") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: the seed must be >= 0")
+    return value
+
+
+def add_arguments(p):
+    add_run_arguments(p, path="fast")
+    p.add_argument(
+        "--grid", action="append", default=[], metavar="FIELD=V1,V2,...", help="a grid axis"
+    )
+    p.add_argument(
+        "--random",
+        action="append",
+        default=[],
+        metavar="FIELD=uniform:LO:HI",
+        help="a field drawn at random (--n draws)",
+    )
+    p.add_argument("--n", type=ranged("runs"), default=1, metavar="N", help="random draws")
+    p.add_argument("--seed", type=_seed, default=0, metavar="S", help="seed of the draws")
+    p.add_argument("--spec", metavar="FILE", help="the sweep as a TOML file (see the docs)")
+    p.add_argument("--out", required=True, metavar="DIR", help="folder of runs.json, runs.csv")
+    p.add_argument("--jobs", type=ranged("jobs"), default=1, metavar="N", help="processes")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (tcp://host:8786)")
+    p.add_argument("--keep-trajectories", action="store_true", help="rows carry their signals")
+    p.add_argument("--yes", action="store_true", help=f"allow more than {1_000_000:,} runs")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+
+
+def _pairs(items: list[str], option: str) -> list[tuple[str, str]]:
+    out = []
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise InputError(f"{option} {item!r}: expected FIELD=VALUE")
+        out.append((key.strip(), value))
+    return out
+
+
+def spec_from_args(args):
+    from sptoc.sweep import SweepSpec, Uniform, parse_value, spec_from_toml
+
+    if args.spec:
+        if args.grid or args.random:
+            raise InputError("--spec FILE holds the grid and the draws: give no --grid/--random")
+        return spec_from_toml(args.spec, path=args.path, keep_trajectories=args.keep_trajectories)
+    grid = []
+    for name, text in _pairs(args.grid, "--grid"):
+        values = [v for v in text.split(",") if v.strip()]
+        if not values:
+            raise InputError(f"--grid {name}=: empty list of values; give V1,V2,...")
+        grid.append((name, tuple(parse_value(name, v) for v in values)))
+    rand = tuple(Uniform.parse(k, v) for k, v in _pairs(args.random, "--random"))
+    base = scenario_from_args(args).with_(sweep=())
+    return SweepSpec(base, tuple(grid), rand, args.n, args.seed, args.path, args.keep_trajectories)
+
+
+def _progress(quiet: bool, start: float, skipped: int):
+    def report(rows, n_done, n_total):
+        if quiet:
+            return
+        ran = n_done - skipped
+        rate = ran / max(time.perf_counter() - start, 1e-9)
+        eta = (n_total - n_done) / rate if rate > 0 else float("inf")
+        print(
+            f"sptoc sweep: {n_done}/{n_total} runs, {rate * 60:,.0f} runs/min, ETA {eta:.0f} s",
+            file=sys.stderr,
+        )
+
+    return report
+
+
+def run(args) -> int:
+    from sptoc.executor import open_executor
+    from sptoc.simulation import PATHS, build
+    from sptoc.sweep import load_rows, run_sweep, tasks, to_csv
+
+    if args.path not in PATHS:
+        raise InputError(f"unknown --path {args.path!r}; choose one of: {', '.join(PATHS)}")
+    out = outputs.output_dir(args.out, "--out")
+    spec = spec_from_args(args).check(yes=args.yes)
+    todo = tasks(spec)  # every run's scenario checked before any work
+    build(todo[0].scenario)  # and the plant-dependent checks of the first
+    done = load_rows(out / "runs.json", spec)
+    out.mkdir(parents=True, exist_ok=True)
+
+    def write(rows, n_done, n_total):
+        doc = {"spec": spec.to_dict(), "runs": rows}
+        with outputs.atomic(out / "runs.json") as tmp:
+            tmp.write_text(dumps(doc), encoding="utf-8")
+        with outputs.atomic(out / "runs.csv") as tmp:
+            tmp.write_text(to_csv(rows), encoding="utf-8")
+        say(rows, n_done, n_total)
+
+    say = _progress(args.quiet, time.perf_counter(), len(done))
+    if done and not args.quiet:
+        print(f"sptoc sweep: resuming, {len(done)} of {len(todo)} runs done", file=sys.stderr)
+    with open_executor(args.jobs, args.scheduler) as ex:
+        rows = run_sweep(spec, ex, done, write)
+    if len(done) == len(todo):
+        write(rows, len(rows), len(rows))
+    undefined = sum(1 for r in rows if r["adjusting_time_s"] is None)
+    if undefined:
+        print(
+            f"sptoc sweep: {undefined} of {len(rows)} runs have no adjusting time (null in "
+            "runs.json, the reason under 'undefined'): they never settle in their run; "
+            "lengthen --duration",
+            file=sys.stderr,
+        )
+    print(f"wrote {out / 'runs.json'} and {out / 'runs.csv'} ({len(rows)} runs)", file=sys.stderr)
+    return 0

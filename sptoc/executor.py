@@ -1,0 +1,102 @@
+"""Run many independent tasks: a pure function over small specs, on a local pool or on Dask.
+
+The contract (the sweeps of :mod:`sptoc.sweep` use it; any study of many cells can):
+
+- a **task** is a small picklable value (a frozen dataclass: a scenario and what to vary), and
+  the work is a **pure function** ``fn(task) -> row`` defined at module level (so that it pickles
+  by name), whose row is small (numbers and short strings: no trajectories unless asked for).
+  The same task gives the same row on any worker: no global state, no clock, no random numbers
+  drawn inside (draw them when the tasks are made);
+- an **executor** maps ``fn`` over a list of tasks and returns the rows in the tasks' order::
+
+      from sptoc.executor import open_executor
+
+      with open_executor(jobs=2) as ex:              # local process pool (jobs=1: this process)
+          rows = ex.map(fn, tasks)
+      with open_executor(scheduler="tcp://host:8786") as ex:   # an existing Dask cluster
+          rows = ex.map(fn, tasks)
+
+  ``map`` may be called many times on one executor (a sweep calls it once per batch, writing its
+  results after each): the workers and what they have cached stay. A worker keeps the compiled
+  closed loop of each program structure it met (:func:`sptoc.fastpath.compiled`'s process
+  cache), so a sweep builds once per structure per worker, not once per run.
+
+Local: :class:`concurrent.futures.ProcessPoolExecutor` with ``jobs`` processes (the chunks are
+sized so that each worker gets a few per call). Dask: ``distributed.Client(address)`` of the
+optional extra ``sptoc[cluster]``, ``client.map`` then ``client.gather``: Dask schedules, retries
+and balances; nothing scheduler-like is written here. An address that does not answer within
+:data:`CONNECT_TIMEOUT_S` is an :class:`~sptoc.errors.InputError`.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor
+
+from sptoc.errors import InputError
+
+#: Seconds to wait for a Dask scheduler to answer before the address is refused.
+CONNECT_TIMEOUT_S = 5
+#: Chunks per worker and call of a local pool (fewer: less pickling; more: better balance).
+CHUNKS_PER_WORKER = 4
+
+
+class LocalExecutor:
+    """``jobs`` local processes (``jobs == 1``: the calling process, no pool)."""
+
+    def __init__(self, jobs: int = 1):
+        self.workers = jobs
+        self._pool = ProcessPoolExecutor(jobs) if jobs > 1 else None
+
+    def map(self, fn: Callable, tasks: Sequence) -> list:
+        if self._pool is None:
+            return [fn(t) for t in tasks]
+        chunk = max(1, len(tasks) // (self.workers * CHUNKS_PER_WORKER))
+        return list(self._pool.map(fn, tasks, chunksize=chunk))
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(cancel_futures=True)
+
+
+class DaskExecutor:
+    """The tasks on an existing Dask cluster (``distributed.Client(address)``)."""
+
+    def __init__(self, address):
+        try:
+            from distributed import Client
+        except ImportError:
+            raise InputError(
+                "--scheduler needs dask.distributed: pip install 'sptoc[cluster]'"
+            ) from None
+        try:
+            self._client = Client(address, timeout=f"{CONNECT_TIMEOUT_S}s")
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise InputError(
+                f"--scheduler {address}: no Dask scheduler answers there ({exc}); start one "
+                "('dask scheduler' and 'dask worker ADDRESS') or fix the address"
+            ) from None
+        self.workers = max(1, sum(self._client.nthreads().values()))
+
+    def map(self, fn: Callable, tasks: Sequence) -> list:
+        # pure=False: a task given twice is run twice (its rows are equal anyway, and the keys
+        # stay unique without hashing every task)
+        return self._client.gather(self._client.map(fn, list(tasks), pure=False))
+
+    def close(self) -> None:
+        self._client.close()
+
+
+@contextlib.contextmanager
+def open_executor(jobs: int = 1, scheduler=None) -> Iterator[LocalExecutor | DaskExecutor]:
+    """A local pool of ``jobs`` processes, or the Dask cluster at ``scheduler`` (an address or
+    a ``distributed`` cluster object such as ``LocalCluster``); closed on exit."""
+    ex = LocalExecutor(jobs) if scheduler is None else DaskExecutor(scheduler)
+    try:
+        yield ex
+    finally:
+        ex.close()
+
+
+__all__ = ["CONNECT_TIMEOUT_S", "DaskExecutor", "LocalExecutor", "open_executor"]

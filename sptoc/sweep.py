@@ -1,0 +1,369 @@
+"""Sweeps: many runs of one base scenario over a grid and/or random draws of its fields.
+
+A :class:`SweepSpec` is a base :class:`~sptoc.scenarios.Scenario` (a named scenario's first
+run, with any overrides), a grid (``field -> values``; the runs are their product) and random
+draws (``field -> uniform(lo, hi)``, ``n`` of them from ``numpy.random.default_rng(seed)``).
+With both, every grid point runs the same ``n`` draws (common random numbers: two controllers
+of a grid meet the same steps and model errors). :func:`tasks` expands a spec into
+:class:`Task` values (in a fixed order: grid points in the order given, the last field fastest,
+then the draws), :func:`run_task` runs one into a :class:`Row` (its varied inputs and its
+metrics, no trajectory unless ``keep_trajectories``), and :func:`run_sweep` runs them all on an
+executor of :mod:`sptoc.executor` (a local process pool, or Dask). The same spec gives the same
+rows, whatever the executor.
+
+Fields: every field of :class:`~sptoc.scenarios.Scenario` but its bookkeeping (name, label,
+description, sweep), parsed by the field's own type (so a field added to Scenario can be swept
+at once), and ``readings.NAME`` for each reading of :mod:`sptoc.readings`. Random draws are for
+float fields. A spec file (TOML) says the same as the command line::
+
+    scenario = "sptoc-3v"             # the base (its first run)
+    n = 1000                          # draws
+    seed = 1
+    [base]                            # overrides of the base's fields
+    duration = 130.0
+    [grid]
+    controller = ["sptoc", "mc-adrc"]
+    [random]
+    step_deg = "uniform:5:90"
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import tomllib
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+
+import numpy as np
+
+from sptoc.errors import InputError
+from sptoc.readings import CHOICES, Readings
+from sptoc.scenarios import Scenario, get_scenario
+
+#: Scenario fields that are bookkeeping, not inputs of a run.
+_NOT_SWEPT = ("name", "label", "description", "sweep", "readings")
+#: Prefix of a reading's field name.
+READING = "readings."
+#: Above this many runs a sweep needs ``yes=True`` (``--yes``).
+MAX_RUNS_UNASKED = 1_000_000
+#: The metrics of a row (those of :meth:`sptoc.results.Result.metrics`, degrees and seconds).
+METRICS = (
+    "adjusting_time_s",
+    "overshoot_deg",
+    "first_reversal_s",
+    "first_reversal_psi_e_deg",
+    "first_reversal_r_deg_s",
+    "settle_to_rest_s",
+    "rudder_effort",
+    "rudder_reversals",
+    "disturbance_peak_deg",
+)
+
+
+def _kinds() -> dict[str, str]:
+    """Sweepable field -> its type as annotated (``float``, ``float | None``, ``bool``, ...)."""
+    out = {f.name: str(f.type) for f in fields(Scenario) if f.name not in _NOT_SWEPT}
+    out.update({READING + f.name: "reading" for f in fields(Readings)})
+    return out
+
+
+FIELDS = _kinds()
+
+
+def _kind(name: str) -> str:
+    if name not in FIELDS:
+        raise InputError(
+            f"unknown sweep field {name!r}; choose one of: {', '.join(sorted(FIELDS))}"
+        )
+    return FIELDS[name]
+
+
+def parse_value(name: str, value):
+    """``value`` (text from the command line, or a TOML value) as field ``name`` takes it."""
+    kind = _kind(name)
+    text = value.strip() if isinstance(value, str) else None
+    try:
+        if kind == "reading":
+            key = name.removeprefix(READING)
+            if value not in CHOICES[key]:
+                raise ValueError(f"choose one of {', '.join(CHOICES[key])}")
+            return value
+        if kind.endswith("| None") and text is not None and text.lower() == "none":
+            return None
+        if kind.startswith("bool"):
+            if isinstance(value, bool):
+                return value
+            if text is not None and text.lower() in ("true", "false", "yes", "no", "1", "0"):
+                return text.lower() in ("true", "yes", "1")
+            raise ValueError("expected true or false")
+        if kind.startswith("int"):
+            if isinstance(value, bool) or not float(value).is_integer():
+                raise ValueError("expected an integer")
+            return int(float(value))
+        if kind.startswith("float"):
+            if isinstance(value, bool):
+                raise ValueError("expected a number")
+            x = float(value)
+            if not math.isfinite(x):
+                raise ValueError("expected a finite number")
+            return x
+        return str(value)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"sweep field {name} = {value!r}: {exc}") from None
+
+
+@dataclass(frozen=True)
+class Uniform:
+    """A field drawn uniformly in [lo, hi)."""
+
+    field: str
+    lo: float
+    hi: float
+
+    @classmethod
+    def parse(cls, name: str, text: str) -> Uniform:
+        """``uniform:LO:HI`` for float field ``name``."""
+        if not _kind(name).startswith("float"):
+            raise InputError(f"--random {name}: only number fields are drawn, {name} is not one")
+        kind, *bounds = str(text).split(":")
+        if kind != "uniform" or len(bounds) != 2:
+            raise InputError(f"--random {name}={text!r}: expected uniform:LO:HI")
+        lo, hi = (parse_value(name, b) for b in bounds)
+        if not lo < hi:
+            raise InputError(f"--random {name}={text!r}: empty range (need LO < HI)")
+        return cls(name, lo, hi)
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    base: Scenario
+    grid: tuple[tuple[str, tuple], ...] = ()  # (field, values), the product is run
+    random: tuple[Uniform, ...] = ()
+    n: int = 1  # draws (with ``random``)
+    seed: int = 0
+    path: str = "fast"  # simulation path of every run (sptoc.simulation.PATHS)
+    keep_trajectories: bool = False
+
+    @property
+    def count(self) -> int:
+        return math.prod(len(v) for _, v in self.grid) * (self.n if self.random else 1)
+
+    def check(self, yes: bool = False) -> SweepSpec:
+        """Raise InputError on an unknown field, an empty grid, a bad count or seed."""
+        for name, values in self.grid:
+            _kind(name)
+            if not values:
+                raise InputError(f"--grid {name}: empty list of values")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise InputError(f"seed must be a non-negative integer, got {self.seed!r}")
+        if isinstance(self.n, bool) or not isinstance(self.n, int) or self.n < 1:
+            raise InputError(f"n must be a positive integer, got {self.n!r}")
+        if self.count > MAX_RUNS_UNASKED and not yes:
+            raise InputError(
+                f"the sweep has {self.count:,} runs, more than {MAX_RUNS_UNASKED:,}: "
+                "give --yes to run it anyway"
+            )
+        return self
+
+    def to_dict(self) -> dict:
+        """JSON-ready: what identifies the sweep (a resumed sweep must match it)."""
+        return {
+            "base": self.base.to_dict(),
+            "grid": {k: list(v) for k, v in self.grid},
+            "random": {u.field: f"uniform:{u.lo!r}:{u.hi!r}" for u in self.random},
+            "n": self.n,
+            "seed": self.seed,
+            "path": self.path,
+            "keep_trajectories": self.keep_trajectories,
+        }
+
+
+@dataclass(frozen=True)
+class Task:
+    """One run of a sweep: its index, its varied inputs, the scenario they make."""
+
+    index: int
+    inputs: tuple[tuple[str, object], ...]
+    scenario: Scenario
+    path: str = "fast"
+    keep_trajectory: bool = False
+
+
+@dataclass(frozen=True)
+class Row:
+    """One run's result: its varied inputs, its metrics, why a metric is undefined."""
+
+    index: int
+    inputs: dict
+    metrics: dict
+    undefined: dict = field(default_factory=dict)
+    trajectory: dict | None = None  # report columns (degrees), only when asked for
+
+    def to_dict(self) -> dict:
+        out = {"run": self.index, **self.inputs, **self.metrics, "undefined": self.undefined}
+        if self.trajectory is not None:
+            out["trajectory"] = self.trajectory
+        return out
+
+
+def with_fields(base: Scenario, values: dict) -> Scenario:
+    """``base`` with the fields of ``values`` (``readings.NAME`` too) replaced."""
+    plain = {k: v for k, v in values.items() if not k.startswith(READING)}
+    reads = {k.removeprefix(READING): v for k, v in values.items() if k.startswith(READING)}
+    if reads:
+        plain["readings"] = base.readings.with_(**reads)
+    return base.with_(**plain)
+
+
+def tasks(spec: SweepSpec) -> list[Task]:
+    """The runs of a spec, in order, each scenario checked (InputError names the run)."""
+    names = [k for k, _ in spec.grid]
+    points = [()]
+    for _, values in spec.grid:
+        points = [p + (v,) for p in points for v in values]
+    draws: np.ndarray = np.empty((1, 0))
+    if spec.random:
+        rng = np.random.default_rng(spec.seed)
+        lo = np.array([u.lo for u in spec.random])
+        hi = np.array([u.hi for u in spec.random])
+        draws = lo + (hi - lo) * rng.random((spec.n, len(spec.random)))
+    out = []
+    for point in points:
+        for draw in draws:
+            inputs = {**dict(zip(names, point, strict=True))}
+            inputs.update({u.field: float(x) for u, x in zip(spec.random, draw, strict=True)})
+            i = len(out)
+            try:
+                sc = with_fields(spec.base, inputs).with_(label=f"run {i}").check()
+            except InputError as exc:
+                raise InputError(f"sweep run {i} ({_text(inputs)}): {exc}") from None
+            out.append(Task(i, tuple(inputs.items()), sc, spec.path, spec.keep_trajectories))
+    return out
+
+
+def _text(inputs: dict) -> str:
+    return ", ".join(f"{k}={v}" for k, v in inputs.items()) or "the base"
+
+
+def run_task(task: Task) -> Row:
+    """Simulate one task: its Row (metrics of :meth:`sptoc.results.Result.metrics`)."""
+    from sptoc.simulation import simulate
+
+    res = simulate(task.scenario, task.path)
+    m = res.metrics()
+    undefined = m.pop("undefined")
+    traj = None
+    if task.keep_trajectory:
+        traj = {k: np.asarray(v).tolist() for k, v in res.columns().items()}
+    return Row(task.index, dict(task.inputs), {k: m[k] for k in METRICS}, undefined, traj)
+
+
+def run_sweep(spec: SweepSpec, executor=None, done: dict | None = None, on_batch=None) -> list:
+    """The rows (dicts, in run order) of every run of ``spec``.
+
+    ``executor``: one of :mod:`sptoc.executor` (default: this process). ``done``: rows already
+    computed, by run index (a resumed sweep: they are not run again). ``on_batch(rows, n_done,
+    n_total)``: called after each batch with every row so far (the CLI writes them, atomically).
+    """
+    from sptoc.executor import LocalExecutor
+
+    spec.check(yes=True)
+    todo = tasks(spec)
+    rows = dict(done or {})
+    pending = [t for t in todo if t.index not in rows]
+    ex = executor if executor is not None else LocalExecutor(1)
+    size = batch_size(len(pending), ex.workers)
+    for start in range(0, len(pending), size):
+        for row in ex.map(run_task, pending[start : start + size]):
+            rows[row.index] = row.to_dict()
+        if on_batch is not None:
+            on_batch([rows[k] for k in sorted(rows)], len(rows), len(todo))
+    return [rows[t.index] for t in todo]
+
+
+def batch_size(pending: int, workers: int) -> int:
+    """Runs per batch (results are written after each): at least 8 per worker, and at most 50
+    batches in a sweep (each batch rewrites the whole result file)."""
+    return max(8 * workers, -(-pending // 50), 1)
+
+
+def to_csv(rows: list[dict]) -> str:
+    """The rows as CSV: one column per input and metric (empty: undefined), ``undefined``
+    naming the undefined metrics (``;``-separated); trajectories are left out."""
+    cols: list[str] = []
+    for r in rows:
+        cols += [k for k in r if k not in cols and k != "trajectory"]
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(cols)
+    for r in rows:
+        w.writerow(_cell(r.get(k)) for k in cols)
+    return buf.getvalue()
+
+
+def _cell(v) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, dict):
+        return ";".join(v)
+    if isinstance(v, float):
+        return repr(v)
+    return str(v)
+
+
+def spec_from_toml(path: Path, **overrides) -> SweepSpec:
+    """A spec file (see the module doc); ``overrides`` (path, keep_trajectories) win."""
+    try:
+        doc = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, tomllib.TOMLDecodeError) as exc:
+        raise InputError(f"--spec {path}: cannot read it as TOML ({exc})") from None
+    unknown = sorted(set(doc) - {"scenario", "base", "grid", "random", "n", "seed"})
+    if unknown:
+        raise InputError(f"--spec {path}: unknown key {unknown[0]!r}")
+    base = get_scenario(doc.get("scenario", "sptoc-3v")).with_(sweep=())
+    base = with_fields(base, {k: parse_value(k, v) for k, v in doc.get("base", {}).items()})
+    grid = []
+    for k, v in doc.get("grid", {}).items():
+        if not isinstance(v, list):
+            raise InputError(f"--spec {path}: grid.{k} must be a list of values")
+        grid.append((k, tuple(parse_value(k, x) for x in v)))
+    rand = tuple(Uniform.parse(k, v) for k, v in doc.get("random", {}).items())
+    return SweepSpec(base, tuple(grid), rand, doc.get("n", 1), doc.get("seed", 0), **overrides)
+
+
+def load_rows(path: Path, spec: SweepSpec) -> dict:
+    """The finished rows of an earlier run of the same ``spec`` in ``path`` (runs.json), by
+    run index; {} if there is none. InputError if it holds another sweep."""
+    import json
+
+    if not path.exists():
+        return {}
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{path}: not a sweep's runs.json ({exc}); remove it") from None
+    if doc.get("spec") != spec.to_dict():
+        raise InputError(
+            f"{path} holds another sweep (its spec differs); choose another --out or remove it"
+        )
+    return {r["run"]: r for r in doc.get("runs", [])}
+
+
+__all__ = [
+    "FIELDS",
+    "METRICS",
+    "Row",
+    "SweepSpec",
+    "Task",
+    "Uniform",
+    "load_rows",
+    "parse_value",
+    "run_sweep",
+    "run_task",
+    "spec_from_toml",
+    "tasks",
+    "to_csv",
+    "with_fields",
+]
