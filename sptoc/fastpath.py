@@ -136,6 +136,84 @@ def trace(su: Setup) -> Traced:
     return Traced(step, np.asarray(par.values, dtype=float), z_init, key)
 
 
+def _token(value):
+    """What of ``value`` the traced program depends on, as a hashable value: every number that
+    is not lifted (it is a constant of the code), every type, name and length. Floats of the
+    lifted objects are left out (they are parameters): :func:`structure` walks them."""
+    if isinstance(value, (bool, int, str, bytes, type(None))):
+        return value
+    if isinstance(value, float):
+        return ("float", value.hex())
+    if isinstance(value, (tuple, list)):
+        return (type(value).__name__, tuple(_token(v) for v in value))
+    if isinstance(value, dict):
+        return ("dict", tuple((_token(k), _token(v)) for k, v in value.items()))
+    if isinstance(value, np.ndarray):
+        return ("array", value.shape, value.dtype.str, hashlib.sha256(value.tobytes()).hexdigest())
+    if callable(value) and hasattr(value, "__qualname__"):
+        cells = tuple(_token(c.cell_contents) for c in getattr(value, "__closure__", None) or ())
+        return ("fn", value.__module__, value.__qualname__, cells)
+    if hasattr(value, "__dict__"):
+        return (type(value).__qualname__, _token(vars(value)))
+    return ("id", id(value))  # unknown: never shared (a miss, never a wrong hit)
+
+
+def _walk(value, values: list) -> object:
+    """The skeleton of ``value`` as :meth:`_Params.lift` sees it, its lifted floats appended
+    to ``values`` in the order the trace lifts them."""
+    if isinstance(value, float):
+        values.append(value)
+        return "p"
+    if isinstance(value, tuple) and value and all(isinstance(v, float) for v in value):
+        values.extend(value)
+        return ("p", len(value))
+    if isinstance(value, LIFTED_TYPES):
+        return (
+            type(value).__qualname__,
+            tuple((n, _walk(a, values)) for n, a in vars(value).items()),
+        )
+    return _token(value)
+
+
+def structure(su: Setup) -> tuple[tuple, list[float]]:
+    """A Setup's program structure (equal structures trace to the same sample) and its
+    parameter values p, without tracing: what :func:`trace` lifts, in its order."""
+    values: list[float] = []
+    key = (
+        _walk(su.plant, values),
+        _walk(su.controller, values),
+        su.substeps,
+        su.rate_step is None,
+        len(su.plant.initial_state(su.psi0, su.r0)),
+        len(su.controller.initial_state(su.psi0)),
+    )
+    k_dist = su.n + 1 if su.k_dist is None else su.k_dist
+    values += [float(v) for v in (su.k_step, k_dist, su.psi0, su.psi_target, su.dist_r, su.ts)]
+    if su.rate_step is not None:
+        values.append(float(su.rate_step))
+    return key, values
+
+
+#: structure -> the traced sample of the first Setup that had it (a sweep traces once)
+_TRACES: dict[tuple, Traced] = {}
+
+
+def traced(su: Setup) -> Traced:
+    """:func:`trace` of ``su``, from the cache of traces by :func:`structure`: the cached
+    sample with this Setup's parameters and initial state."""
+    key, values = structure(su)
+    hit = _TRACES.get(key)
+    if hit is None:
+        hit = _TRACES[key] = trace(su)
+    p = np.asarray(values, dtype=float)
+    if p.size != hit.p.size:  # the structure would have been wrong: a bug, not an input
+        raise RuntimeError(f"structure of {su.scenario.name}: {p.size} != {hit.p.size} parameters")
+    x0 = su.plant.initial_state(su.psi0, su.r0)
+    c0 = su.controller.initial_state(su.psi0)
+    z0 = np.array([*x0, *c0, 0.0, su.psi0, 0.0], dtype=float)
+    return Traced(hit.step, p, z0, hit.key)
+
+
 def compiler() -> str | None:
     """The system C compiler used for the JIT (``cc`` or ``gcc`` on PATH), or None."""
     return shutil.which("cc") or shutil.which("gcc")
@@ -219,7 +297,7 @@ def rollout(tr: Traced, fn: Compiled, n1: int, progress=None) -> np.ndarray:
 def run_fast(su: Setup, progress=None, jit: bool = True) -> Result:
     """A Setup run on the compiled path: the reference path's Result, with path="fast"."""
     start = time.perf_counter()
-    tr = trace(su)
+    tr = traced(su)
     log = np.ascontiguousarray(rollout(tr, compiled(tr, jit), su.n + 1, progress).T)
     rows = dict(zip(ROWS, log, strict=False))
     signals = {name: log[len(ROWS) + i] for i, name in enumerate(su.controller.signal_names)}

@@ -203,3 +203,34 @@ def test_bench_cli_reports_both_paths(capsys):
 def test_bench_rejects_bad_counts(capsys):
     assert main(["bench", "--steps", "10", "--json", "-"]) == 2
     assert "--steps: 10 samples is outside [1000, " in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "over",
+    [
+        {},
+        {"controller": "mc-adrc", "self_tuning": True, "volt": 5.0},
+        {"controller": "toc", "plant": "nomoto"},
+        {"controller": "rtoc", "rudder_rate_max_deg_s": 40.0},
+    ],
+)
+def test_structure_lists_the_traced_parameters(over):
+    # the cheap walk finds the very numbers the trace lifts, in its order
+    su = build(short("sptoc-3v", after=1.0).with_(**over))
+    assert fastpath.structure(su)[1] == list(fastpath.trace(su).p)
+
+
+def test_a_cached_trace_runs_other_numbers_as_a_fresh_trace(monkeypatch):
+    # a sweep traces once per structure: the second run reuses the first run's sample with
+    # its own parameters, and gets exactly what its own trace gives
+    monkeypatch.setattr(fastpath, "_TRACES", {})
+    base = short("sptoc-3v", after=1.0)
+    first, second = build(base), build(base.with_(volt=5.0, step_deg=-70.0, b_scale=0.8))
+    fastpath.run_fast(first)
+    assert fastpath.structure(first)[0] == fastpath.structure(second)[0]
+    assert len(fastpath._TRACES) == 1
+    fresh = fastpath.trace(second)
+    log = fastpath.rollout(fresh, fastpath.compiled(fresh), second.n + 1)
+    assert np.array_equal(fastpath.run_fast(second).psi, log[:, 0])
+    other = build(base.with_(readings=base.readings.with_(fuzzy_and="product")))
+    assert fastpath.structure(other)[0] != fastpath.structure(first)[0]
