@@ -48,7 +48,7 @@ from pathlib import Path
 import numpy as np
 
 from sptoc import ops as O
-from sptoc.lifting import Params
+from sptoc.lifting import LIFTED_TYPES, Params
 from sptoc.results import ROWS, Result
 from sptoc.runsetup import Setup, build
 from sptoc.sampling import sample, schedule
