@@ -18,7 +18,17 @@ from sptoc.derivations.codegen import render_module
 from sptoc.derivations.record import Section
 
 #: Derivation modules, in the order of the paper.
-MODULES = ("kinematics", "wl3_model", "nomoto", "toc", "rtoc", "observer", "scaling", "fuzzy")
+MODULES = (
+    "kinematics",
+    "wl3_model",
+    "nomoto",
+    "toc",
+    "rtoc",
+    "observer",
+    "scaling",
+    "fuzzy",
+    "rudder_rate",
+)
 
 DOC = "docs/derivations.md"
 

@@ -24,10 +24,11 @@ target c that reverses exactly at psi_e = b. The roots r* and c are the only num
 
 from __future__ import annotations
 
+import numpy as np
 from scipy.optimize import brentq
 from sptoc.verify.model import HeadingModel
 
-from sptoc.errors import InputError
+from sptoc.errors import InputError, SolverFailed
 from sptoc.ops import FLOAT
 
 
@@ -74,3 +75,82 @@ def _nomoto(model: HeadingModel) -> tuple[float, float]:
     if model.plant != "nomoto":
         raise InputError(f"the closed forms hold for the Nomoto plant only, not {model.plant!r}")
     return model.nomoto_KT
+
+
+#: The rudder-rate sequences of the rate-limited rest-to-rest manoeuvre on the Nomoto plant, in
+#: units of the rate limit R (0: the rudder held at the bound the ramp before it reached), with
+#: the starting durations of their ramps in units of min(tau, t_q): tau = delta_max / R, and t_q
+#: the quarter time of the rest-to-rest turn of the triple integrator d3 psi / dt3 = K R (ramps
+#: t_q, 2 t_q, t_q, psi_e0 = 2 K R t_q^3), the slow-rudder limit. The trapezoid, the one-sided
+#: ones, and the triangle of a rudder too slow to reach delta_max.
+TRAPEZOIDS = (
+    ((1, 0, -1, 0, 1), (1.0, 2.0, 1.0)),
+    ((1, 0, -1, 1), (1.0, 1.5, 0.5)),
+    ((1, -1, 0, 1), (0.5, 1.5, 1.0)),
+    ((1, -1, 1), (1.0, 2.0, 1.0)),
+)
+
+
+def rate_limited_rest(model: HeadingModel) -> tuple[list[float], float, tuple[int, ...]]:
+    """(arc junction times, t_f, rate sequence) of the rate-limited rest-to-rest optimum on the
+    Nomoto plant, by closed-form shooting in the arc durations: the state after each arc is the
+    generated ``nomoto_rate_arc``; the unknowns are the durations of the arcs of one of
+    :data:`TRAPEZOIDS`, the equations psi_e = r = delta = 0 at the end and delta = +-delta_max
+    where each hold starts, solved by least squares with the durations >= 0 (scipy). Its holds
+    start from the ideal bang-bang's arcs (``toc_times``) less 1.5 tau (the ramps centred half a
+    ramp after the jumps). The answer is the fastest sequence that solves its equations with the
+    rudder within +-delta_max. Independent of the OCP (no transcription, no IPOPT)."""
+    from scipy.optimize import least_squares
+
+    from sptoc.laws.rudder_rate import nomoto_rate_arc
+    from sptoc.laws.toc import toc_times
+
+    K, T = _nomoto(model)
+    dm, R, step = model.delta_max, model.rudder_rate, abs(model.step)
+    tau = dm / R
+    unit = min(tau, (step / (2.0 * K * R)) ** (1.0 / 3.0))
+    t_s, t_f = (float(v) for v in toc_times(FLOAT, step, K, T, dm))
+    holds = {1: max(t_s - 1.5 * tau, 0.1 * t_s), -1: max(t_f - t_s - 1.5 * tau, 0.1 * (t_f - t_s))}
+    best = None
+    for seq, ramps in TRAPEZOIDS:
+        held = [seq[k - 1] if rate == 0 else 0 for k, rate in enumerate(seq)]  # bound of a hold
+
+        def miss(d, seq=seq, held=held):
+            x, at_bound = (step, 0.0, 0.0), []
+            for rate, bound, dur in zip(seq, held, d, strict=True):
+                if bound:
+                    at_bound.append(x[2] / dm - bound)
+                x = nomoto_rate_arc(FLOAT, *x, rate * R, dur, K, T)
+            return np.array([x[0] / step, x[1] * T / step, x[2] / dm, *at_bound])
+
+        shares = iter(ramps)
+        start = [holds[b] if b else next(shares) * unit for b in held]
+        sol = least_squares(miss, start, bounds=(0.0, np.inf), xtol=1e-15, ftol=1e-15, gtol=1e-15)
+        corners = np.cumsum(sol.x)
+        rudder = np.cumsum([rate * R * d for rate, d in zip(seq, sol.x, strict=True)])
+        if np.max(np.abs(sol.fun)) > 1e-10 or np.max(np.abs(rudder)) > dm * (1 + 1e-9):
+            continue
+        if best is None or corners[-1] < best[1]:
+            best = ([float(c) for c in corners[:-1]], float(corners[-1]), seq)
+    if best is None:
+        raise SolverFailed("Shooting_Failed", "no trapezoid solves the rest-to-rest conditions")
+    return best
+
+
+def rate_limited_entry(model: HeadingModel) -> float:
+    """The time the rate-limited rudder, ramped from amidships to full (delta_max / R) and held,
+    takes to bring psi_e from the step to the band (Nomoto plant, generated ``nomoto_rate_arc``,
+    root by brentq): the minimum 2 % adjusting time when the vehicle can still keep the band
+    after it (case (A) of :func:`adjusting` with a rudder fast enough to brake in time)."""
+    from sptoc.laws.rudder_rate import nomoto_rate_arc
+
+    K, T = _nomoto(model)
+    dm, R, b, s = model.delta_max, model.rudder_rate, model.band, abs(model.step)
+    tau = dm / R
+
+    def excess(t):
+        x = nomoto_rate_arc(FLOAT, s, 0.0, 0.0, R, min(t, tau), K, T)
+        return nomoto_rate_arc(FLOAT, *x, 0.0, max(t - tau, 0.0), K, T)[0] - b
+
+    hi = tau + s / (K * dm) + 10 * T  # full rudder turns at K delta_max after a few T
+    return float(brentq(excess, 0.0, hi, xtol=1e-15, rtol=1e-15))

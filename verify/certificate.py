@@ -1,10 +1,12 @@
 """The Pontryagin certificate of a solved minimum-time problem.
 
-With H = c + lambda . f(x, delta) (c = 1 on the counted phases: min t_f is min integral of 1)
+With H = c + lambda . f(x, u) (c = 1 on the counted phases: min t_f is min integral of 1)
 the maximum principle for the free-final-time, autonomous problem says: the costate obeys
-lambda' = -dH/dx, the rudder minimises H over [-delta_max, delta_max] at every instant, and H
+lambda' = -dH/dx, the control minimises H over [-u_max, u_max] at every instant, and H
 is constant and equal to zero. The costates are the NLP multipliers (see
-:mod:`sptoc.verify.phases`).
+:mod:`sptoc.verify.phases`). The control u is the rudder delta, or on a rate-limited model
+(:func:`sptoc.verify.model.rate_limited`: the state augmented by delta) the rudder rate
+delta_dot, whose switching function sigma = dH/d delta_dot is the costate of delta.
 Each check is a number with a tolerance and a verdict:
 
 - ``hamiltonian_zero``: |mean H| on the counted phases. Stationarity of the NLP in each arc
@@ -15,17 +17,38 @@ Each check is a number with a tolerance and a verdict:
   interior arc the rudder is piecewise constant, which leaves O(h^2). Tolerance
   100 (h/t_f)^2 max(1, |lambda.f|) with h the largest step, i.e. well above the O(h^2) bound.
 - ``switching_sign`` (12): fraction of bang intervals away from the switches on which
-  sign(rudder) = -sign(sigma), sigma = lambda . df/d delta (= lambda2 K/T on Nomoto). It must be
-  1 (tolerance 0 on the shortfall).
-- ``switching_function_at_switches``: |sigma| at each sharp switch over max |sigma|: sigma
-  vanishes where the rudder reverses. Tolerance 1e-4 (fourth-order costates, IPOPT 1e-10).
-- ``minimum_principle`` (interior arcs only): max |rudder - argmin H| / delta_max at the
+  sign(u) = -sign(sigma), sigma = lambda . df/du (= lambda2 K/T on Nomoto; the costate of delta
+  with a rate-limited rudder). It must be 1 (tolerance 0 on the shortfall).
+- ``switching_function_at_switches``: |sigma| at each sharp switch over max |sigma| (away from
+  bound arcs): sigma vanishes where the control switches (the rudder reverses; with a
+  rate-limited rudder also where it reaches or leaves +-delta_max, H being continuous there).
+  Tolerance 1e-4 (fourth-order costates, IPOPT 1e-10).
+- ``minimum_principle`` (interior arcs only): max |u - argmin H| / u_max at the
   interval midpoints, argmin over a fine grid refined by a parabola. O(h^2); tolerance 1e-2.
-- ``n_switches``: the number of rudder reversals against Feldbaum's bound n - 1 for an n-th
-  order linear plant with real poles (n: heading, yaw rate and sway when present).
+- ``n_switches``: the number of control reversals against Feldbaum's bound n - 1 for an n-th
+  order linear plant with real poles (n: heading, yaw rate and sway when present, and the
+  rudder when it is a state; the bound arcs of the state constraint do not count as reversals).
 - ``costates_11`` (Nomoto only): max |lambda - lambda_(11)| / max |lambda| with (C1, C2) fitted
-  by least squares to the multipliers, (11) evaluated by the generated ``toc.costates``.
-  Fourth-order costates; tolerance 1e-5.
+  by least squares to the multipliers of (psi_e, r), (11) evaluated by the generated
+  ``toc.costates`` (the rudder state and its constraint do not enter (10)). Fourth-order
+  costates; tolerance 1e-5.
+
+On a rate-limited model with arcs on which the rudder is held at a bound (the state constraint
+S = s delta - delta_max <= 0 active, s = +-1; first order: dS/dt = s delta_dot holds the
+control), the maximum principle with the constraint adjoined directly (H + eta S, eta >= 0)
+has, on the arc, delta_dot = 0 minimising H, so the costate of delta vanishes there, and
+0 = d lambda_delta/dt = -lambda . df/d delta - s eta: the multiplier density is
+eta = -s lambda . df/d delta (the switching function of the ideal rudder, (12), must call for
+more rudder than the bound allows). The NLP (see :mod:`sptoc.verify.phases`) pins delta at the
+arc's first node and lets the costate of delta run free along the arc; its multiplier of the pin,
+nu, is the constraint's multiplier lumped over the arc, s nu = integral of eta dt:
+
+- ``state_constraint_sign``: fraction of the inner nodes of the bound arcs with eta > 0. Must
+  be 1. (At the arc's ends eta may vanish: where the counted phase of the adjusting time ends
+  on a bound arc the band takes over, lambda_r = 0 there.)
+- ``state_constraint_multiplier``: max over the bound arcs of |s nu - integral of eta dt| /
+  integral of eta dt (Simpson's rule on the arc's nodes, fourth order); fails also when s nu
+  <= 0 on any arc. Tolerance :data:`MULTIPLIER_TOL`.
 - ``integration``: max over states of |x_end(RK4 at 10x the substeps) - x_end| / scale: the
   transcription's integration error on the solution's own rudder. Tolerance 1e-6.
 """
@@ -40,6 +63,13 @@ from sptoc.verify.model import HeadingModel
 from sptoc.verify.phases import Trajectory
 
 from sptoc.ops import NUMPY
+
+#: Tolerance of ``state_constraint_multiplier``: both sides are multipliers, whose accuracy is
+#: IPOPT's tolerance on the scaled KKT system (1e-8 where a free control phase remains,
+#: :data:`sptoc.verify.phases.TOL_FREE`) times IPOPT's dual scaling (up to 100) and the
+#: multipliers' size (|nu| ~ 10 s/rad): measured 6e-7 on WL-3 (30 deg, 3 V, 10 deg/s,
+#: adjusting), 4e-9 on the Nomoto plant.
+MULTIPLIER_TOL = 1e-5
 
 
 @dataclass(frozen=True)
@@ -73,14 +103,20 @@ class Evaluated:
         self.H_of = ca.Function("H", [x, d, lam], [ca.dot(lam, f)])
         df_dd = ca.substitute(ca.jacobian(f, d), d, 0)
         sigma = ca.Function("sigma", [x, lam], [ca.dot(lam, df_dd)])
+        if model.rudder is not None:
+            df_dr = ca.jacobian(f, x)[:, model.rudder]
+            s = ca.sign(x[model.rudder])
+            self.eta_of = ca.Function("eta", [x, d, lam], [-s * ca.dot(lam, df_dr)])
         counted = np.array([traj.phases[p].counted for p in traj.phase_of], dtype=float)
         right = traj.x[:, 1:]
         self.lam_f = np.asarray(self.H_of.map(n)(right, traj.u, traj.lam)).ravel()
         self.H = counted + self.lam_f
         self.sigma = np.asarray(sigma.map(n)(right, traj.lam)).ravel()
         self.counted = counted.astype(bool)
-        dm = model.delta_max
-        self.bang = np.array([traj.phases[p].rudder is not None for p in traj.phase_of])
+        dm = model.u_max
+        self.fixed = np.array([traj.phases[p].control is not None for p in traj.phase_of])
+        self.hold = np.array([traj.phases[p].hold is not None for p in traj.phase_of])
+        self.bang = self.fixed & ~self.hold
         self.saturated = np.abs(traj.u) >= (1 - 1e-6) * dm
         # an interval next to a change of rudder (a switch, an arc junction) is "near a switch"
         change = np.flatnonzero(np.abs(np.diff(traj.u)) > 1e-3 * dm)
@@ -90,17 +126,16 @@ class Evaluated:
         self.away = ~near
 
     def switch_nodes(self) -> list[int]:
-        """Right-node indices (interval index) of the sharp switches: bang to opposite bang."""
+        """Right-node indices (interval index) of the sharp switches: between intervals of
+        different fixed controls (bang to opposite bang; bang to bound arc and back)."""
         u = self.traj.u
         return [
-            i
-            for i in range(len(u) - 1)
-            if self.bang[i] and self.bang[i + 1] and u[i] * u[i + 1] < 0
+            i for i in range(len(u) - 1) if self.fixed[i] and self.fixed[i + 1] and u[i] != u[i + 1]
         ]
 
     def argmin_H(self, mids_x: np.ndarray, mids_lam: np.ndarray, grid: int = 801) -> np.ndarray:
-        """argmin over [-delta_max, delta_max] of lambda . f at each column (grid + parabola)."""
-        dm = self.model.delta_max
+        """argmin over [-u_max, u_max] of lambda . f at each column (grid + parabola)."""
+        dm = self.model.u_max
         ds = np.linspace(-dm, dm, grid)
         out = []
         for xk, lk in zip(mids_x.T, mids_lam.T, strict=True):
@@ -150,13 +185,13 @@ def certify(model: HeadingModel, traj: Trajectory) -> dict[str, Check]:
     )
     sw = ev.switch_nodes()
     if sw:
-        smax = float(np.max(np.abs(ev.sigma[c])))
+        smax = float(np.max(np.abs(ev.sigma[c & ~ev.hold])))
         checks["switching_function_at_switches"] = _at_most(
             float(np.max(np.abs(ev.sigma[sw]))) / smax,
             1e-4,
             "|sigma| at the sharp switches / max |sigma|",
         )
-    interior = np.flatnonzero(~ev.bang & c)[1:]
+    interior = np.flatnonzero(~ev.fixed & c)[1:]
     if interior.size:
         x_mid = np.array(
             [
@@ -167,12 +202,14 @@ def certify(model: HeadingModel, traj: Trajectory) -> dict[str, Check]:
         lam_mid = (traj.lam[:, interior - 1] + traj.lam[:, interior]) / 2
         best = ev.argmin_H(x_mid, lam_mid)
         checks["minimum_principle"] = _at_most(
-            float(np.max(np.abs(traj.u[interior] - best))) / model.delta_max,
+            float(np.max(np.abs(traj.u[interior] - best))) / model.u_max,
             1e-2,
-            "max |delta - argmin H| / delta_max on the interior arcs (interval midpoints)",
+            "max |u - argmin H| / u_max on the interior arcs (interval midpoints)",
         )
+    if ev.hold.any():
+        checks.update(state_constraint(ev))
     order = len(model.rest) + 1
-    n_sw = n_switches(traj, model.delta_max)
+    n_sw = n_switches(traj, model.u_max)
     checks["n_switches"] = Check(
         float(n_sw),
         float(order - 1),
@@ -193,11 +230,52 @@ def certify(model: HeadingModel, traj: Trajectory) -> dict[str, Check]:
     return checks
 
 
-def n_switches(traj: Trajectory, delta_max: float) -> int:
-    """Rudder reversals on the counted phases: sign changes between saturated intervals."""
+def state_constraint(ev: Evaluated) -> dict[str, Check]:
+    """The two checks of the bound arcs (module docstring)."""
+    traj, model = ev.traj, ev.model
+    i = model.rudder
+    n = len(traj.u)
+    lam_nodes = np.hstack([traj.lam[:, :1], traj.lam])  # lambda at every node (x part continuous)
+    eta = np.asarray(ev.eta_of.map(n + 1)(traj.x, np.append(traj.u, 0.0), lam_nodes)).ravel()
+    right, mismatch, signs = [], [], []
+    first = np.concatenate([[0], np.cumsum([ph.intervals for ph in traj.phases])])
+    for p, ph in enumerate(traj.phases):
+        if ph.hold is None:
+            continue
+        nodes = np.arange(first[p], first[p + 1] + 1)
+        right.append(eta[nodes[1:-1]] > 0.0)
+        h = traj.durations[p] / ph.intervals
+        w = np.ones(nodes.size)
+        w[1:-1:2], w[2:-1:2] = 4.0, 2.0
+        integral = float(h / 3.0 * np.dot(w, eta[nodes])) if ph.intervals % 2 == 0 else np.nan
+        lumped = float(np.sign(ph.hold) * traj.nu[i, first[p]])
+        signs.append(lumped > 0.0)
+        mismatch.append(abs(lumped - integral) / abs(integral))
+    frac = float(np.mean(np.concatenate(right)))
+    worst = float(np.max(mismatch))
+    return {
+        "state_constraint_sign": Check(
+            frac,
+            0.0,
+            frac >= 1.0,
+            "fraction of the inner nodes of the delta = +-delta_max arcs with the multiplier "
+            "density eta = -sign(delta) lambda.df/ddelta > 0",
+        ),
+        "state_constraint_multiplier": Check(
+            worst,
+            MULTIPLIER_TOL,
+            bool(all(signs) and worst <= MULTIPLIER_TOL),
+            "max over the bound arcs of |s nu - integral eta dt| / integral eta dt (nu: the "
+            "NLP multiplier of the pin delta = s delta_max, s nu > 0 required)",
+        ),
+    }
+
+
+def n_switches(traj: Trajectory, u_max: float) -> int:
+    """Control reversals on the counted phases: sign changes between saturated intervals."""
     counted = np.array([traj.phases[p].counted for p in traj.phase_of])
     u = traj.u[counted]
-    s = np.sign(u[np.abs(u) >= 0.5 * delta_max])
+    s = np.sign(u[np.abs(u) >= 0.5 * u_max])
     return int(np.sum(s[1:] != s[:-1]))
 
 
@@ -211,7 +289,7 @@ def costate_fit(model: HeadingModel, traj: Trajectory) -> tuple[float, float, fl
 
     _, T = model.nomoto_KT
     counted = np.array([traj.phases[p].counted for p in traj.phase_of])
-    t, lam = traj.t[1:][counted], traj.lam[:, counted]
+    t, lam = traj.t[1:][counted], traj.lam[:2, counted]
     b1 = np.array([np.broadcast_to(c, t.shape) for c in costates(NUMPY, t, 1.0, 0.0, T)])
     b2 = np.array([np.broadcast_to(c, t.shape) for c in costates(NUMPY, t, 0.0, 1.0, T)])
     A = np.column_stack([b1.ravel(), b2.ravel()])

@@ -11,6 +11,12 @@ bound.
 - :func:`plant_model`: any :class:`sptoc.plants.Plant` (the WL-3 model (3) in particular), with
   exactly the right-hand side the controllers are simulated on. States that no derivative
   depends on and that carry no end condition (the position x, y) are dropped.
+- :func:`rate_limited`: either of them with a rate-limited rudder: the rudder angle delta becomes
+  the last state, the control is its rate delta_dot, |delta_dot| <= rate, |delta| <= delta_max,
+  and delta = 0 at the start and at the end.
+
+The *control* of a model is the rudder delta (bound ``delta_max``) or, on a rate-limited model,
+the rudder rate delta_dot (bound ``rudder_rate``): :attr:`HeadingModel.u_max` is its bound.
 """
 
 from __future__ import annotations
@@ -55,10 +61,31 @@ class HeadingModel:
     params: dict = field(default_factory=dict)
     #: when f has |x|: widths (one per state, SI) -> the same model with |x| smoothed
     smoothed: Callable[[np.ndarray], HeadingModel] | None = None
+    #: the rudder rate limit (rad/s) of a rate-limited model (see :func:`rate_limited`), or None
+    #: when the control is the rudder itself (the paper's ideal rudder)
+    rudder_rate: float | None = None
+    #: CasADi ops -> f evaluated with them (a plant's right-hand side), or None when f is final
+    f_of: Callable[[SimpleNamespace], ca.Function] | None = None
 
     @property
     def nx(self) -> int:
         return len(self.state_names)
+
+    @property
+    def u_max(self) -> float:
+        """Bound of the control: the rudder rate limit, or delta_max when the control is the
+        rudder."""
+        return self.delta_max if self.rudder_rate is None else self.rudder_rate
+
+    @property
+    def rudder(self) -> int | None:
+        """Index of the rudder state (the last one) of a rate-limited model, else None."""
+        return None if self.rudder_rate is None else self.nx - 1
+
+    def rudder_at_nodes(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """The rudder angle at the nodes of a trajectory (states x at the nodes, control u on
+        the intervals): the rudder state, or the control held from each node to the next."""
+        return x[self.rudder] if self.rudder is not None else np.append(u, u[-1])
 
     @property
     def step(self) -> float:
@@ -94,7 +121,7 @@ class HeadingModel:
         vanishes at the initial state and at perturbed states.
         """
         rng = np.random.default_rng(0)
-        dm = self.delta_max / 2
+        dm = self.u_max / 2
         for k in range(4):
             spread = np.maximum(np.abs(self.x0), 0.1)
             x = self.x0 + (0.1 * k) * rng.standard_normal(self.nx) * spread
@@ -105,7 +132,8 @@ class HeadingModel:
         return True
 
     def rk4(self, substeps: int = 1) -> ca.Function:
-        """``F(x, delta, h)``: ``substeps`` classical RK4 steps of length h/substeps."""
+        """``F(x, u, h)``: ``substeps`` classical RK4 steps of length h/substeps, the control u
+        held."""
         x = ca.SX.sym("x", self.nx)
         d = ca.SX.sym("delta")
         h = ca.SX.sym("h")
@@ -119,11 +147,11 @@ class HeadingModel:
             y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         return ca.Function("F", [x, d, h], [y])
 
-    def simulate(self, rudder: np.ndarray, h: np.ndarray, substeps: int = 4) -> np.ndarray:
-        """States at the nodes of a piecewise-constant rudder, shape (nx, len(rudder) + 1)."""
+    def simulate(self, control: np.ndarray, h: np.ndarray, substeps: int = 4) -> np.ndarray:
+        """States at the nodes of a piecewise-constant control, shape (nx, len(control) + 1)."""
         step = self.rk4(substeps)
         xs = [self.x0]
-        for d, hk in zip(rudder, h, strict=True):
+        for d, hk in zip(control, h, strict=True):
             xs.append(np.asarray(step(xs[-1], d, hk)).ravel())
         return np.array(xs).T
 
@@ -203,6 +231,9 @@ def plant_model(
             dx = ca.substitute(dx, ca.vertcat(*[xf[i] for i in dropped]), ca.DM.zeros(len(dropped)))
         return ca.Function("f", [xf[keep], d], [dx[keep]])
 
+    def f_on(ops) -> ca.Function:
+        return reduced(ca.vertcat(*_as_list(plant.rhs(ops, xf, d, 0.0))))
+
     kept = tuple(names[i] for i in keep)
     model = HeadingModel(
         plant=getattr(plant, "name", "plant"),
@@ -217,6 +248,7 @@ def plant_model(
         delta_max=float(plant.delta_max),
         nomoto_KT=nomoto_KT,
         params=dict(params or {}),
+        f_of=f_on,
     )
     probe: list = []
     plant.rhs(smoothed_ops(xf, np.ones(len(names)), probe), xf, d, 0.0)
@@ -226,16 +258,103 @@ def plant_model(
     def smoothed(widths: np.ndarray) -> HeadingModel:
         full = np.full(len(names), float(np.min(widths)))
         full[keep] = widths
-        dx = ca.vertcat(*_as_list(plant.rhs(smoothed_ops(xf, full), xf, d, 0.0)))
-        return replace(model, f=reduced(dx), smoothed=None)
+
+        def f_smooth(ops) -> ca.Function:
+            return f_on(smoothed_ops(xf, full, base=ops))
+
+        return replace(model, f=f_smooth(casadi_ops()), smoothed=None, f_of=f_smooth)
 
     return replace(model, smoothed=smoothed)
 
 
-def smoothed_ops(x: ca.SX, widths: np.ndarray, used: list | None = None) -> SimpleNamespace:
-    """CasADi ops with |y| replaced by y tanh(y / eps): C-infinity, within 0.28 eps of |y| and
-    equal to it to rounding for |y| > 20 eps. eps is ``widths[i]`` when y is the state x[i]
-    (the smallest width otherwise). Each use of |.| is appended to ``used``."""
+#: The slowest rudder :func:`rate_limited` accepts: from amidships to delta_max in this many
+#: Nomoto time constants T (beyond, the manoeuvre's horizon is so long in T that the guess's
+#: fixed-step integration, T / 5 at most, would need far more steps than it takes).
+SLOWEST_RUDDER = 1000.0
+
+
+def rate_limited(model: HeadingModel, rate: float) -> HeadingModel:
+    """``model`` with a rate-limited rudder: state (x, delta), control delta_dot.
+
+    dx/dt = f(x, delta), d delta/dt = delta_dot, |delta_dot| <= rate (rad/s), |delta| <=
+    delta_max; delta = 0 at the start (the vehicle at rest with the rudder amidships) and at the
+    end (it is one of the rest states: with the rudder still deflected the vehicle would turn
+    on). The smoothed twin, when ``model`` has one, is the rate-limited twin of its twin.
+
+    A plant clips the rudder to +-delta_max (``Plant.rhs``); here the OCP bounds the rudder
+    state itself, so that clip is the identity on every admissible state, but its kink sits
+    exactly on the arcs where the rudder is held at its bound (there CasADi differentiates it as
+    1/2, or 0 a rounding error beyond). So the plant is evaluated without it
+    (:func:`unclipped_ops`).
+    """
+    _check(
+        isinstance(rate, (int, float)) and math.isfinite(rate) and rate > 0,
+        f"the rudder rate limit must be a positive, finite number (got {rate!r} rad/s)",
+    )
+    _check(model.rudder_rate is None, "the model's rudder is rate-limited already")
+    T = model.nomoto_KT[1]
+    _check(
+        model.delta_max / rate <= SLOWEST_RUDDER * T,
+        f"the rudder rate limit {math.degrees(rate):g} deg/s is too slow for the OCP: the rudder "
+        f"must reach delta_max within {SLOWEST_RUDDER:g} Nomoto time constants "
+        f"(at least {math.degrees(model.delta_max / (SLOWEST_RUDDER * T)):.3g} deg/s)",
+    )
+    n = model.nx
+    x, u = ca.SX.sym("x", n + 1), ca.SX.sym("delta_dot")
+    plant_f = model.f if model.f_of is None else model.f_of(unclipped_ops(model.delta_max))
+    f = ca.Function("f", [x, u], [ca.vertcat(plant_f(x[:n], x[n]), u)])
+    smoothed = None
+    if model.smoothed is not None:
+
+        def smoothed(widths: np.ndarray) -> HeadingModel:
+            return rate_limited(model.smoothed(np.asarray(widths)[:n]), rate)
+
+    return replace(
+        model,
+        state_names=(*model.state_names, "delta"),
+        f=f,
+        x0=np.append(model.x0, 0.0),
+        rest=(*model.rest, n),
+        params={**model.params, "rudder_rate_max_deg_s": math.degrees(rate)},
+        smoothed=smoothed,
+        rudder_rate=float(rate),
+        f_of=None,
+    )
+
+
+def unclipped_ops(delta_max: float, base: SimpleNamespace | None = None) -> SimpleNamespace:
+    """CasADi ops (``base``, default :func:`sptoc.ops.casadi_ops`) without the rudder clip:
+    fmin(delta_max, y) and fmax(y, -delta_max) (the two halves of ``scaling.sat``, a constant
+    bound of exactly +-delta_max against an expression) return y; every other fmin/fmax is
+    kept."""
+    ops = base or casadi_ops()
+
+    def bound(v) -> float | None:
+        if isinstance(v, (ca.SX, ca.MX)) and not v.is_constant():
+            return None
+        return float(v)
+
+    def clip(op, sign):
+        def f(a, b):
+            for c, e in ((a, b), (b, a)):
+                if bound(c) == sign * delta_max and bound(e) is None:
+                    return e
+            return op(a, b)
+
+        return f
+
+    return SimpleNamespace(
+        **{**vars(ops), "fmin": clip(ops.fmin, 1.0), "fmax": clip(ops.fmax, -1.0)}
+    )
+
+
+def smoothed_ops(
+    x: ca.SX, widths: np.ndarray, used: list | None = None, base: SimpleNamespace | None = None
+) -> SimpleNamespace:
+    """CasADi ops (``base``, default :func:`sptoc.ops.casadi_ops`) with |y| replaced by
+    y tanh(y / eps): C-infinity, within 0.28 eps of |y| and equal to it to rounding for
+    |y| > 20 eps. eps is ``widths[i]`` when y is the state x[i] (the smallest width otherwise).
+    Each use of |.| is appended to ``used``."""
 
     def fabs(y):
         if used is not None:
@@ -243,7 +362,7 @@ def smoothed_ops(x: ca.SX, widths: np.ndarray, used: list | None = None) -> Simp
         eps = next((widths[i] for i in range(x.numel()) if ca.is_equal(y, x[i])), np.min(widths))
         return y * ca.tanh(y / eps)
 
-    return SimpleNamespace(**{**vars(casadi_ops()), "fabs": fabs})
+    return SimpleNamespace(**{**vars(base or casadi_ops()), "fabs": fabs})
 
 
 def _needed_states(x: ca.SX, dx: ca.SX, required: set[int]) -> list[int]:
@@ -298,9 +417,14 @@ class BangBang:
         second = np.clip(np.minimum(hi, self.t_f) - np.maximum(lo, self.t_s), 0.0, None)
         return self.sign * self.delta_max * (first - second) / (hi - lo)
 
+    def control(self, t: np.ndarray) -> np.ndarray:
+        """The OCP's control on each interval of the nodes t: the rudder."""
+        return self.rudder(t)
+
 
 def bang_bang(model: HeadingModel) -> BangBang:
-    """The initial guess: the one-switch bang-bang manoeuvre of the model itself, by shooting.
+    """The initial guess of a model whose control is the rudder: the one-switch bang-bang
+    manoeuvre of the model itself, by shooting.
 
     Full rudder towards the target until t_s, then full opposite rudder until the yaw rate
     vanishes at t_f; t_s is found by root finding so that the heading error is zero there. On
@@ -342,3 +466,76 @@ def bang_bang(model: HeadingModel) -> BangBang:
             )
     t_s = brentq(lambda ts: stop(ts)[1], 0.0, hi, xtol=1e-9 * hi)
     return BangBang(s, float(t_s), float(stop(t_s)[0]), model.delta_max)
+
+
+@dataclass(frozen=True)
+class RampedBangBang:
+    """The bang-bang command s delta_max until t_s, -s delta_max until t_c, then 0, followed by
+    a rudder that moves towards the command at its rate limit (a trapezoid, or a triangle when
+    it has no time to reach delta_max). ``t_f``: when the rudder is back at zero."""
+
+    sign: float
+    t_s: float
+    t_c: float
+    delta_max: float
+    rate: float
+
+    @property
+    def corners(self) -> tuple[np.ndarray, np.ndarray]:
+        """(times, rudder) of the corners of the piecewise-linear rudder, from 0 to t_f."""
+        s, dm, R = self.sign, self.delta_max, self.rate
+        t_up = min(dm / R, self.t_s)
+        a1 = s * R * t_up
+        t_down = self.t_s + min((abs(a1) + dm) / R, self.t_c - self.t_s)
+        a2 = a1 - s * R * (t_down - self.t_s)
+        t_f = self.t_c + abs(a2) / R
+        return (
+            np.array([0.0, t_up, self.t_s, t_down, self.t_c, t_f]),
+            np.array([0.0, a1, a1, a2, a2, 0.0]),
+        )
+
+    @property
+    def t_f(self) -> float:
+        return float(self.corners[0][-1])
+
+    def rudder_at(self, t: np.ndarray) -> np.ndarray:
+        tc, dc = self.corners
+        return np.interp(t, tc, dc)
+
+    def control(self, t: np.ndarray) -> np.ndarray:
+        """The OCP's control on each interval of the nodes t: the mean rudder rate (so that the
+        rudder is exact at the nodes)."""
+        t = np.asarray(t, dtype=float)
+        return np.diff(self.rudder_at(t)) / np.diff(t)
+
+
+def ramped_bang_bang(model: HeadingModel) -> RampedBangBang:
+    """The initial guess of a rate-limited model: the :class:`RampedBangBang` whose command times
+    (t_s, t_c) bring psi_e and the yaw rate to zero when the rudder is back at zero, by bounded
+    least squares on the model itself (on the Nomoto plant this is the trapezoid of the
+    optimum). Starts from the ideal rudder's closed form ``toc_times``, the reversal delayed by
+    half the time the rudder takes to reach delta_max (the first-order effect of the first ramp).
+    It is only a guess: the best fit is taken as it is. Other rest states (sway) are left as they
+    fall."""
+    from scipy.optimize import least_squares
+
+    from sptoc.laws.toc import toc_times
+
+    K, T = model.nomoto_KT
+    s, dm, R = math.copysign(1.0, model.step), model.delta_max, model.rudder_rate
+    t_s0, t_f0 = (float(v) for v in toc_times(FLOAT, abs(model.step), K, T, dm))
+    steps = 2000
+    roll = model.rk4(1).mapaccum(steps)
+    scale = np.array([abs(model.step), abs(model.step) / T])
+
+    def guess(p):  # p = (t_s, t_c - t_s)
+        return RampedBangBang(s, float(p[0]), float(p[0] + p[1]), dm, R)
+
+    def miss(p):
+        g = guess(p)
+        t = np.linspace(0.0, g.t_f, steps + 1)
+        x_end = np.asarray(roll(model.x0, g.control(t), g.t_f / steps))[:, -1]
+        return np.array([model.psi_e(x_end), x_end[model.rate]]) / scale
+
+    start = np.array([t_s0 + dm / (2 * R), t_f0 - t_s0])
+    return guess(least_squares(miss, start, bounds=(0.0, np.inf), x_scale=t_f0).x)

@@ -20,8 +20,19 @@ metric it is measured by):
   never reached by an asymptotic controller; the exact rest-to-rest time ``rest`` is no lower
   bound for entering a box).
 
+With a rate-limited rudder (:func:`sptoc.verify.model.rate_limited`: state (x, delta), control
+delta_dot, |delta_dot| <= rate, |delta| <= delta_max) the metrics read the same with the rudder
+in the state: ``rest`` ends with psi_e = 0, the yaw rate, the sway and delta = 0; ``adjusting``
+is the earliest t_a from which |psi_e(t)| <= 2 % of the step for all t >= t_a along some
+admissible continuation of the rate-limited rudder that brings the plant to rest (yaw rate,
+sway and delta zero, psi_e in the band) at the end of phase 2 (so the rudder is continuous at
+t_a, and the band holds for ever after, as above); ``settle`` adds the rate band. The first
+part of phase 2 is longer by the time the rudder takes to sweep from one bound to the other,
+2 delta_max / rate (:func:`settle_lengths`): a slow rudder needs it to brake inside the band.
+
 Initial guess: the one-switch bang-bang manoeuvre of the plant
-(:func:`sptoc.verify.model.bang_bang`), then the rudder amidships for phase 2.
+(:func:`sptoc.verify.model.bang_bang`; with a rate-limited rudder its trapezoid,
+:func:`sptoc.verify.model.ramped_bang_bang`), then the rudder amidships for phase 2.
 
 IPOPT runs to tol 1e-6 here: a uniform grid on a bang-bang optimum has a control-degenerate
 KKT system near the switch (the rudder at its bound with a vanishing multiplier) on which
@@ -33,7 +44,7 @@ rudder intervals remain (:data:`verify.phases.TOL_FIXED`, :data:`verify.phases.T
 from __future__ import annotations
 
 import numpy as np
-from sptoc.verify.model import HeadingModel, bang_bang
+from sptoc.verify.model import HeadingModel, bang_bang, ramped_bang_bang
 from sptoc.verify.phases import Guess, Phase, Trajectory, solve
 
 from sptoc.errors import InputError
@@ -48,7 +59,7 @@ def solve_direct(model: HeadingModel, n: int = 100, metric: str = "rest") -> Tra
         raise InputError(f"unknown metric {metric!r}; choose one of: {', '.join(METRICS)}")
     if isinstance(n, bool) or not isinstance(n, int) or n < 10:
         raise InputError(f"the number of intervals N must be an integer >= 10 (got {n!r})")
-    bb = bang_bang(model)
+    bb = bang_bang(model) if model.rudder_rate is None else ramped_bang_bang(model)
     if metric == "rest":
         nodes = np.linspace(0.0, bb.t_f, n + 1)
         phases = (Phase(n),)
@@ -56,19 +67,18 @@ def solve_direct(model: HeadingModel, n: int = 100, metric: str = "rest") -> Tra
     else:
         t_a = _band_entry(model, bb)
         rate_band = model.rate_band if metric == "settle" else None
-        T = model.nomoto_KT[1]
         phases, durations, nodes = [Phase(n)], [t_a], [np.linspace(0.0, t_a, n + 1)]
-        for length_T, share in SETTLE:
+        for length, (_, share) in zip(settle_lengths(model), SETTLE, strict=True):
             m = max(int(share * n), 10)
             phases.append(
-                Phase(m, band=model.band, rate_band=rate_band, counted=False, duration=length_T * T)
+                Phase(m, band=model.band, rate_band=rate_band, counted=False, duration=length)
             )
-            durations.append(length_T * T)
+            durations.append(length)
             t0 = nodes[-1][-1]
-            nodes.append(np.linspace(t0, t0 + length_T * T, m + 1)[1:])
+            nodes.append(np.linspace(t0, t0 + length, m + 1)[1:])
         phases, nodes = tuple(phases), np.concatenate(nodes)
-    rudder = bb.rudder(nodes)
-    guess = Guess(np.array(durations), model.simulate(rudder, np.diff(nodes)), rudder)
+    control = bb.control(nodes)
+    guess = Guess(np.array(durations), model.simulate(control, np.diff(nodes)), control)
     return solve(model, phases, guess, hit_target=metric == "rest", tol=DIRECT_TOL)
 
 
@@ -82,10 +92,20 @@ def solve_direct(model: HeadingModel, n: int = 100, metric: str = "rest") -> Tra
 SETTLE = ((2.0, 1.0), (18.0, 0.5))
 
 
+def settle_lengths(model: HeadingModel) -> list[float]:
+    """The durations (s) of the parts of phase 2: :data:`SETTLE` in Nomoto time constants, the
+    first (where the heading enters the band and the vehicle brakes) plus 2 delta_max / rate
+    with a rate-limited rudder."""
+    T = model.nomoto_KT[1]
+    sweep = 0.0 if model.rudder_rate is None else 2.0 * model.delta_max / model.rudder_rate
+    return [length_T * T + (sweep if k == 0 else 0.0) for k, (length_T, _) in enumerate(SETTLE)]
+
+
 def _band_entry(model: HeadingModel, bb) -> float:
     """t_a of the guess: the first entry of the bang-bang manoeuvre into the band (fine grid).
     (After the manoeuvre, with the rudder amidships, the sway left over may drift the heading out
     of the band again: IPOPT corrects that.)"""
     t = np.linspace(0.0, bb.t_f, 4001)
-    inside = np.abs(model.psi_e(model.simulate(bb.rudder(t), np.diff(t), substeps=1))) <= model.band
+    x = model.simulate(bb.control(t), np.diff(t), substeps=1)
+    inside = np.abs(model.psi_e(x)) <= model.band
     return float(t[np.argmax(inside)])

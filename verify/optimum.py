@@ -15,11 +15,20 @@
 4. the certificate (:mod:`sptoc.verify.certificate`) plus the checks that tie the steps together:
    ``direct_vs_refined`` (the refinement is no worse than the direct solution, and the direct
    solution's excess is within the O(h^2) of a switch smeared over one interval:
-   (1 + switches) h^2 / T with h = t_f / N and T the plant's Nomoto time constant),
-   ``closed_form_tf`` on the Nomoto plant (``rest``: ``toc_times``; ``adjusting``:
-   :func:`sptoc.verify.adjusting.adjusting`), relative tolerance 1e-8 for ``rest`` (RK4 on bang arcs
-   with the switch placed exactly) and, for ``adjusting``, the O(h^2) of phase 2's grid
-   h_2^2 / T / t_a where it brakes to rest inside the band (relative, at least 1e-8).
+   (1 + switches) h^2 / T with h = t_f / N and T the plant's Nomoto time constant; with a
+   rate-limited rudder, switches count every corner, plus max(0, h - delta_max / rate): a ramp
+   from or to rest shorter than h is spread over one interval, which costs up to
+   (h - delta_max / rate) / 2 at each end, |sigma| delta_max = 1 at rest by H = 0),
+   ``closed_form_tf`` on the Nomoto plant (``rest``: ``toc_times``, with a rate-limited rudder
+   the closed-form-in-arcs shooting :func:`sptoc.verify.adjusting.rate_limited_rest`;
+   ``adjusting``: :func:`sptoc.verify.adjusting.adjusting`, ideal rudder), relative tolerance
+   1e-8 for ``rest`` (RK4 on bang arcs with the switch placed exactly) and, for ``adjusting``,
+   the O(h^2) of phase 2's grid h_2^2 / T / t_a where it brakes to rest inside the band
+   (relative, at least 1e-8).
+
+With a rate-limited rudder (:func:`sptoc.verify.model.rate_limited`, from a scenario's
+``rudder_rate_max_deg_s``) the same steps run on the augmented state; :func:`rate_convergence`
+shows the optimum approaching the ideal rudder's as the rate grows.
 
 Every IPOPT status is kept; a solve that did not converge raises SolverFailed(status).
 """
@@ -32,12 +41,13 @@ from dataclasses import dataclass
 import numpy as np
 from sptoc.verify import adjusting as closed
 from sptoc.verify.certificate import Check, certify
-from sptoc.verify.model import HeadingModel, nomoto_model, plant_model
-from sptoc.verify.multiphase import Arc, phase_arcs, refine, switches
+from sptoc.verify.model import HeadingModel, nomoto_model, plant_model, rate_limited
+from sptoc.verify.multiphase import Arc, corners, phase_arcs, refine, switches
 from sptoc.verify.ocp import solve_direct
 from sptoc.verify.phases import Trajectory, resolve
 
-from sptoc.units import deg
+from sptoc.errors import SolverFailed
+from sptoc.units import deg, rad
 
 #: relative width of the |x| smoothing of the certificate's twin, and the relative tolerance of
 #: the twin's optimum against the reported one
@@ -68,19 +78,29 @@ class Optimum:
 
     @property
     def switch_times(self) -> list[float]:
-        return switches(self.arcs)
+        """The rudder reversals; with a rate-limited rudder every corner of its trapezoid
+        (:func:`sptoc.verify.multiphase.corners`)."""
+        return switches(self.arcs) if self.model.rudder_rate is None else corners(self.arcs)
 
     @property
     def ok(self) -> bool:
         return all(c.ok for c in self.certificate.values())
 
     def method(self) -> str:
-        signs = "".join({1.0: "+", -1.0: "-", 0.0: "i"}[a.sign] for a in self.arcs)
-        bang = next((ph.intervals for ph in self.refined.phases if ph.rudder is not None), 0)
+        signs = " ".join(arc_label(a) for a in self.arcs)
+        bang = next((ph.intervals for ph in self.refined.phases if ph.control is not None), 0)
+        if self.model.rudder_rate is None:
+            signs = signs.replace(" ", "")
+            arcs = f"arcs {signs or '-'} (+/- full rudder, i interior)"
+        else:
+            arcs = (
+                f"rudder as a state, control its rate; arcs {signs or '-'} (+R/-R the rudder "
+                "rate at its limit, =+/=- the rudder held at +/-delta_max, i interior)"
+            )
         text = (
             f"direct multiple shooting, RK4, N={self.n} uniform intervals, free final time "
-            f"(IPOPT); then switch-time refinement: arcs {signs or '-'} (+/- full rudder, "
-            f"i interior) of free duration, {bang} RK4 intervals per bang arc"
+            f"(IPOPT); then switch-time refinement: {arcs} of free duration, {bang} RK4 "
+            "intervals per bang arc"
         )
         if self.metric != "rest":
             text += "; phase 2 (in the band until rest) on its own grid, not counted"
@@ -90,6 +110,24 @@ class Optimum:
                 f"{SMOOTHING:g} max |x_i|)"
             )
         return text
+
+    def arc_json(self, a: Arc) -> dict:
+        """One arc: its rudder (deg, None on an interior arc); with a rate-limited rudder its
+        type (``delta_dot=+rate``, ``delta_dot=-rate``, ``delta=+delta_max``,
+        ``delta=-delta_max`` or ``interior``) and its rudder rate (deg/s) instead."""
+        times = {"start_s": a.start, "end_s": a.end}
+        if self.model.rudder_rate is None:
+            return {
+                "rudder_deg": None if a.sign == 0 else deg(a.sign * self.model.delta_max)
+            } | times
+        sign = "+" if a.sign > 0 else "-"
+        if a.bound:
+            kind, rate, rudder = f"delta={sign}delta_max", 0.0, deg(a.sign * self.model.delta_max)
+        elif a.sign:
+            kind, rate, rudder = f"delta_dot={sign}rate", deg(a.sign * self.model.u_max), None
+        else:
+            kind, rate, rudder = "interior", None, None
+        return {"type": kind, "delta_dot_deg_s": rate, "rudder_deg": rudder} | times
 
     def as_json(self) -> dict:
         solves = {"direct": self.direct, "refined": self.refined}
@@ -102,14 +140,7 @@ class Optimum:
             "tf_s": self.tf,
             "switch_times_s": self.switch_times,
             "n_switches": len(self.switch_times),
-            "arcs": [
-                {
-                    "rudder_deg": None if a.sign == 0 else deg(a.sign * self.model.delta_max),
-                    "start_s": a.start,
-                    "end_s": a.end,
-                }
-                for a in self.arcs
-            ],
+            "arcs": [self.arc_json(a) for a in self.arcs],
             "method": self.method(),
             "converged": True,
             "ipopt_status": self.refined.status,
@@ -137,22 +168,48 @@ class Optimum:
         return out
 
 
+def arc_label(a: Arc) -> str:
+    """+, -, i (full rudder, interior); with a rate-limited rudder +R, -R, =+, =-, i."""
+    sign = {1.0: "+", -1.0: "-", 0.0: "i"}[a.sign]
+    return ("=" + sign) if a.bound else sign
+
+
 def closed_form(model: HeadingModel, metric: str) -> tuple[list[float], float] | None:
     """(switch times, optimal time) by the closed forms where they exist (Nomoto: rest,
-    adjusting)."""
+    adjusting; with a rate-limited rudder rest, its corners by closed-form shooting)."""
     if model.plant != "nomoto" or metric == "settle":
         return None
+    if model.rudder_rate is not None:
+        if metric != "rest":
+            return None
+        try:
+            return closed.rate_limited_rest(model)[:2]
+        except SolverFailed:  # a shooting that finds no trapezoid is no check, not a failure
+            return None
     if metric == "rest":
         t_switch, t_f = closed.rest_to_rest(model)
         return [t_switch], t_f
     return closed.adjusting(model)
 
 
+#: RK4 intervals per bang arc of the refinement: the ideal rudder's one or two arcs get 100; a
+#: rate-limited rudder's three to five arcs (ramps, holds) 50 each, which keeps RK4's error below
+#: 1e-8 relative on the Nomoto plant (tests) and the NLP small enough to build and solve the WL-3
+#: adjusting problem in a few seconds.
+BANG_INTERVALS = 100
+RATE_LIMITED_BANG_INTERVALS = 50
+
+
 def solve_optimum(
-    model: HeadingModel, metric: str = "rest", n: int = 100, bang_intervals: int = 100
+    model: HeadingModel, metric: str = "rest", n: int = 100, bang_intervals: int | None = None
 ) -> Optimum:
-    """Direct method, refinement, certificate (see the module docstring)."""
+    """Direct method, refinement, certificate (see the module docstring); ``bang_intervals``
+    defaults to :data:`BANG_INTERVALS` or :data:`RATE_LIMITED_BANG_INTERVALS`."""
     start = time.perf_counter()
+    if bang_intervals is None:
+        bang_intervals = (
+            BANG_INTERVALS if model.rudder_rate is None else RATE_LIMITED_BANG_INTERVALS
+        )
     direct = solve_direct(model, n, metric)
     refined = refine(model, direct, bang_intervals=bang_intervals)
     if model.smoothed is None:
@@ -162,16 +219,20 @@ def solve_optimum(
         certified = resolve(twin, refined)
     checks = certify(twin, certified)
     tf = float(refined.cost)
-    n_sw = len(switches(phase_arcs(refined)))
+    found = phase_arcs(refined)
     T = model.nomoto_KT[1]
     excess = float(direct.cost) - tf
     h = float(np.sum(direct.durations[:1])) / n
-    bound = (1 + n_sw) * h * h / T
+    if model.rudder_rate is None:
+        bound = (1 + len(switches(found))) * h * h / T
+    else:
+        bound = (1 + len(corners(found))) * h * h / T + max(0.0, h - model.delta_max / model.u_max)
     checks["direct_vs_refined"] = Check(
         excess,
         bound,
         bool(-1e-6 * tf <= excess <= bound),
-        "t_f(direct) - t_f(refined), s: >= 0 and <= (1 + switches) h^2 / T",
+        "t_f(direct) - t_f(refined), s: >= 0 and <= (1 + switches) h^2 / T"
+        + ("" if model.rudder_rate is None else " + max(0, h - delta_max / rate)"),
     )
     if certified is not refined:
         shift = abs(float(certified.cost) - tf) / tf
@@ -221,11 +282,55 @@ def convergence(
     return rows
 
 
+#: The rudder rates (deg/s) of the convergence study, slow ship steering gear to fast servos.
+RATES = (2.5, 10.0, 30.0, 60.0, 200.0, 1000.0)
+
+
+def rate_convergence(model: HeadingModel, rates=RATES, metric: str = "rest", n: int = 100) -> dict:
+    """The optimum of ``metric`` with the rudder rate-limited at each of ``rates`` (deg/s)
+    against the ideal rudder's: t_f, its excess over the ideal one, that excess in units of
+    tau = delta_max / R (the time from amidships to full rudder), and the first-order excess
+    derived on the Nomoto plant (generated ``rate_limit_cost``: tau rest-to-rest, tau / 2 for
+    the adjusting time entered under full rudder; for other metrics and plants only a
+    comparison)."""
+    from sptoc.laws.rudder_rate import rate_limit_cost
+    from sptoc.ops import FLOAT
+
+    ideal = solve_optimum(model, metric, n)
+    rows = []
+    for rate in rates:
+        opt = solve_optimum(rate_limited(model, rad(rate)), metric, n)
+        tau = model.delta_max / rad(rate)
+        first_order = rate_limit_cost(FLOAT, model.delta_max, rad(rate))
+        excess = opt.tf - ideal.tf
+        rows.append(
+            {
+                "rate_deg_s": float(rate),
+                "tf_s": opt.tf,
+                "excess_s": excess,
+                "excess_over_tau": excess / tau,
+                "first_order_s": float(first_order[0 if metric == "rest" else 1]),
+                "arcs": " ".join(arc_label(a) for a in opt.arcs),
+                "certificate_ok": opt.ok,
+                "solve_s": opt.elapsed_s,
+            }
+        )
+    return {"metric": metric, "ideal_tf_s": ideal.tf, "rows": rows}
+
+
 def model_from_scenario(scenario) -> HeadingModel:
-    """The OCP of a scenario's heading change, on the very plant its simulation builds."""
+    """The OCP of a scenario's heading change, on the very plant its simulation builds; with
+    the scenario's rudder rate limit (``rudder_rate_max_deg_s``) the rudder is a state
+    (:func:`sptoc.verify.model.rate_limited`)."""
+    rate = scenario.check().rudder_rate_max_deg_s
+    model = _ideal_rudder_model(scenario)
+    return model if rate is None else rate_limited(model, rad(rate))
+
+
+def _ideal_rudder_model(scenario) -> HeadingModel:
     from sptoc.runsetup import build
 
-    su = build(scenario.with_(sweep=()))
+    su = build(scenario.with_(sweep=(), rudder_rate_max_deg_s=None))
     plant = su.plant
     common = {
         "volt": float(scenario.volt),

@@ -1,23 +1,31 @@
 """Transcription of a minimum-time heading change into one NLP, and its IPOPT solve.
 
 The horizon is a chain of phases. Phase p has a free duration tau_p, split into M_p equal
-intervals; on each interval the rudder is constant: a decision variable in
-[-delta_max, delta_max] (a *free* phase: the direct method) or a fixed +-delta_max (a *bang*
-arc: the switch-time refinement, where the arc durations are the switch times). The state at
-every node is a decision variable (multiple shooting) and each interval is integrated with
-classical RK4. A phase may carry the band path constraint |psi_e| <= band at its nodes (phase 2
-of the adjusting-time problem, of fixed duration); only the durations of the *counted* phases
-enter the cost.
+intervals; on each interval the control (the rudder, or on a rate-limited model the rudder rate,
+see :mod:`sptoc.verify.model`) is constant: a decision variable in [-u_max, u_max] (a *free*
+phase: the direct method) or fixed (an arc of the refinement, where the arc durations are the
+switch times): +-u_max on a *bang* arc, and 0 on a *bound* arc of a rate-limited model, the
+state-constrained arc on which the rudder is held at +-delta_max (pinned to it at the arc's first
+node; with delta_dot = 0 it stays there). The state at every node is a decision variable
+(multiple shooting) and each interval is integrated with classical RK4. A phase may carry the
+band path constraint |psi_e| <= band at its nodes (phase 2 of the adjusting-time problem, of
+fixed duration); only the durations of the *counted* phases enter the cost. On a rate-limited
+model |delta| <= delta_max at every node, except on a bound arc past its first node (there the
+pin implies it, and a second active bound on the same value would make the multipliers
+non-unique).
 
 Scaling: each duration is tau_p = tau_ref_p * s_p with s_p of order one, the states are divided
-by their largest magnitude on the initial guess, the rudder by delta_max; the cost stays in
+by their largest magnitude on the initial guess, the control by u_max; the cost stays in
 seconds, so the NLP multipliers divided by the state scales are the costates lambda(t) of the
 Pontryagin Hamiltonian H = 1 + lambda . f (see :mod:`sptoc.verify.certificate`).
 
 Costates: with the dynamics written g_i = F(x_i, u_i, h_i) - x_{i+1} = 0 and CasADi's
-Lagrangian f + lam_g . g, stationarity in x_{i+1} gives lam_g_i = (dF_{i+1}/dx)^T lam_g_{i+1},
-the discrete adjoint equation, and stationarity in tau_p gives mean over the phase of
-(1 + lam_g_i . f) = 0. So lam_g_i (unscaled) is lambda at the right node t_{i+1} of interval i.
+Lagrangian f + lam_g . g + lam_x . w, stationarity in x_{i+1} gives lam_g_i = (dF_{i+1}/dx)^T
+lam_g_{i+1} + lam_x_{i+1}, the discrete adjoint equation with the jump of a bound active at node
+i+1, and stationarity in tau_p gives mean over the phase of (1 + lam_g_i . f) = 0. So lam_g_i
+(unscaled) is lambda at the right node t_{i+1} of interval i, from the left; lam_x (unscaled,
+:attr:`Trajectory.nu`) holds the multipliers of the node-state bounds (> 0 on an active upper
+bound, < 0 on an active lower one).
 """
 
 from __future__ import annotations
@@ -31,8 +39,8 @@ from sptoc.verify.model import HeadingModel
 
 from sptoc.errors import SolverFailed
 
-#: IPOPT tolerances: with every rudder fixed (bang arcs only) the NLP is regular and IPOPT
-#: converges quadratically to 1e-10; with free rudder intervals whose optimum sits on the bound
+#: IPOPT tolerances: with every control fixed (bang arcs only) the NLP is regular and IPOPT
+#: converges quadratically to 1e-10; with free control intervals whose optimum sits on the bound
 #: with a vanishing multiplier (degenerate complementarity) IPOPT stalls below about 1e-8 once
 #: the barrier parameter drops to 1e-11, so those solves stop at 1e-8 (the direct method on a
 #: uniform grid uses 1e-6, see :mod:`sptoc.verify.ocp`).
@@ -50,8 +58,11 @@ DURATION_BOUND = 50.0
 @dataclass(frozen=True)
 class Phase:
     intervals: int
-    #: the fixed rudder of a bang arc (rad), or None for a free rudder in [-delta_max, delta_max]
-    rudder: float | None = None
+    #: the fixed control of the arc (the rudder in rad, or the rudder rate in rad/s), or None for
+    #: a free control in [-u_max, u_max]
+    control: float | None = None
+    #: on a bound arc of a rate-limited model: the rudder +-delta_max it is held at (control 0)
+    hold: float | None = None
     #: |psi_e| <= band at every node of the phase (rad), or None
     band: float | None = None
     #: |r| <= rate_band at every node of the phase (rad/s), or None
@@ -68,19 +79,20 @@ class Phase:
 class Guess:
     durations: np.ndarray  # (n_phases,)
     x: np.ndarray  # (nx, n_nodes)
-    u: np.ndarray  # (n_intervals,), read only on free intervals
+    u: np.ndarray  # control (n_intervals,), read only on free intervals
 
 
 @dataclass(frozen=True)
 class Trajectory:
-    """A solved transcription: nodes, rudder per interval, costates, solver report."""
+    """A solved transcription: nodes, control per interval, costates, solver report."""
 
     phases: tuple[Phase, ...]
     durations: np.ndarray
     t: np.ndarray  # node times (n_nodes,)
     x: np.ndarray  # states at the nodes (nx, n_nodes)
-    u: np.ndarray  # rudder on each interval (n_intervals,)
+    u: np.ndarray  # control on each interval (n_intervals,)
     lam: np.ndarray  # costate at the right node of each interval (nx, n_intervals)
+    nu: np.ndarray  # multipliers of the node-state bounds (nx, n_nodes), unscaled
     phase_of: np.ndarray  # phase index of each interval (n_intervals,)
     hit_target: bool  # psi_e = 0 at the end (rest-to-rest) or only the band (adjusting)
     cost: float
@@ -101,7 +113,7 @@ class Trajectory:
         return np.array([np.interp(t, self.t, row) for row in self.x])
 
     def u_at(self, t: np.ndarray) -> np.ndarray:
-        """Rudder in force at times t (piecewise constant, right-continuous)."""
+        """Control in force at times t (piecewise constant, right-continuous)."""
         k = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.u) - 1)
         return self.u[k]
 
@@ -118,16 +130,16 @@ def solve(
 
     At the end the model's rest states are zero, and psi_e = 0 if ``hit_target`` (the
     rest-to-rest problem); otherwise the last phase's band bounds psi_e. ``tol`` defaults to
-    :data:`TOL_FIXED` or :data:`TOL_FREE` by whether any rudder interval is free.
+    :data:`TOL_FIXED` or :data:`TOL_FREE` by whether any control interval is free.
     """
     t_build = time.perf_counter()
-    nx, dm = model.nx, model.delta_max
+    nx, dm = model.nx, model.u_max
     n_ph = len(phases)
     sizes = np.array([p.intervals for p in phases])
     n_int = int(sizes.sum())
     first = np.concatenate([[0], np.cumsum(sizes)])  # first node of each phase
     phase_of = np.repeat(np.arange(n_ph), sizes)
-    free = np.array([phases[p].rudder is None for p in phase_of])
+    free = np.array([phases[p].control is None for p in phase_of])
     n_free = int(free.sum())
     if tol is None:
         tol = TOL_FREE if n_free else TOL_FIXED
@@ -140,7 +152,7 @@ def solve(
     Z = ca.MX.sym("z", nx, n_int + 1)
     V = ca.MX.sym("v", n_free)
     X = ca.mtimes(ca.DM(np.diag(scale)), Z)
-    fixed = np.array([0.0 if phases[p].rudder is None else phases[p].rudder for p in phase_of])
+    fixed = np.array([0.0 if phases[p].control is None else phases[p].control for p in phase_of])
     pick = np.zeros((n_int, max(n_free, 1)))
     pick[np.flatnonzero(free), np.arange(n_free)] = dm
     U = (ca.DM(fixed) + (ca.mtimes(ca.DM(pick[:, :n_free]), V) if n_free else 0)).T
@@ -168,6 +180,14 @@ def solve(
 
     lbz = np.full((nx, n_int + 1), -np.inf)
     ubz = np.full((nx, n_int + 1), np.inf)
+    if model.rudder is not None:
+        i = model.rudder
+        lbz[i], ubz[i] = -model.delta_max / scale[i], model.delta_max / scale[i]
+        for p, ph in enumerate(phases):
+            if ph.hold is not None:
+                lbz[i, first[p] + 1 : first[p + 1] + 1] = -np.inf
+                ubz[i, first[p] + 1 : first[p + 1] + 1] = np.inf
+                lbz[i, first[p]] = ubz[i, first[p]] = ph.hold / scale[i]
     lbz[:, 0] = ubz[:, 0] = model.x0 / scale
     for i in model.rest:
         lbz[i, -1] = ubz[i, -1] = 0.0
@@ -231,6 +251,8 @@ def solve(
     u[free] = wopt[n_ph + nx * (n_int + 1) :] * dm
     h = durations[phase_of] / sizes[phase_of]
     lam = np.asarray(sol["lam_g"]).ravel().reshape(n_int, nx).T / scale[:, None]
+    lam_x = np.asarray(sol["lam_x"]).ravel()[n_ph : n_ph + nx * (n_int + 1)]
+    nu = lam_x.reshape(n_int + 1, nx).T / scale[:, None]
     return Trajectory(
         phases=tuple(phases),
         durations=durations,
@@ -238,6 +260,7 @@ def solve(
         x=x,
         u=u,
         lam=lam,
+        nu=nu,
         phase_of=phase_of,
         hit_target=hit_target,
         cost=float(sol["f"]),

@@ -35,7 +35,7 @@ def plot_optimum(
     (a_psi, a_r), (a_d, a_ph) = ax
     psi_e = deg(model.psi_e(tr.x))
     r = deg(tr.x[model.rate])
-    rudder = deg(np.append(tr.u, tr.u[-1]))
+    rudder = deg(model.rudder_at_nodes(tr.x, tr.u))
     # the counted phases (the optimum) solid; the band phase of adjusting/settle (any rudder
     # that keeps the band until rest will do: not unique) thin and dashed
     k = int(np.sum([ph.intervals for ph in tr.phases if ph.counted]))
@@ -65,7 +65,10 @@ def plot_optimum(
             continue
         a_psi.plot(tr.t[sl], psi_e[sl], **style)
         a_r.plot(tr.t[sl], r[sl], **style)
-        a_d.step(tr.t[sl], rudder[sl], where="post", **style)
+        if model.rudder is None:
+            a_d.step(tr.t[sl], rudder[sl], where="post", **style)
+        else:
+            a_d.plot(tr.t[sl], rudder[sl], **style)
         a_ph.plot(psi_e[sl], r[sl], **style)
     for ctrl in controllers:
         sc = scenario.with_(sweep=(), controller=ctrl, disturbance=False)

@@ -14,8 +14,12 @@ tf_s, switch_times_s, n_switches, arcs, method, converged, ipopt_status, solves 
 ipopt_status, iterations, build_s, solve_s), solve_s, the plant parameters (Nomoto: K in 1/s,
 T in s, delta_max_deg; WL-3: volt, u0_m_s, tau_u_N, delta_max_deg), closed_form (Nomoto),
 certificate (named checks, each {value, tolerance, ok, note}) and certificate_ok; with
---convergence also convergence (tf_s and error_rel against N). Exit 1 if a check fails; a solve
-that does not converge exits 2 with IPOPT's status."""
+--convergence also convergence (tf_s and error_rel against N). With --rudder-rate-max the rudder
+is a state moving at most at that rate (rest and the end of the adjusting time's phase 2 then
+include the rudder amidships): also rudder_rate_max_deg_s, each arc's type (delta_dot=+rate,
+delta_dot=-rate, delta=+delta_max, delta=-delta_max, interior) and rudder rate, the switch times
+are the rudder's corners, and the certificate adds the state constraint's checks. Exit 1 if a
+check fails; a solve that does not converge exits 2 with IPOPT's status."""
 
 from __future__ import annotations
 
@@ -47,6 +51,12 @@ def add_arguments(p):
         default="rest",
         choices=("rest", "adjusting", "settle"),
         help="what is minimised (default rest)",
+    )
+    p.add_argument(
+        "--rudder-rate-max",
+        type=ranged("rudder_rate_deg_s"),
+        metavar="DEG_S",
+        help="rudder rate limit (deg/s; default none: the paper's ideal rudder)",
     )
     p.add_argument(
         "--n",

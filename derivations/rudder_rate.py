@@ -1,0 +1,174 @@
+"""A rate-limited rudder on the Nomoto model (8), beyond the paper: the arcs of the trapezoidal
+rudder in closed form, and the first-order cost of the rate limit.
+
+The rudder becomes a state, d delta/dt = u with |u| <= R (the rate limit) and |delta| <=
+delta_max. On each arc of the time-optimal rudder u is constant: +-R on a ramp, 0 where the
+rudder is held at +-delta_max. :func:`ramp_solution` solves (8) under a constant u by ``dsolve``
+(the generated ``nomoto_rate_arc``, with which the closed-form-in-arcs shooting of
+``sptoc.verify.adjusting`` cross-checks the OCP). :func:`ramp_first_order` expands a ramp in its
+duration; :func:`rest_constant` and :func:`adjusting_constant` derive how much the rate limit
+costs to first order in tau = delta_max / R (the time the rudder takes from amidships to full):
+t_f(R) = t_f(inf) + c tau + O(tau^2), c = 1 rest-to-rest and c = 1/2 for the 2 % adjusting time
+entered under full rudder.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+from sptoc.derivations.codegen import Law
+from sptoc.derivations.record import Section, is_zero
+
+t, s = sp.symbols("t s", real=True)
+K, T, dmax, tau = sp.symbols("K T delta_max tau", positive=True)
+psi_e0, r0, delta0, u = sp.symbols("psi_e0 r0 delta0 u", real=True)
+psi_e, r, delta = sp.symbols("psi_e r delta", real=True)
+h1, h2, band = sp.symbols("h1 h2 b", positive=True)
+D, c = sp.symbols("D c", real=True)
+rate = sp.Symbol("rate", positive=True)
+
+_NAMES = {dmax: r"\delta_{\max}", psi_e0: r"\psi_{e0}", r0: "r_0", delta0: r"\delta_0"}
+
+
+def _tex(e) -> str:
+    return sp.latex(e, symbol_names=_NAMES)
+
+
+def ramp_solution() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """(psi_e, r, delta) at time t of (8) with d delta/dt = u held, from (psi_e0, r0, delta0):
+    r by ``dsolve`` of T r' + r = K delta(t), psi_e = psi_e0 - integral of r. Checked: the three
+    state equations and the initial state hold identically."""
+    x2 = sp.Function("x2")
+    delta_t = delta0 + u * t
+    sol = sp.dsolve(sp.Eq(x2(t).diff(t), (-x2(t) + K * delta_t) / T), x2(t), ics={x2(0): r0})
+    r_t = sp.expand(sol.rhs)
+    psi_t = sp.expand(psi_e0 - sp.integrate(r_t.subs(t, s), (s, 0, t)))
+    assert is_zero(psi_t.diff(t) + r_t)
+    assert is_zero(r_t.diff(t) - (-r_t + K * delta_t) / T)
+    assert is_zero(psi_t.subs(t, 0) - psi_e0) and is_zero(r_t.subs(t, 0) - r0)
+    return psi_t, r_t, delta_t
+
+
+def arc(solution, state, rate, duration) -> tuple[sp.Expr, ...]:
+    """The state after an arc of constant rudder rate ``rate`` lasting ``duration``."""
+    sub = {psi_e0: state[0], r0: state[1], delta0: state[2], u: rate, t: duration}
+    return tuple(sp.expand(e.subs(sub, simultaneous=True)) for e in solution)
+
+
+def ramp_first_order(solution) -> tuple[sp.Expr, ...]:
+    """The state after a ramp that changes the rudder by D in c tau (rate D / (c tau)) from
+    (psi_e, r, delta), to first order in tau. It equals the rudder delta + D/2 (the ramp's mean)
+    held for c tau: to first order a ramp is a step delayed by half its duration (checked)."""
+    ramp = arc(solution, (psi_e, r, delta), D / (c * tau), c * tau)
+    first = tuple(sp.series(e, tau, 0, 2).removeO() for e in ramp)
+    held = arc(solution, (psi_e, r, delta + D / 2), 0, c * tau)
+    held_first = tuple(sp.series(e, tau, 0, 2).removeO() for e in held)
+    assert all(is_zero(a - b) for a, b in zip(first[:2], held_first[:2], strict=True))
+    assert is_zero(first[2] - (delta + D))
+    return first
+
+
+def _ramp(first, state, change, share):
+    sub = {psi_e: state[0], r: state[1], delta: state[2], D: change, c: share}
+    return tuple(sp.expand(e.subs(sub, simultaneous=True)) for e in first)
+
+
+def rest_constant(solution, first) -> sp.Expr:
+    """d t_f / d tau at tau = 0 rest-to-rest: the trapezoid (ramp tau to +delta_max, hold h1,
+    ramp 2 tau to -delta_max, hold h2, ramp tau back to zero) with t_f = 4 tau + h1 + h2; its
+    end conditions psi_e = r = 0 fix h1(tau), h2(tau) (implicit function theorem at the
+    bang-bang optimum tau = 0, where r = 0 gives e^(-h2/T) = 1 / (2 - e^(-h1/T))). Equals 1."""
+    st = _ramp(first, (psi_e0, 0, 0), dmax, 1)
+    st = arc(solution, st, 0, h1)
+    st = _ramp(first, st, -2 * dmax, 2)
+    st = arc(solution, st, 0, h2)
+    st = _ramp(first, st, dmax, 1)
+    assert is_zero(st[2])
+    F0 = sp.Matrix([e.subs(tau, 0) for e in st[:2]])
+    F1 = sp.Matrix([e.coeff(tau, 1) for e in st[:2]])
+    dh = -F0.jacobian([h1, h2]).LUsolve(F1)
+    dtf = 4 + dh[0] + dh[1]
+    X, Y = sp.symbols("X Y", positive=True)
+    as_xy = {h1: -T * sp.log(X), h2: -T * sp.log(Y)}
+    (y_of_x,) = sp.solve(sp.simplify(F0[1].subs(as_xy)), Y)
+    assert is_zero(y_of_x - 1 / (2 - X))
+    const = sp.simplify(dtf.subs(as_xy).subs(Y, y_of_x))
+    assert const == 1
+    return const
+
+
+def adjusting_constant(solution, first) -> sp.Expr:
+    """d t_a / d tau at tau = 0 when the band psi_e = b is entered under full rudder from rest
+    (case (A) of ``sptoc.verify.adjusting``): ramp tau, hold until psi_e = b at t_a = tau + h1.
+    For small tau the braking after t_a still fits in the band (case (A) has slack), so only the
+    first ramp costs at first order. Equals 1/2."""
+    st = arc(solution, _ramp(first, (psi_e0, 0, 0), dmax, 1), 0, h1)
+    G = st[0] - band
+    const = sp.simplify(1 - G.coeff(tau, 1) / sp.diff(G.subs(tau, 0), h1))
+    assert const == sp.Rational(1, 2)
+    return const
+
+
+def build() -> Section:
+    solution = ramp_solution()
+    first = ramp_first_order(solution)
+    c_rest = rest_constant(solution, first)
+    c_adj = adjusting_constant(solution, first)
+    md = (
+        "#### A ramp in closed form\n\n"
+        "Under $\\dot\\delta = u$ held from $(\\psi_{e0}, r_0, \\delta_0)$ (`dsolve`, checked "
+        "against the state equations):\n\n"
+        f"$$ r(t) = {_tex(sp.collect(solution[1], sp.exp(-t / T)))} $$\n\n"
+        f"$$ \\psi_e(t) = {_tex(solution[0])} $$\n\n"
+        "#### The first-order cost of the rate limit\n\n"
+        "With $\\tau = \\delta_{\\max}/R$, a ramp that changes the rudder by $D$ in $c\\tau$ "
+        "gives, to first order in $\\tau$, "
+        f"$\\psi_e \\to {_tex(first[0])}$, $r \\to {_tex(first[1])}$: the rudder's mean "
+        "$\\delta + D/2$ held for $c\\tau$ (checked), i.e. a step delayed by half the ramp. "
+        "Rest-to-rest the trapezoid (ramp $\\tau$, hold $h_1$, ramp $2\\tau$, hold $h_2$, "
+        "ramp $\\tau$, $t_f = 4\\tau + h_1 + h_2$) with $\\psi_e = r = 0$ at the end gives by "
+        "the implicit function theorem at the bang-bang optimum\n\n"
+        f"$$ \\frac{{dt_f}}{{d\\tau}}\\Big|_{{\\tau=0}} = {_tex(c_rest)}, \\quad "
+        f"t_f(R) = t_f(\\infty) + \\frac{{\\delta_{{\\max}}}}{{R}} + O(R^{{-2}}) $$\n\n"
+        "(the reversal costs nothing at first order: the switching function vanishes there; "
+        "the first and the last ramp cost $\\tau/2$ each, $|\\sigma|\\delta_{\\max} = 1$ at "
+        "rest by $H = 0$). The 2 % adjusting time entered under full rudder (case (A)) only "
+        f"pays the first ramp: $dt_a/d\\tau = {_tex(c_adj)}$."
+    )
+    laws = [
+        Law(
+            "nomoto_rate_arc",
+            (psi_e0, r0, delta0, u, t, K, T),
+            solution,
+            "(8) with d delta/dt = u",
+            "State (psi_e, r, delta) of (8) after t seconds of the constant rudder rate u from "
+            "(psi_e0, r0, delta0): a ramp of the rate-limited rudder (u = +-R) or a hold (u = 0).",
+            domain=(("t", 0.0, 5.0), ("K", 0.05, 1.0), ("T", 0.2, 2.0), ("u", -1.0, 1.0)),
+        ),
+        Law(
+            "rate_limit_cost",
+            (dmax, rate),
+            (c_rest * dmax / rate, c_adj * dmax / rate),
+            "(8) with |d delta/dt| <= R",
+            "First-order cost of the rudder rate limit R = rate on (8): (t_f(R) - t_f(inf), t_a(R) - "
+            "t_a(inf)) = (delta_max / R, delta_max / (2 R)), rest-to-rest and for the 2 % "
+            "adjusting time entered under full rudder; O((delta_max/R)^2) beyond.",
+            domain=(("delta_max", 0.1, 0.6), ("rate", 0.05, 20.0)),
+        ),
+    ]
+    return Section(
+        module="rudder_rate",
+        title="A rate-limited rudder on the Nomoto model (beyond the paper)",
+        intro=_INTRO,
+        equations=[],
+        laws=laws,
+        extra_md=md,
+    )
+
+
+_INTRO = r"""
+A real steering servo is rate-limited: $\dot\delta = u$, $|u| \le R$, $|\delta| \le
+\delta_{\max}$, with $\delta = 0$ at rest. The rudder joins the state of (8); the time-optimal
+$u$ is bang-bang in $\pm R$ with arcs on which the rudder is held at $\pm\delta_{\max}$ (the
+state constraint active), so the rudder of the time-optimal manoeuvre is a trapezoid (a
+triangle when $R$ is too slow to reach $\delta_{\max}$).
+"""
