@@ -16,7 +16,9 @@ from __future__ import annotations
 
 import sympy as sp
 from sptoc.derivations.codegen import Law
-from sptoc.derivations.record import Section, is_zero
+from sptoc.derivations.record import Notes, Section, is_zero
+
+NOTES = Notes("rudder_rate")
 
 t, s = sp.symbols("t s", real=True)
 K, T, dmax, tau = sp.symbols("K T delta_max tau", positive=True)
@@ -108,33 +110,31 @@ def adjusting_constant(solution, first) -> sp.Expr:
     return const
 
 
-def build() -> Section:
-    solution = ramp_solution()
-    first = ramp_first_order(solution)
-    c_rest = rest_constant(solution, first)
-    c_adj = adjusting_constant(solution, first)
-    md = (
-        "#### A ramp in closed form\n\n"
-        "Under $\\dot\\delta = u$ held from $(\\psi_{e0}, r_0, \\delta_0)$ (`dsolve`, checked "
-        "against the state equations):\n\n"
-        f"$$ r(t) = {_tex(sp.collect(solution[1], sp.exp(-t / T)))} $$\n\n"
-        f"$$ \\psi_e(t) = {_tex(solution[0])} $$\n\n"
-        "#### The first-order cost of the rate limit\n\n"
-        "With $\\tau = \\delta_{\\max}/R$, a ramp that changes the rudder by $D$ in $c\\tau$ "
-        "gives, to first order in $\\tau$, "
-        f"$\\psi_e \\to {_tex(first[0])}$, $r \\to {_tex(first[1])}$: the rudder's mean "
-        "$\\delta + D/2$ held for $c\\tau$ (checked), i.e. a step delayed by half the ramp. "
-        "Rest-to-rest the trapezoid (ramp $\\tau$, hold $h_1$, ramp $2\\tau$, hold $h_2$, "
-        "ramp $\\tau$, $t_f = 4\\tau + h_1 + h_2$) with $\\psi_e = r = 0$ at the end gives by "
-        "the implicit function theorem at the bang-bang optimum\n\n"
-        f"$$ \\frac{{dt_f}}{{d\\tau}}\\Big|_{{\\tau=0}} = {_tex(c_rest)}, \\quad "
-        f"t_f(R) = t_f(\\infty) + \\frac{{\\delta_{{\\max}}}}{{R}} + O(R^{{-2}}) $$\n\n"
-        "(the reversal costs nothing at first order: the switching function vanishes there; "
-        "the first and the last ramp cost $\\tau/2$ each, $|\\sigma|\\delta_{\\max} = 1$ at "
-        "rest by $H = 0$). The 2 % adjusting time entered under full rudder (case (A)) only "
-        f"pays the first ramp: $dt_a/d\\tau = {_tex(c_adj)}$."
+# --- prose with the derived forms ------------------------------------------------------------
+
+
+def notes(solution, first, c_rest, c_adj) -> str:
+    """The arc law and the first-order cost, for the docs."""
+    return (
+        NOTES("arc", r=_tex(sp.collect(solution[1], sp.exp(-t / T))), psi=_tex(solution[0]))
+        + "\n\n"
+        + NOTES(
+            "first-order",
+            ramp_psi=_tex(first[0]),
+            ramp_r=_tex(first[1]),
+            c_rest=_tex(c_rest),
+            c_adj=_tex(c_adj),
+        )
     )
-    laws = [
+
+
+# --- laws handed to the code generator -------------------------------------------------------
+
+
+def laws(solution, c_rest, c_adj) -> list[Law]:
+    """nomoto_rate_arc (the arc of (8) under a constant rudder rate), rate_limit_cost (the
+    first-order cost of the rate limit)."""
+    return [
         Law(
             "nomoto_rate_arc",
             (psi_e0, r0, delta0, u, t, K, T),
@@ -155,20 +155,17 @@ def build() -> Section:
             domain=(("delta_max", 0.1, 0.6), ("rate", 0.05, 20.0)),
         ),
     ]
+
+
+def build() -> Section:
+    solution = ramp_solution()
+    first = ramp_first_order(solution)
+    c_rest, c_adj = rest_constant(solution, first), adjusting_constant(solution, first)
     return Section(
         module="rudder_rate",
         title="A rate-limited rudder on the Nomoto model (beyond the paper)",
-        intro=_INTRO,
+        intro=NOTES("intro"),
         equations=[],
-        laws=laws,
-        extra_md=md,
+        laws=laws(solution, c_rest, c_adj),
+        extra_md=notes(solution, first, c_rest, c_adj),
     )
-
-
-_INTRO = r"""
-A real steering servo is rate-limited: $\dot\delta = u$, $|u| \le R$, $|\delta| \le
-\delta_{\max}$, with $\delta = 0$ at rest. The rudder joins the state of (8); the time-optimal
-$u$ is bang-bang in $\pm R$ with arcs on which the rudder is held at $\pm\delta_{\max}$ (the
-state constraint active), so the rudder of the time-optimal manoeuvre is a trapezoid (a
-triangle when $R$ is too slow to reach $\delta_{\max}$).
-"""
