@@ -149,9 +149,9 @@ def laws(solution, c_rest, c_adj) -> list[Law]:
             (dmax, rate),
             (c_rest * dmax / rate, c_adj * dmax / rate),
             "(8) with |d delta/dt| <= R",
-            "First-order cost of the rudder rate limit R = rate on (8): (t_f(R) - t_f(inf), t_a(R) - "
-            "t_a(inf)) = (delta_max / R, delta_max / (2 R)), rest-to-rest and for the 2 % "
-            "adjusting time entered under full rudder; O((delta_max/R)^2) beyond.",
+            "First-order cost of the rudder rate limit R = rate on (8): (t_f(R) - t_f(inf), "
+            "t_a(R) - t_a(inf)) = (delta_max / R, delta_max / (2 R)), rest-to-rest and for the "
+            "2 % adjusting time entered under full rudder; O((delta_max/R)^2) beyond.",
             domain=(("delta_max", 0.1, 0.6), ("rate", 0.05, 20.0)),
         ),
     ]
