@@ -83,6 +83,8 @@ class Compiled:
 
 
 _CACHE: dict[tuple[str, bool], Compiled] = {}
+#: the JIT failures already warned about in this process
+_WARNED: set[str] = set()
 
 
 def trace(su: Setup) -> Traced:
@@ -262,11 +264,10 @@ def compiled(tr: Traced, jit: bool = True, fresh: bool = False) -> Compiled:
                 roll = _compile(roll, Path(tmp))
             used_jit = True
         except (OSError, RuntimeError) as exc:
-            warnings.warn(
-                f"sptoc fast path: JIT compilation failed ({exc}); running the CasADi VM",
-                RuntimeWarning,
-                stacklevel=2,
-            )
+            message = f"sptoc fast path: JIT compilation failed ({exc}); running the CasADi VM"
+            if message not in _WARNED:  # one warning per process, not one per program
+                _WARNED.add(message)
+                warnings.warn(message, RuntimeWarning, stacklevel=2)
     out = Compiled(hoist, sample_q, roll, used_jit, time.perf_counter() - start)
     _CACHE[(tr.key, jit)] = out
     return out

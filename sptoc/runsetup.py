@@ -101,3 +101,21 @@ def build(scenario: Scenario) -> Setup:
         rate,
         k_end,
     )
+
+
+#: Factor on the optimum's time bound in :func:`settle_window_s`.
+SETTLE_FACTOR = 3.0
+
+
+def settle_window_s(su: Setup) -> float:
+    """How long after the step a run must last for its 2 % adjusting time to be measured:
+    ``SETTLE_FACTOR * (|step| / (K delta_max) + 2 T)`` with the plant's Nomoto K, T at its
+    speed (K = b T, b = :attr:`~sptoc.plants.Plant.b_nominal`).
+
+    Why: on T r' + r = K delta with |delta| <= delta_max, full rudder then full opposite rudder
+    to rest turns |step| in at most |step| / (K delta_max) + (1 + ln 2) T (the yaw rate tends to
+    K delta_max with time constant T; stopping it from below K delta_max takes at most T ln 2),
+    so the minimum time is below |step| / (K delta_max) + 2 T. The controllers here settle
+    within 1.8x of the minimum (the gap table); the factor 3 leaves room for the 2 % tail."""
+    k_delta = su.plant.b_nominal * su.plant.T * su.vehicle.delta_max
+    return SETTLE_FACTOR * (abs(su.step) / k_delta + 2.0 * su.plant.T)

@@ -139,3 +139,35 @@ def test_bad_input_exits_2_with_one_line(capsys, argv, what):
     assert code == 2
     assert what in err
     assert len(err.strip().splitlines()) == 1
+
+
+def test_the_compiled_path_is_the_default(capsys):
+    doc = run_json(capsys, "--scenario", "toc-nomoto", "--t-step", "1", "--duration", "9")
+    assert doc["path"] == "fast"
+
+
+def test_a_large_step_extends_the_run_until_it_settles(capsys):
+    # toc-nomoto ends 10 s after its step: a 90 deg step needs longer. The run is extended by
+    # the rule of sptoc.runsetup.settle_window_s and says so; its adjusting time lies between
+    # two closed-form bounds on T r' + r = K delta, |delta| <= delta_max, from rest: the yaw
+    # rate stays below K delta_max, so reaching the 2 % band takes >= 0.98 |step| / (K delta_max);
+    # bang-bang to rest takes <= |step| / (K delta_max) + (1 + ln 2) T (TOC is near that optimum).
+    import math
+
+    from sptoc.runsetup import build
+    from sptoc.scenarios import get_scenario
+
+    doc = run_json(capsys, "--scenario", "toc-nomoto", "--step", "90")
+    assert doc["inputs"]["duration"] > 60.0  # the scenario ends at 60 s
+    su = build(get_scenario("toc-nomoto"))
+    k_delta = su.plant.b_nominal * su.plant.T * su.vehicle.delta_max
+    step = math.radians(90.0)
+    assert 0.98 * step / k_delta <= doc["adjusting_time_s"]
+    assert doc["adjusting_time_s"] <= step / k_delta + (1 + math.log(2)) * su.plant.T
+
+
+def test_an_extended_run_is_said_on_stderr(capsys):
+    assert main(["simulate", "--scenario", "toc-nomoto", "--step", "90", "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert "extended from 60 s" in err and "--duration" in err
+    assert "undefined" not in err

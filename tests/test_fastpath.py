@@ -147,11 +147,17 @@ def test_bad_input_is_an_input_error_on_the_fast_path():
 
 def test_jit_falls_back_to_the_vm_without_a_compiler(monkeypatch):
     monkeypatch.setattr(fastpath, "_CACHE", {})
+    monkeypatch.setattr(fastpath, "_WARNED", set())
     monkeypatch.setattr(fastpath, "compiler", lambda: None)
     tr = fastpath.trace(build(short("mcadrc-3v", after=1.0)))
     with pytest.warns(RuntimeWarning, match="CasADi VM"):
         built = fastpath.compiled(tr, jit=True)
     assert built.jit is False
+    # another program in the same process: the VM again, without a second warning
+    other = fastpath.trace(build(short("sptoc-3v", after=1.0)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert fastpath.compiled(other, jit=True).jit is False
 
 
 @pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")

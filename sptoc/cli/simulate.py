@@ -63,7 +63,7 @@ def add_arguments(p):
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
-def add_run_arguments(p, path: str = "reference"):
+def add_run_arguments(p, path: str = "fast"):
     """The options that describe a run (``--scenario`` and its overrides, ``--path``): also
     the base of a sweep ('sptoc sweep')."""
     p.add_argument("--scenario", metavar="NAME", help="a named paper scenario (see --list)")
@@ -250,6 +250,9 @@ def run(args) -> int:
     runs = sc.runs()
     for r in runs:  # every run's input (and its plant: propeller range, Ts < T) before any work
         build(r)
+    changed = args.step is not None or args.volt is not None
+    if args.duration is None and (changed or "speed_m_s" in _given(args)):
+        runs = [_long_enough(r) for r in runs]
     if args.csv is not None and args.csv.stdout and len(runs) > 1:
         raise InputError(
             f"--csv -: scenario {sc.name} has {len(runs)} runs, one CSV each; give a FILE "
@@ -278,6 +281,32 @@ def run(args) -> int:
                 file=sys.stderr,
             )
     return 0
+
+
+def _given(args) -> set[str]:
+    """The speed options given (their values are checked by scenario_from_args)."""
+    return {"speed_m_s"} if args.speed_kn is not None or args.speed_m_s is not None else set()
+
+
+def _long_enough(sc):
+    """``sc`` lasting long enough after its step to settle (the rule of
+    :func:`sptoc.runsetup.settle_window_s`), said on stderr when it is extended. A run whose
+    step window ends at its disturbance is left as it is (its null metric says what to do)."""
+    from sptoc.runsetup import SETTLE_FACTOR, build, settle_window_s
+
+    need = sc.t_step + settle_window_s(build(sc))
+    if need <= sc.duration or (sc.disturbance and sc.dist_t < need):
+        return sc
+    longer = sc.with_(duration=float(math.ceil(need)))
+    build(longer)
+    print(
+        f"sptoc simulate: {sc.name} {sc.label}".rstrip()
+        + f": the run is extended from {sc.duration:g} s to {longer.duration:g} s so that the "
+        f"{sc.step_deg:g} deg step can settle (rule: {SETTLE_FACTOR:g} (|step| / (K delta_max) "
+        "+ 2 T) after the step, K and T of the plant at its speed); give --duration to choose",
+        file=sys.stderr,
+    )
+    return longer
 
 
 def _doc(res) -> dict:

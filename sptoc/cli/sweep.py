@@ -34,7 +34,7 @@ def _seed(text: str) -> int:
 
 
 def add_arguments(p):
-    add_run_arguments(p, path="fast")
+    add_run_arguments(p)
     p.add_argument(
         "--grid", action="append", default=[], metavar="FIELD=V1,V2,...", help="a grid axis"
     )
