@@ -252,3 +252,120 @@ def table(res: dict) -> str:
             f"{'met' if res['c_step_target_met'] else 'NOT met'}"
         )
     return "\n".join(lines)
+
+
+#: The issue's targets of the sweep bench: a 250 s CLI run against the plain-Python RK4 loop,
+#: and the sweep's closed-loop steps per second per core.
+SWEEP_TARGET = {"cli_vs_python_loop": 4.0, "sweep_steps_per_s_per_core": 2_000_000.0}
+
+
+def python_rk4_loop(samples: int, ts: float = 0.001) -> float:
+    """Seconds for ``samples`` RK4 steps of the WL-3 model (3) in plain Python on floats: the
+    generated law :func:`sptoc.laws.wl3_model.wl3_rhs` bound to WL-3's coefficients (no
+    re-typed equation), a held rudder of 5 deg, the straight-line thrust at u0."""
+    from sptoc import ops as O
+    from sptoc.binding import bind
+    from sptoc.laws import wl3_model
+    from sptoc.plants import WL3_INPUTS
+    from sptoc.vehicle import load_vehicle
+
+    veh = load_vehicle("wl3")
+    rhs = bind(wl3_model.wl3_rhs, veh, *WL3_INPUTS)
+    tau_u = bind(wl3_model.straight_thrust, veh, "u")(O.FLOAT, veh.u0)
+    F, d = O.FLOAT, 0.0872664626
+    start = time.perf_counter()
+    x = (0.0, 0.0, 0.0, veh.u0, 0.0, 0.0)
+
+    def f(s):
+        return rhs(F, s[2], s[3], s[4], s[5], d, d, tau_u, 0.0)
+
+    for _ in range(samples):
+        k1 = f(x)
+        k2 = f(tuple(a + 0.5 * ts * b for a, b in zip(x, k1, strict=True)))
+        k3 = f(tuple(a + 0.5 * ts * b for a, b in zip(x, k2, strict=True)))
+        k4 = f(tuple(a + ts * b for a, b in zip(x, k3, strict=True)))
+        x = tuple(
+            a + ts / 6.0 * (b + 2.0 * c + 2.0 * e + g)
+            for a, b, c, e, g in zip(x, k1, k2, k3, k4, strict=True)
+        )
+    return time.perf_counter() - start
+
+
+def cli_run_s(duration: float = 250.0) -> float:
+    """Wall seconds of ``sptoc simulate --scenario sptoc-3v --duration D`` as a user starts it
+    (a new process: imports, build, run, JSON)."""
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    exe = Path(sys.executable).parent / "sptoc"
+    with tempfile.TemporaryDirectory(prefix="sptoc-bench-") as tmp:
+        cmd = [str(exe), "simulate", "--scenario", "sptoc-3v", "--quiet"]
+        cmd += ["--duration", f"{duration:g}", "--json", str(Path(tmp) / "r.json")]
+        start = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True)
+        return time.perf_counter() - start
+
+
+def bench_sweep(runs: int = 400, jobs: int | None = None, duration: float = 30.0) -> dict:
+    """The sweep's end-to-end rate (set-up, rollout, metrics; the pool's start and each
+    worker's build included) beside the single-run rate in this process, and the 250 s CLI run
+    against the plain-Python RK4 loop of the same length."""
+    from sptoc.executor import open_executor
+    from sptoc.sweep import SweepSpec, Uniform, run_sweep
+
+    jobs = jobs or os.cpu_count() or 1
+    base = get_scenario("sptoc-3v").with_(
+        sweep=(), t_step=0.0, duration=duration, disturbance=False
+    )
+    spec = SweepSpec(base, (), (Uniform("step_deg", 5.0, 90.0),), runs, 1)
+    su = build(base)
+    fastpath.run_fast(su)  # built once; the single run's rate is its rollout and set-up
+    single = _best_rate(lambda: fastpath.run_fast(build(base)), su.n + 1, 3)
+    start = time.perf_counter()
+    with open_executor(jobs) as ex:
+        rows = run_sweep(spec, ex)
+    sweep_s = time.perf_counter() - start
+    steps = len(rows) * (su.n + 1)
+    cli_s = cli_run_s(250.0)
+    loop_s = python_rk4_loop(250_001)
+    out = {
+        "runs": len(rows),
+        "jobs": jobs,
+        "run_duration_s": duration,
+        "single_run_steps_per_s": single,
+        "sweep_s": sweep_s,
+        "sweep_steps_per_s": steps / sweep_s,
+        "sweep_steps_per_s_per_core": steps / sweep_s / jobs,
+        "runs_per_min": len(rows) / sweep_s * 60.0,
+        "cli_250s_run_s": cli_s,
+        "python_rk4_loop_250s_s": loop_s,
+        "cli_vs_python_loop": loop_s / cli_s,
+        "load_average_1min": os.getloadavg()[0],
+        "target": dict(SWEEP_TARGET),
+    }
+    out["target_met"] = bool(
+        out["cli_vs_python_loop"] >= SWEEP_TARGET["cli_vs_python_loop"]
+        and out["sweep_steps_per_s_per_core"] >= SWEEP_TARGET["sweep_steps_per_s_per_core"]
+    )
+    return out
+
+
+def sweep_table(res: dict) -> str:
+    t = res["target"]
+    return "\n".join(
+        [
+            f"sptoc bench --sweep: {res['runs']} runs of {res['run_duration_s']:g} s on "
+            f"{res['jobs']} processes (load average {res['load_average_1min']:.1f})",
+            f"  single run (this process)  {res['single_run_steps_per_s']:>14,.0f} steps/s",
+            f"  sweep, end to end          {res['sweep_steps_per_s']:>14,.0f} steps/s "
+            f"({res['sweep_steps_per_s_per_core']:,.0f} per core, "
+            f"{res['runs_per_min']:,.0f} runs/min)",
+            f"  250 s run from the CLI     {res['cli_250s_run_s']:>10.2f} s, plain-Python RK4 "
+            f"loop {res['python_rk4_loop_250s_s']:.2f} s: {res['cli_vs_python_loop']:.1f}x",
+            f"  targets >= {t['cli_vs_python_loop']:g}x and >= "
+            f"{t['sweep_steps_per_s_per_core']:,.0f} steps/s per core: "
+            f"{'met' if res['target_met'] else 'NOT met'}",
+        ]
+    )

@@ -51,6 +51,13 @@ def add_arguments(p):
         action="store_false",
         help="time the CasADi VM instead of the compiled C",
     )
+    p.add_argument(
+        "--sweep",
+        type=ranged("runs"),
+        metavar="RUNS",
+        help="time a sweep of RUNS 30 s runs on every core instead, beside the single-run rate, "
+        "and a 250 s CLI run against a plain-Python RK4 loop",
+    )
     add_json_arg(p)
 
 
@@ -59,6 +66,13 @@ def run(args) -> int:
     from sptoc.scenarios import get_scenario
 
     get_scenario(args.scenario)  # an unknown name is refused before the timing starts
+    if args.sweep is not None:
+        from sptoc.bench import bench_sweep, sweep_table
+
+        res = bench_sweep(args.sweep)
+        print(sweep_table(res), file=sys.stderr)
+        write_json(res, args.json)
+        return 0
 
     res = bench(
         args.scenario,
