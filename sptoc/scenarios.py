@@ -26,6 +26,7 @@ from sptoc.errors import InputError
 from sptoc.paper import paper
 from sptoc.readings import PAPER, Readings
 from sptoc.registry import CONTROLLERS, PLANTS, lookup
+from sptoc.vehicle import Vehicle
 
 #: The cases of Section IV and the TOC run of Sec. IV-A (sptoc/paper.toml).
 CASES, TOC_RUN = paper().cases, paper().toc_nomoto
@@ -40,7 +41,7 @@ class Scenario:
     name: str = "custom"
     plant: str = "wl3"  # a name of sptoc.registry.PLANTS
     controller: str = "sptoc"  # a name of sptoc.registry.CONTROLLERS
-    vehicle: str = "wl3"  # bundled vehicle name or path to a vehicle TOML file
+    vehicle: str | Vehicle = "wl3"  # bundled vehicle name, path to a vehicle TOML file, or record
     volt: float = CASE1_VOLT  # propeller input voltage (V)
     speed_m_s: float | None = None  # overrides the propeller: steady surge speed (m/s)
     step_deg: float = CASES.step_deg  # setpoint change psi_d - psi0 (deg), wrapped to (-180, 180]
@@ -203,23 +204,6 @@ SCENARIOS: dict[str, Scenario] = {
     )
 }
 
-#: Table 8: adjusting time (s) of a 30 deg step at 100 s, by (controller, volt).
-PAPER_TABLE8 = {
-    ("mc-adrc", 1.0): 17.96,
-    ("mc-adrc", 3.0): 8.84,
-    ("mc-adrc", 5.0): 4.57,
-    ("sptoc", 1.0): 15.98,
-    ("sptoc", 3.0): 7.7,
-    ("sptoc", 5.0): 4.03,
-}
-#: Sec. IV-A: the TOC run's adjusting time, reversal time and state at the reversal.
-PAPER_TOC = {
-    "adjusting_time_s": 7.026,
-    "first_reversal_s": 6.927,
-    "psi_e_deg": 0.997,
-    "r_deg_s": 4.654,
-}
-
 
 #: The Table 8 run at each of its volts (Figs. 14, 16, 17).
 _TABLE8_BASE = {SCENARIOS[n].volt: SCENARIOS[n] for n in ("sptoc-1v", "sptoc-3v", "sptoc-5v")}
@@ -249,8 +233,6 @@ def get_scenario(name: str) -> Scenario:
 
 
 __all__ = [
-    "PAPER_TABLE8",
-    "PAPER_TOC",
     "SCENARIOS",
     "Scenario",
     "get_scenario",

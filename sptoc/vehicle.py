@@ -558,8 +558,11 @@ def bundled_vehicles() -> list[str]:
     return sorted(p.name[:-5] for p in files if p.name.endswith(".toml"))
 
 
-def load_vehicle(name_or_path: str | Path = "wl3") -> Vehicle:
-    """Load a bundled vehicle by name (``"wl3"``) or a vehicle TOML file by path."""
+def load_vehicle(name_or_path: str | Path | Vehicle = "wl3") -> Vehicle:
+    """Load a bundled vehicle by name (``"wl3"``) or a vehicle TOML file by path; a
+    :class:`Vehicle` record (e.g. a variant made by ``dataclasses.replace``) is returned as is."""
+    if isinstance(name_or_path, Vehicle):
+        return name_or_path
     text_name = str(name_or_path)
     if text_name in bundled_vehicles():
         res = resources.files("sptoc.vehicles") / f"{text_name}.toml"

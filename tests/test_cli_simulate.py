@@ -5,7 +5,7 @@ import json
 import pytest
 
 from sptoc.cli import main
-from sptoc.scenarios import PAPER_TABLE8
+from sptoc.paper import paper
 
 KEYS = (
     "adjusting_time_s",
@@ -58,11 +58,11 @@ def table8():
     return out
 
 
-@pytest.mark.parametrize("key", sorted(PAPER_TABLE8))
+@pytest.mark.parametrize("key", sorted(paper().table8))
 def test_table8_within_15_percent(table8, key):
     # Table 8 of the paper (adjusting time, 2 %, 30 deg step); overshoot below 0.3 deg.
     doc = table8[key]
-    assert doc["adjusting_time_s"] == pytest.approx(PAPER_TABLE8[key], rel=0.15)
+    assert doc["adjusting_time_s"] == pytest.approx(paper().table8[key], rel=0.15)
     assert doc["overshoot_deg"] < 0.3
 
 

@@ -9,13 +9,16 @@ invalidates a claim fails here; the paper's numbers come from Table 8.
 import pytest
 
 from sptoc import readings as RD
-from sptoc.reproduce import run_many, table8_runs
-from sptoc.scenarios import PAPER_TABLE8
+from sptoc.paper import paper
+from sptoc.reproduction.runs import run_many, table8_runs
+
+PAPER_TABLE8 = paper().table8
 
 
 def table8(readings):
+    """Adjusting time (s) by Table 8 cell (controller, volt)."""
     res = run_many(table8_runs(readings, window_only=True), 2, "fast")
-    return {k: r.metrics()["adjusting_time_s"] for k, r in res.items()}
+    return {(k.controller, k.volt): r.metrics()["adjusting_time_s"] for k, r in res.items()}
 
 
 @pytest.fixture(scope="module")

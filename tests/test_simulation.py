@@ -17,9 +17,10 @@ from scipy.optimize import brentq
 from sptoc import ops as O
 from sptoc.errors import InputError
 from sptoc.laws import toc as toc_laws
+from sptoc.paper import paper
 from sptoc.plants import nominal_nomoto
 from sptoc.readings import PAPER
-from sptoc.scenarios import PAPER_TOC, SCENARIOS, Scenario, table8_scenario
+from sptoc.scenarios import SCENARIOS, Scenario, table8_scenario
 from sptoc.simulation import build, simulate
 from sptoc.units import deg, rad
 from sptoc.vehicle import load_vehicle
@@ -40,11 +41,11 @@ def toc_run():
 def test_toc_nomoto_reproduces_section_iv_a(toc_run):
     # Sec. IV-A: adjusting time 7.026 s, reversal at 6.927 s (within 0.01 s), state at the
     # reversal (0.997 deg, 4.654 deg/s) within 0.02 deg and 0.01 deg/s.
-    m = toc_run.metrics()
-    assert m["adjusting_time_s"] == pytest.approx(PAPER_TOC["adjusting_time_s"], abs=0.01)
-    assert m["first_reversal_s"] == pytest.approx(PAPER_TOC["first_reversal_s"], abs=0.01)
-    assert m["first_reversal_psi_e_deg"] == pytest.approx(PAPER_TOC["psi_e_deg"], abs=0.02)
-    assert m["first_reversal_r_deg_s"] == pytest.approx(PAPER_TOC["r_deg_s"], abs=0.01)
+    m, p = toc_run.metrics(), paper().toc_nomoto
+    assert m["adjusting_time_s"] == pytest.approx(p.adjusting_time_s, abs=0.01)
+    assert m["first_reversal_s"] == pytest.approx(p.first_reversal_s, abs=0.01)
+    assert m["first_reversal_psi_e_deg"] == pytest.approx(p.psi_e_deg, abs=0.02)
+    assert m["first_reversal_r_deg_s"] == pytest.approx(p.r_deg_s, abs=0.01)
     assert m["overshoot_deg"] < 0.01
 
 

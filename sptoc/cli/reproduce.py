@@ -7,11 +7,12 @@ DIR/results.json holds every number of the report. Progress goes to stderr."""
 from __future__ import annotations
 
 import os
+import shutil
 import sys
-from pathlib import Path
 
 from sptoc.cli import outputs
 from sptoc.cli.common import ranged
+from sptoc.errors import InputError
 
 
 def add_arguments(p):
@@ -43,46 +44,51 @@ def add_arguments(p):
     p.add_argument(
         "--no-optimum", action="store_true", help="skip the optimal-control problems (verify/)"
     )
-    p.add_argument(
+    outputs.add_argument(
+        p,
         "--readme",
+        "markdown",
+        "also rewrite the generated Table 8 block of this README with the run's numbers "
+        "(checked before the run: the file, its two markers and docs/ beside it; needs the "
+        "optimum)",
         metavar="README.md",
-        help="also rewrite the generated Table 8 block of this README with the run's numbers",
     )
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
 
 
 def run(args) -> int:
-    from sptoc.derivations import build
-    from sptoc.reproduce import reproduce
+    from sptoc.reproduction import readme
+    from sptoc.reproduction.reproduce import reproduce
 
-    optimum = None
-    if not args.no_optimum:
-        from sptoc.verify.reproduction import optima as optimum
+    if args.readme is not None:  # before the run: a bad target fails now, not after it
+        if args.readme.stdout:
+            raise InputError("--readme -: the README is read and rewritten; give its file name")
+        if args.no_optimum:
+            raise InputError(
+                "--readme with --no-optimum: the README's block states the gap to the optimum; "
+                "drop --no-optimum (or --readme)"
+            )
+        readme.check(args.readme.path)
     out = args.out
     with outputs.staged_dir(out) as staging:
-        data = reproduce(
+        rep = reproduce(
             staging,
-            derivation_record=build.record(),
-            optimum=optimum,
+            optimum=not args.no_optimum,
             jobs=args.jobs,
             path=args.path,
             quiet=args.quiet,
             sensitivity=not args.no_sensitivity,
         )
-    if args.readme:
-        from sptoc.report import update_readme
-
-        update_readme(Path(args.readme), data)
+    if args.readme is not None:
+        text = args.readme.path.read_text(encoding="utf-8")
+        outputs.write_text(args.readme, readme.rewrite(args.readme.path, text, rep))
         # the front-page figure: Fig. 14 as reproduced in this run
-        import shutil
-
-        shutil.copyfile(
-            out / "fig14_sptoc_3v.png", Path(args.readme).parent / "docs" / "fig14_sptoc_3v.png"
-        )
-    bad = [c["claim"] for c in data["claims"] if not c["holds"]]
+        with outputs.atomic(readme.figure_path(args.readme.path)) as tmp:
+            shutil.copyfile(out / readme.FIGURE, tmp)
+    bad = [c.claim for c in rep.claims if not c.holds]
     print(
         f"sptoc reproduce: wrote {out}/report.md, {out}/results.json and "
-        f"{len(data['figures'])} figure files",
+        f"{len(rep.figures)} figure files",
         file=sys.stderr,
     )
     if bad:

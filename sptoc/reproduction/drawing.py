@@ -1,25 +1,29 @@
-"""The paper's figures that show data (Figs. 4, 7-17), redrawn from this suite's own numbers.
+"""The paper's figures that show data (Figs. 4, 7-17), drawn from this suite's own numbers.
 
 Every function takes results computed elsewhere (simulation results, optimum trajectories,
 controller parameters) and returns a matplotlib Figure; :func:`save` writes PNG (150 dpi) and
 SVG. Curves come from the generated laws (switching curves, memberships), never from formulas
 typed here. Panels are labelled (a), (b), ... as in the paper's captions, with units on every
 axis; angles are shown in degrees.
+
+No global state: figures are :class:`matplotlib.figure.Figure` objects (no pyplot, no backend
+chosen at import), and :data:`STYLE` applies only inside :func:`styled`, around the drawing and
+the saving of a figure.
 """
 
 from __future__ import annotations
 
+from contextlib import contextmanager
 from pathlib import Path
 
-import matplotlib
+import matplotlib as mpl
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.ticker import MaxNLocator  # noqa: E402
-
-from sptoc import ops as O  # noqa: E402
-from sptoc.units import deg  # noqa: E402
+from sptoc import ops as O
+from sptoc.reproduction.records import FigureDescription, Panel
+from sptoc.units import deg
 
 DPI = 150
 COLORS = {
@@ -30,27 +34,29 @@ COLORS = {
     "optimum": "#e67e22",
     "reference": "#7f8c8d",
 }
-plt.rcParams.update(
-    {
-        "figure.dpi": DPI,
-        "axes.grid": True,
-        "grid.alpha": 0.3,
-        "axes.spines.top": False,
-        "axes.spines.right": False,
-        "font.size": 9,
-        "axes.titlesize": 9,
-        "legend.fontsize": 8,
-        "svg.hashsalt": "sptoc",
-        "svg.fonttype": "none",
-    }
-)
-
-
-#: stem -> :func:`describe` of every figure :func:`save` wrote in this process
-MANIFEST: dict[str, dict] = {}
+#: The figures' matplotlib settings (applied by :func:`styled`, never to the process).
+STYLE = {
+    "figure.dpi": DPI,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "font.size": 9,
+    "axes.titlesize": 9,
+    "legend.fontsize": 8,
+    "svg.hashsalt": "sptoc",
+    "svg.fonttype": "none",
+}
 
 #: Samples drawn per line at most: a 1 ms run has 200 000; drawing them all makes 30 s of SVG.
 MAX_POINTS = 4000
+
+
+@contextmanager
+def styled():
+    """:data:`STYLE` for the figures drawn and saved inside the block."""
+    with mpl.rc_context(STYLE):
+        yield
 
 
 def _line(ax, x, y, *args, **kw):
@@ -70,39 +76,33 @@ def _line(ax, x, y, *args, **kw):
     return ax.plot(x, y, *args, **kw)
 
 
-def describe(fig) -> dict:
-    """What a figure shows, for the manifest in results.json (and the tests): each visible
-    panel's title and axis labels."""
-    axes = [ax for ax in fig.axes if ax.get_visible()]
-    return {
-        "title": fig._suptitle.get_text() if fig._suptitle else "",
-        "panels": [
-            {
-                "title": ax.get_title(loc="left") or ax.get_title(),
-                "xlabel": ax.get_xlabel(),
-                "ylabel": ax.get_ylabel(),
-            }
-            for ax in axes
+def describe(fig) -> FigureDescription:
+    """What a figure shows, for results.json (and the tests): each visible panel's title and
+    axis labels."""
+    return FigureDescription(
+        title=fig.get_suptitle(),
+        panels=[
+            Panel(ax.get_title(loc="left") or ax.get_title(), ax.get_xlabel(), ax.get_ylabel())
+            for ax in fig.axes
+            if ax.get_visible()
         ],
-    }
+    )
 
 
 def save(fig, out_dir: Path, stem: str) -> list[Path]:
-    """Write ``stem.png`` (150 dpi) and ``stem.svg``; returns the paths."""
+    """Write ``stem.png`` (150 dpi) and ``stem.svg`` (call it inside :func:`styled`); returns
+    the paths."""
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = [out_dir / f"{stem}.png", out_dir / f"{stem}.svg"]
-    MANIFEST[stem] = describe(fig)
     fig.savefig(paths[0], dpi=DPI, bbox_inches="tight", metadata={"Software": None})
     fig.savefig(paths[1], bbox_inches="tight", metadata={"Date": None, "Creator": None})
-    plt.close(fig)
     return paths
 
 
 def _grid(n: int, title: str, ncols: int = 2, size=(9.0, 2.6)):
     nrows = (n + ncols - 1) // ncols
-    fig, axes = plt.subplots(
-        nrows, ncols, figsize=(size[0], size[1] * nrows), squeeze=False, layout="constrained"
-    )
+    fig = Figure(figsize=(size[0], size[1] * nrows), layout="constrained")
+    axes = fig.subplots(nrows, ncols, squeeze=False)
     fig.suptitle(title, fontsize=10)
     flat = list(axes.ravel())
     for ax in flat[n:]:
@@ -314,7 +314,8 @@ def fig08_phase_loci(runs, psi_pd=None):
 
 
 def fig11_toc(result, optimum=None, K=None, T=None, delta_max=None):
-    """Fig. 11: TOC on the Nomoto model: heading, yaw rate, rudder, phase locus (+ the optimum)."""
+    """Fig. 11: TOC on the Nomoto model: heading, yaw rate, rudder, phase locus (+ the optimum,
+    a :class:`~sptoc.reproduction.records.Trajectory`)."""
     fig, axes = _grid(4, "Fig. 11  TOC on the first-order Nomoto model")
     window = _window(result, before=2.0, after=10.0)
     runs = {"toc": result}
@@ -352,8 +353,8 @@ def fig11_toc(result, optimum=None, K=None, T=None, delta_max=None):
         for i, key in ((0, "psi"), (1, "r"), (2, "delta")):
             _line(
                 axes[i],
-                t0 + optimum["t"],
-                deg(optimum[key]) + (deg(result.psi[0]) if key == "psi" else 0.0),
+                t0 + optimum.t,
+                deg(getattr(optimum, key)) + (deg(result.psi[0]) if key == "psi" else 0.0),
                 color=COLORS["optimum"],
                 lw=0.9,
                 ls="--",
@@ -361,8 +362,8 @@ def fig11_toc(result, optimum=None, K=None, T=None, delta_max=None):
             )
             axes[i].legend()
         ax.plot(
-            deg(optimum["psi_e"]),
-            deg(optimum["r"]),
+            deg(optimum.psi_e),
+            deg(optimum.r),
             color=COLORS["optimum"],
             lw=0.9,
             ls="--",

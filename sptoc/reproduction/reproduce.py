@@ -1,0 +1,97 @@
+"""``sptoc reproduce``: Section IV of the paper regenerated beside the paper's numbers.
+
+One call runs every simulation the paper's figures and tables need (:mod:`.runs`), the optimum
+of each Table 8 case (:mod:`.optima`, on ``sptoc.verify``), Table 8 under every alternative of
+the assumptions register (:mod:`.variants`), and writes the figures, ``report.md`` and
+``results.json``. Every number in the report comes from this run: nothing is pasted. The
+paper's own numbers (``sptoc/paper.toml``) are shown beside, never used to tune.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+from sptoc import readings as RD
+from sptoc.reproduction import figures, markdown
+from sptoc.reproduction.claims import claims
+from sptoc.reproduction.collect import collect
+from sptoc.reproduction.records import Report
+from sptoc.reproduction.runs import paper_runs, run_many, table8_runs
+from sptoc.reproduction.variants import reading_alternatives, vehicle_alternatives
+
+
+class Progress:
+    """One line per finished piece of work on stderr: '[ 3/40  12.1 s] what'."""
+
+    def __init__(self, total: int, stream=sys.stderr, quiet=False):
+        self.total, self.done, self.stream, self.quiet = total, 0, stream, quiet
+        self.t0 = time.perf_counter()
+
+    def __call__(self, what: str):
+        self.done += 1
+        if not self.quiet:
+            print(
+                f"[{self.done:3d}/{self.total}  {time.perf_counter() - self.t0:6.1f} s] {what}",
+                file=self.stream,
+                flush=True,
+            )
+
+
+def reproduce(
+    out_dir: Path,
+    optimum: bool = True,
+    jobs: int = 1,
+    path: str = "fast",
+    quiet: bool = False,
+    sensitivity: bool = True,
+) -> Report:
+    """Run everything and write the figures, report.md and results.json into ``out_dir``;
+    ``optimum``: solve the optimal-control problems (``sptoc.verify``), ``sensitivity``: re-run
+    Table 8 under every alternative of the register."""
+    from sptoc.derivations import build
+    from sptoc.nomoto import nomoto_params
+    from sptoc.vehicle import load_vehicle
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    vehicle = load_vehicle("wl3")
+    runs = paper_runs()
+    alt_readings = reading_alternatives() if sensitivity else []
+    alt_vehicles = vehicle_alternatives(vehicle) if sensitivity else []
+    n_optima = 8 if optimum else 0
+    n_sens = 6 * (len(alt_readings) + len(alt_vehicles))
+    prog = Progress(len(runs) + n_sens + n_optima + 2, quiet=quiet)
+
+    results = run_many(runs, jobs, path, prog)
+    opt = None
+    if optimum:
+        from sptoc.reproduction.optima import optima
+
+        opt = optima(prog, jobs=jobs)
+
+    sens_runs = {}
+    for a in alt_readings:
+        sens_runs |= table8_runs(a.readings, window_only=True, alternative=a.alternative)
+    for a in alt_vehicles:
+        sens_runs |= table8_runs(vehicle=a.vehicle, window_only=True, alternative=a.key)
+    sens = run_many(sens_runs, jobs, path, prog)
+
+    inputs = figures.Inputs(results, opt, vehicle, RD.PAPER)
+    drawn = figures.draw(inputs, out_dir)
+    prog("figures")
+    rep = collect(
+        results=results,
+        optima=opt,
+        sensitivity=sens,
+        vehicle=vehicle,
+        vehicle_alternatives=alt_vehicles,
+        nomoto=nomoto_params(vehicle, vehicle.u0),
+        derivations=build.record(),
+        claims=claims(results),
+        figures=drawn,
+    )
+    markdown.write(rep, out_dir)
+    prog("report.md and results.json")
+    return rep

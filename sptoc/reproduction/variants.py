@@ -1,0 +1,112 @@
+"""The alternatives the register measures: every single-field alternative reading of
+:mod:`sptoc.readings`, and the vehicle file's assumptions with theirs.
+
+The WL-3 file (``sptoc/vehicles/wl3.toml``) decides three things the paper leaves out: the water
+density, the knot of "2 kn", and the propeller's speed at 1 V. Each alternative vehicle is the
+parsed :class:`~sptoc.vehicle.Vehicle` with that one assumption replaced
+(``dataclasses.replace``), handed to the scenarios as a record: nothing is written to disk.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+from sptoc import readings as RD
+from sptoc.reproduction.records import Alternative
+from sptoc.units import KNOT_EXACT_M_S, PAPER_CRUISE_KN
+from sptoc.vehicle import Vehicle
+
+#: Fresh water (kg/m^3), the alternative to the file's sea water.
+FRESH_WATER_KG_M3 = 1000.0
+
+
+@dataclass(frozen=True)
+class ReadingAlternative:
+    """An alternative reading: its register entry and the readings it is run under."""
+
+    alternative: Alternative
+    readings: RD.Readings
+
+
+@dataclass(frozen=True)
+class VehicleAlternative:
+    """An assumption of the vehicle file, its alternative, and the vehicle under it."""
+
+    field: str
+    paper: str
+    chosen: str
+    alternative: str
+    vehicle: Vehicle
+
+    @property
+    def key(self) -> Alternative:
+        return Alternative("vehicle", self.field, self.alternative)
+
+
+def reading_alternatives(base: RD.Readings = RD.PAPER) -> list[ReadingAlternative]:
+    """Every single-field alternative to ``base``, in the register's order."""
+    return [
+        ReadingAlternative(Alternative("readings", field, value), readings)
+        for field, value, readings in RD.alternatives(base)
+    ]
+
+
+def fresh_water(v: Vehicle) -> Vehicle:
+    return replace(v, coeffs={**v.coeffs, "rho": FRESH_WATER_KG_M3})
+
+
+def exact_knot(v: Vehicle) -> Vehicle:
+    """u0 = 2 exact knots, and each propeller speed in exact knots: the file's speeds are in
+    the paper's knot u0 / (2 kn)."""
+    paper_knot = v.u0 / PAPER_CRUISE_KN
+    speeds = tuple(s / paper_knot * KNOT_EXACT_M_S for s in v.propeller.speed_m_s)
+    return replace(
+        v,
+        u0=PAPER_CRUISE_KN * KNOT_EXACT_M_S,
+        propeller=replace(v.propeller, speed_m_s=speeds),
+    )
+
+
+def power_law(v: Vehicle) -> tuple[float, float]:
+    """(p, u(V0)): the power law u ~ V^p through the two stated points of the propeller table
+    (its last two entries, 3 V and 5 V), and the speed it gives at the first entry (1 V)."""
+    (v0, v1, v2), (_, s1, s2) = v.propeller.volts, v.propeller.speed_m_s
+    p = math.log(s2 / s1) / math.log(v2 / v1)
+    return p, s1 * (v0 / v1) ** p
+
+
+def power_law_first_speed(v: Vehicle) -> Vehicle:
+    _, u = power_law(v)
+    speeds = (u, *v.propeller.speed_m_s[1:])
+    return replace(v, propeller=replace(v.propeller, speed_m_s=speeds))
+
+
+def vehicle_alternatives(v: Vehicle) -> list[VehicleAlternative]:
+    """The vehicle file's assumptions (see ``sptoc/vehicles/wl3.toml``) and their alternatives."""
+    p, u1 = power_law(v)
+    u_kn = v.u0 / PAPER_CRUISE_KN
+    return [
+        VehicleAlternative(
+            "rho",
+            "Water density not stated.",
+            f"{v.rho:g} kg/m^3 (sea water)",
+            f"{FRESH_WATER_KG_M3:g} kg/m^3 (fresh water)",
+            fresh_water(v),
+        ),
+        VehicleAlternative(
+            "knot",
+            "'2 kn' cruising speed at 3 V.",
+            f"2 kn = {v.u0:g} m/s (1 kn = {u_kn:g} m/s)",
+            f"the exact knot: 2 kn = {PAPER_CRUISE_KN * KNOT_EXACT_M_S:.4f} m/s, and the "
+            "propeller table in exact knots (1, 2, 4 kn)",
+            exact_knot(v),
+        ),
+        VehicleAlternative(
+            "propeller_1v",
+            "Speed at 1 V not stated.",
+            f"1 V -> 1 kn = {v.propeller.speed_m_s[0]:g} m/s (from Table 8's time ratios)",
+            f"power law through the stated points, u ~ V^{p:.3f}: 1 V -> {u1:.3f} m/s",
+            power_law_first_speed(v),
+        ),
+    ]
