@@ -12,7 +12,7 @@ from sptoc import readings as RD
 from sptoc.paper import paper
 from sptoc.reproduction.runs import run_many, table8_runs
 
-PAPER_TABLE8 = paper().table8
+TABLE8 = paper().table8  # the paper's Table 8, by (controller, volt)
 
 
 def table8(readings):
@@ -27,7 +27,7 @@ def base():
 
 
 def rel_err_sum(t8):
-    return sum(abs(t8[k] - PAPER_TABLE8[k]) / PAPER_TABLE8[k] for k in PAPER_TABLE8)
+    return sum(abs(t8[k] - TABLE8[k]) / TABLE8[k] for k in TABLE8)
 
 
 #: alternative -> largest |change| of a Table 8 entry (s) the register claims for it
@@ -48,7 +48,7 @@ def test_alternative_moves_table8_by_at_most_the_registered_amount(base, field, 
     moves = {k: abs(alt[k] - base[k]) for k in base}
     assert max(moves.values()) <= SMALL[(field, value)], moves
     for k, t in alt.items():  # and the alternative still reproduces Table 8 within 15 %
-        assert t == pytest.approx(PAPER_TABLE8[k], rel=0.15)
+        assert t == pytest.approx(TABLE8[k], rel=0.15)
 
 
 def test_printed_observer_sign_never_settles():
@@ -61,7 +61,7 @@ def test_printed_surge_term_reproduces_table8_closer_than_delta_squared(base):
     # the register's reason for taking (3)'s surge rudder term as printed
     alt = table8(RD.PAPER.with_(rudder_surge="delta-squared"))
     for k, t in alt.items():
-        assert t == pytest.approx(PAPER_TABLE8[k], rel=0.15)
+        assert t == pytest.approx(TABLE8[k], rel=0.15)
     assert rel_err_sum(base) < rel_err_sum(alt)
 
 
