@@ -32,6 +32,8 @@ class Cases:
     dist_t_s: float
     mcadrc_step_deg: float
     perturbation: tuple[float, ...]
+    #: the cruising speed (kn) at 3 V, in the paper's knot (the vehicle file's u0)
+    cruise_kn: float
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,7 @@ def run(capsys, tmp_path, *argv):
     code = main(["reproduce", "--out", str(out), "--quiet", *argv])
     err = capsys.readouterr().err
     assert "Traceback" not in err
-    assert sorted(p.name for p in tmp_path.iterdir()) <= ["README.md", "docs"]  # before the run
+    assert {p.name for p in tmp_path.iterdir()} <= {"README.md", "docs"}  # before the run
     return code, err
 
 

@@ -13,8 +13,9 @@ import math
 from dataclasses import dataclass, replace
 
 from sptoc import readings as RD
+from sptoc.paper import paper
 from sptoc.reproduction.records import Alternative
-from sptoc.units import KNOT_EXACT_M_S, PAPER_CRUISE_KN
+from sptoc.units import KNOT_EXACT_M_S
 from sptoc.vehicle import Vehicle
 
 #: Fresh water (kg/m^3), the alternative to the file's sea water.
@@ -56,14 +57,19 @@ def fresh_water(v: Vehicle) -> Vehicle:
     return replace(v, coeffs={**v.coeffs, "rho": FRESH_WATER_KG_M3})
 
 
+def paper_knot(v: Vehicle) -> float:
+    """The file's knot (m/s): its u0 is the paper's cruising speed "2 kn"."""
+    return v.u0 / paper().cases.cruise_kn
+
+
 def exact_knot(v: Vehicle) -> Vehicle:
     """u0 = 2 exact knots, and each propeller speed in exact knots: the file's speeds are in
-    the paper's knot u0 / (2 kn)."""
-    paper_knot = v.u0 / PAPER_CRUISE_KN
-    speeds = tuple(s / paper_knot * KNOT_EXACT_M_S for s in v.propeller.speed_m_s)
+    its knot (:func:`paper_knot`)."""
+    kn = paper_knot(v)
+    speeds = tuple(s / kn * KNOT_EXACT_M_S for s in v.propeller.speed_m_s)
     return replace(
         v,
-        u0=PAPER_CRUISE_KN * KNOT_EXACT_M_S,
+        u0=paper().cases.cruise_kn * KNOT_EXACT_M_S,
         propeller=replace(v.propeller, speed_m_s=speeds),
     )
 
@@ -85,7 +91,6 @@ def power_law_first_speed(v: Vehicle) -> Vehicle:
 def vehicle_alternatives(v: Vehicle) -> list[VehicleAlternative]:
     """The vehicle file's assumptions (see ``sptoc/vehicles/wl3.toml``) and their alternatives."""
     p, u1 = power_law(v)
-    u_kn = v.u0 / PAPER_CRUISE_KN
     return [
         VehicleAlternative(
             "rho",
@@ -97,8 +102,8 @@ def vehicle_alternatives(v: Vehicle) -> list[VehicleAlternative]:
         VehicleAlternative(
             "knot",
             "'2 kn' cruising speed at 3 V.",
-            f"2 kn = {v.u0:g} m/s (1 kn = {u_kn:g} m/s)",
-            f"the exact knot: 2 kn = {PAPER_CRUISE_KN * KNOT_EXACT_M_S:.4f} m/s, and the "
+            f"2 kn = {v.u0:g} m/s (1 kn = {paper_knot(v):g} m/s)",
+            f"the exact knot: 2 kn = {exact_knot(v).u0:.4f} m/s, and the "
             "propeller table in exact knots (1, 2, 4 kn)",
             exact_knot(v),
         ),
