@@ -36,10 +36,12 @@ def test_vehicle_alternatives_change_exactly_their_assumption():
     assert list(alts) == ["rho", "knot", "propeller_1v"]
     rho, knot, p1 = (alts[k].vehicle for k in ("rho", "knot", "propeller_1v"))
     assert changed(WL3, rho) == {"rho"} and rho.rho == 1000.0  # fresh water
+    assert rho.entries["rho"].value == 1000.0  # the record states what it holds
     # the exact knot: 2 kn = 2 * 1852/3600 m/s, the table at 1, 2, 4 kn
     assert changed(WL3, knot) == {"u0", "propeller"}
     assert knot.u0 == pytest.approx(2 * 1852 / 3600, rel=1e-15)
     assert knot.propeller.speed_m_s == pytest.approx([k * KNOT_EXACT_M_S for k in (1, 2, 4)])
+    assert knot.propeller.speed(3.0) == knot.u0 == knot.entries["u0"].value  # cruise at 3 V
     # the power law u = a V^p through (3 V, 1.04 m/s) and (5 V, 2.08 m/s): p = ln 2 / ln(5/3)
     p = math.log(2) / math.log(5 / 3)
     assert changed(WL3, p1) == {"propeller"}

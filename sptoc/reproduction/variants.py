@@ -53,8 +53,15 @@ def reading_alternatives(base: RD.Readings = RD.PAPER) -> list[ReadingAlternativ
     ]
 
 
+def _stated(v: Vehicle, **si: float) -> dict:
+    """The vehicle's entries as stated (``Vehicle.entries``), with ``si`` restated: rho and u0
+    have one unit each, the SI one, so the variant's record reads as its file would."""
+    return {**v.entries, **{k: replace(v.entries[k], value=x) for k, x in si.items()}}
+
+
 def fresh_water(v: Vehicle) -> Vehicle:
-    return replace(v, coeffs={**v.coeffs, "rho": FRESH_WATER_KG_M3})
+    rho = FRESH_WATER_KG_M3
+    return replace(v, coeffs={**v.coeffs, "rho": rho}, entries=_stated(v, rho=rho))
 
 
 def paper_knot(v: Vehicle) -> float:
@@ -67,10 +74,9 @@ def exact_knot(v: Vehicle) -> Vehicle:
     its knot (:func:`paper_knot`)."""
     kn = paper_knot(v)
     speeds = tuple(s / kn * KNOT_EXACT_M_S for s in v.propeller.speed_m_s)
+    u0 = paper().cases.cruise_kn * KNOT_EXACT_M_S
     return replace(
-        v,
-        u0=paper().cases.cruise_kn * KNOT_EXACT_M_S,
-        propeller=replace(v.propeller, speed_m_s=speeds),
+        v, u0=u0, propeller=replace(v.propeller, speed_m_s=speeds), entries=_stated(v, u0=u0)
     )
 
 
