@@ -21,7 +21,6 @@ control u_c compensated by (23), ``delta = sat(u_c - f^/b~)``: MC-ADRC (34) with
 
 from __future__ import annotations
 
-from dataclasses import asdict
 from typing import NamedTuple
 
 from sptoc import ops as O
@@ -33,8 +32,6 @@ from sptoc.units import wrap
 
 #: Table 6 (sptoc/paper.toml): MC-ADRC's parameters; the observer's are SPTOC's too (Sec. IV-C).
 T6 = paper().table6
-#: Table 6 as a name -> value dict (the report's parameter table reads it).
-TABLE6 = asdict(T6)
 
 
 class Gains(NamedTuple):

@@ -13,8 +13,6 @@ heading is the PD's region.
 
 from __future__ import annotations
 
-from dataclasses import asdict
-
 from sptoc import ops as O
 from sptoc.controllers.base import Design
 from sptoc.controllers.observer import ObserverController
@@ -27,8 +25,6 @@ from sptoc.units import rad
 
 #: Table 7 (sptoc/paper.toml): SPTOC's parameters (the observer's are Table 6's).
 T7 = paper().table7
-#: Table 7 as a name -> value dict (the report's parameter table reads it).
-TABLE7 = asdict(T7)
 
 
 class SPTOC(ObserverController):
