@@ -33,7 +33,7 @@ WORK = (
     "sptoc.simulation.simulate",
     "sptoc.verify.optimum.solve_optimum",
     "sptoc.verify.suite.verify",
-    "sptoc.reproduce.reproduce",
+    "sptoc.reproduction.reproduce.reproduce",
     "sptoc.derivations.build.sections",
     "sptoc.derivations.build.record",
     "sptoc.bench.bench",
@@ -339,7 +339,7 @@ def test_ctrl_c_in_reproduce_leaves_the_folder_as_it_was(capsys, monkeypatch, tm
         (Path(staging) / "report.md").write_text("half")
         raise KeyboardInterrupt
 
-    monkeypatch.setattr("sptoc.reproduce.reproduce", half_then_interrupt)
+    monkeypatch.setattr("sptoc.reproduction.reproduce.reproduce", half_then_interrupt)
     monkeypatch.setattr("sptoc.derivations.build.record", lambda: {})
     code, _, err = run(capsys, ["reproduce", "--no-optimum", "--out", str(out_dir)])
     assert code == 130 and err == "sptoc reproduce: interrupted\n"
