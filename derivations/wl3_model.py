@@ -28,7 +28,14 @@ from sptoc.derivations.kinematics import psi, rotation
 from sptoc.derivations.record import Equation, Notes, Section, is_zero
 
 from sptoc.readings import FIXED
-from sptoc.vehicle import CG_FOLD, DIMENSIONAL_UNIT, RIGID_BODY, dimension, load_vehicle
+from sptoc.vehicle import (
+    CG_FOLD,
+    DIMENSIONAL_UNIT,
+    HIGHER_ORDER,
+    RIGID_BODY,
+    dimension,
+    load_vehicle,
+)
 
 NOTES = Notes("wl3_model")
 
@@ -61,6 +68,7 @@ COEFF_NAMES = (
     "N_v",
     "N_vr",
     "N_delta",
+    *HIGHER_ORDER,
 )
 C = {name: sp.Symbol(name, real=True) for name in COEFF_NAMES}
 
@@ -94,6 +102,10 @@ LATEX_NAMES = {
     C["N_v"]: "N'_v",
     C["N_vr"]: "N'_{|v|r}",
     C["N_delta"]: r"N'_{\delta}",
+    C["Y_vvv"]: "Y'_{vvv}",
+    C["Y_vvr"]: "Y'_{vvr}",
+    C["N_vvv"]: "N'_{vvv}",
+    C["N_vvr"]: "N'_{vvr}",
 }
 
 #: Vehicle-file key -> symbol, for substituting a vehicle's numbers.
@@ -161,13 +173,28 @@ def disturbance_moment() -> sp.Expr:
     return (Iz - q * L**5 * C["N_rdot"]) * dist_r
 
 
+def higher_order() -> tuple[sp.Expr, sp.Expr]:
+    """The cubic sway force and yaw moment of Mariner-type models (not in (3); zero for WL-3).
+
+    MSS's Y'_vvv v'^3 + Y'_vvr v'^2 r' on rho/2 l^2 U^2, with v' = v/U, r' = r l/U and the surge
+    speed u for U as everywhere in (3): rho/2 l^2 (Y'_vvv v^3 + l Y'_vvr v^2 r)/u; the moment on
+    rho/2 l^3 U^2 likewise. Zero derivative at straight running: no Nomoto parameter sees them.
+    """
+    return (
+        q * L**2 * (C["Y_vvv"] * v**3 + L * C["Y_vvr"] * v**2 * r) / u,
+        q * L**3 * (C["N_vvv"] * v**3 + L * C["N_vvr"] * v**2 * r) / u,
+    )
+
+
 def model(drag_reading: str = FIXED.surge_drag) -> tuple[sp.Eq, sp.Eq, sp.Eq]:
     """(3) with the readings: the surge drag of ``FIXED.surge_drag``, the surge rudder factor
     ``delta_surge`` (``Readings.rudder_surge`` at run time) and the disturbance moment
-    (``Readings.disturbance``)."""
-    return equations(
+    (``Readings.disturbance``), and the higher-order terms a vehicle file may add."""
+    surge_, sway_, yaw_ = equations(
         uu=surge_drag(drag_reading), surge_rudder=delta_surge, yaw_moment=disturbance_moment()
     )
+    extra_sway, extra_yaw = higher_order()
+    return surge_, sp.Eq(sway_.lhs, sway_.rhs + extra_sway), sp.Eq(yaw_.lhs, yaw_.rhs + extra_yaw)
 
 
 PRINTED = equations()
@@ -286,6 +313,8 @@ STATE_DOMAIN = (
     ("dist_r", -0.1, 0.1),
 )
 PHYSICAL = ("L", "m", "Iz", "rho")
+#: Sampling ranges of the higher-order terms (zero for WL-3): the Mariner's magnitudes (MSS).
+HIGHER_ORDER_DOMAIN = tuple((name, -0.2, 0.2) for name in HIGHER_ORDER)
 
 
 # --- checks: one Equation record per printed form ------------------------------------------
@@ -348,7 +377,7 @@ def check_surge_rudder() -> Equation:
 def check_disturbance() -> Equation:
     """(3): the yaw equation as printed (no disturbance) against the one with the disturbance
     moment of ``Readings.disturbance = "yaw-acceleration"``."""
-    printed, chosen = yaw(), MODEL[2]
+    printed, chosen = yaw(), yaw(disturbance_moment())
     return Equation(
         number="3",
         title="sea disturbance in (3)",
@@ -418,15 +447,21 @@ def rigid_body_convention_holds() -> bool:
 def dimensional_units_hold() -> bool:
     """The SI unit of each coefficient's dimensional form (``vehicle.DIMENSIONAL_UNIT``) is that of
     the rho/2 l^k multiplying it in (3): kg m^(k-3)."""
-    states = {s: 1 for s in (u, v, r, udot, vdot, rdot, delta)}
+    states = {s: 1 for s in (u, v, r, udot, vdot, rdot, delta, delta_surge)} | {dist_r: 0}
     M_, L_ = sp.symbols("M_ L_", positive=True)
     for name, c in C.items():
-        factor = -sum(sp.diff(e, c) for e in residuals(PRINTED)).subs(states)  # rho/2 l^k
+        factor = -sum(sp.diff(e, c) for e in residuals(MODEL)).subs(states)  # rho/2 l^k
         mass, length, time = dimension(DIMENSIONAL_UNIT[name])
         ratio = sp.powsimp(factor.subs({rho: M_ / L_**3, L: L_}) / (M_**mass * L_**length))
         if time != 0 or ratio != sp.Rational(1, 2):
             return False
     return True
+
+
+def higher_order_md() -> str:
+    """The Markdown on the higher-order terms the runtime model adds to (3)."""
+    extra_sway, extra_yaw = higher_order()
+    return NOTES("higher-order", sway=latex(extra_sway), yaw=latex(extra_yaw))
 
 
 def cg_and_conventions() -> str:
@@ -472,8 +507,12 @@ Returns (dx, dy, dpsi, du, dv, dr) in {I} (x north, y east, psi clockwise from n
 `delta_surge` is the factor multiplying X'_delta u^2 in the surge equation (delta**2 or delta per
 Readings.rudder_surge); `dist_r` is the sea disturbance as a Nomoto-form yaw acceleration (rad/s^2),
 entering as the yaw moment (Iz - rho/2 L^5 N'_rdot) dist_r; `tau_u` is the thrust (N). The rudder
-is not clipped here (the plant clips it). SI units, radians; coefficients are the primed ones.""",
-            domain=STATE_DOMAIN + wl3_domain(*PHYSICAL, *COEFF_NAMES),
+is not clipped here (the plant clips it). SI units, radians; coefficients are the primed ones.
+Y_vvv, Y_vvr, N_vvv, N_vvr are the higher-order sway-yaw terms some vehicles add to (3) (the
+Mariner's cubic terms; zero for WL-3), multiplying v^3/u and L v^2 r/u; u > 0.""",
+            domain=STATE_DOMAIN
+            + wl3_domain(*PHYSICAL, *(n for n in COEFF_NAMES if n not in HIGHER_ORDER))
+            + HIGHER_ORDER_DOMAIN,
         ),
         Law(
             name="straight_thrust",
@@ -500,5 +539,5 @@ def build() -> Section:
             check_disturbance(),
         ],
         laws=laws(),
-        extra_md=solved_form() + "\n\n" + cg_and_conventions(),
+        extra_md="\n\n".join((solved_form(), higher_order_md(), cg_and_conventions())),
     )

@@ -42,6 +42,11 @@ from sptoc.errors import InputError
 #: with the list of what to add (:data:`MIGRATION`).
 SCHEMA = 2
 
+#: Higher-order terms a file may give (the Mariner's cubic sway-yaw terms, after MSS); a file that
+#: does not state one has it zero. (3) multiplies them by v^3/u and L v^2 r/u (the prime system's
+#: v'^3 and v'^2 r' with u for the speed), see the derivation.
+HIGHER_ORDER = ("Y_vvv", "Y_vvr", "N_vvv", "N_vvr")
+
 #: The coefficients of (3) by section. These names are the argument names of the generated laws
 #: (model (3), Nomoto (5)/(7)/(38)).
 COEFFICIENTS = {
@@ -63,6 +68,7 @@ COEFFICIENTS = {
         "N_r",
         "N_v",
         "N_vr",
+        *HIGHER_ORDER,
     ),
     "rudder": ("X_delta", "Y_delta", "N_delta"),
 }
@@ -91,6 +97,10 @@ DIMENSIONAL_UNIT = {
     "N_v": "kg",
     "N_vr": "kg m",
     "N_delta": "kg",
+    "Y_vvv": "kg/m",
+    "Y_vvr": "kg",
+    "N_vvv": "kg",
+    "N_vvr": "kg m",
 }
 
 #: ``"rigid-body-included"`` coefficients hold the rigid-body terms of (3) moved to the
@@ -119,7 +129,7 @@ PHYSICAL = {
 }
 #: The SI unit a primed physical entry converts back to.
 PRIMED_SI = {"m": "kg", "Iz": "kg m^2", "xG": "m"}
-OPTIONAL = {"D", "cruise_volt"}
+OPTIONAL = {"D", "cruise_volt", *HIGHER_ORDER}
 POSITIVE = ("L", "m", "Iz", "delta_max", "rho", "u0", "D", "cruise_volt")
 CONVENTIONS = {
     "coefficients": ("hydrodynamic", "rigid-body-included"),
@@ -233,6 +243,16 @@ class Conventions:
     rudder: str = "positive-turns-starboard"
 
 
+class Coefficients(dict):
+    """The coefficients by name; a higher-order term (:data:`HIGHER_ORDER`) the file does not
+    state reads as 0.0 (and is not listed: iteration shows what the file gives)."""
+
+    def __missing__(self, key):
+        if key in HIGHER_ORDER:
+            return 0.0
+        raise KeyError(key)
+
+
 @dataclass(frozen=True)
 class Entry:
     """One entry as the file states it: value, unit and source."""
@@ -263,6 +283,9 @@ class Vehicle:
     conventions: Conventions = Conventions()
     entries: dict[str, Entry] = field(default_factory=dict)
     description: str = ""
+
+    def __post_init__(self):
+        object.__setattr__(self, "coeffs", Coefficients(self.coeffs))
 
     def __getattr__(self, key):
         try:
@@ -511,7 +534,7 @@ def parse_vehicle(data: dict, name: str = "", path: str = "") -> Vehicle:
             phys[key] = entries[key].value * prime_scale(si, L, rho)
     coeffs = {"L": L, "m": phys["m"], "Iz": phys["Iz"]}
     for section, keys in COEFFICIENTS.items():
-        for key in keys:
+        for key in (k for k in keys if k in entries):
             coeffs[key] = _coefficient(section, key, entries[key], L, rho)
     coeffs["rho"] = rho
     _convert(coeffs, conv, phys["xG"])

@@ -14,7 +14,7 @@ from importlib import resources
 import pytest
 
 from sptoc.errors import InputError
-from sptoc.vehicle import COEFFICIENTS, load_vehicle, parse_vehicle
+from sptoc.vehicle import COEFFICIENTS, HIGHER_ORDER, load_vehicle, parse_vehicle
 
 WL3_TEXT = (resources.files("sptoc.vehicles") / "wl3.toml").read_text(encoding="utf-8")
 WL3_DATA = tomllib.loads(WL3_TEXT)
@@ -49,7 +49,8 @@ def test_bundled_wl3_matches_tables_1_to_3():
     # The file's readings: rho = 1025 kg/m^3, u0 = 2 x 0.52 m/s.
     assert v.coeffs["rho"] == 1025.0 and v.u0 == 1.04
     want = {"L", "m", "Iz", "rho"} | {k for keys in COEFFICIENTS.values() for k in keys}
-    assert set(v.coeffs) == want
+    assert set(v.coeffs) == want - set(HIGHER_ORDER)  # WL-3 states no higher-order term ...
+    assert all(v.coeffs[k] == 0.0 for k in HIGHER_ORDER)  # ... so they read as zero
     assert v.xG == 0.0 and v.conventions.coefficients == "hydrodynamic"
     assert v.N_r == v.coeffs["N_r"]  # attribute access to coefficients
 
@@ -310,7 +311,7 @@ def test_wl3_is_unchanged_by_the_conversions():
     # primed, hydrodynamic, starboard rudder, xG = 0: every coefficient exactly as in the file.
     v = load_vehicle("wl3")
     for section, keys in COEFFICIENTS.items():
-        for key in keys:
+        for key in (k for k in keys if k not in HIGHER_ORDER):
             assert v.coeffs[key] == WL3_DATA[section][key]["value"], key
 
 

@@ -5,10 +5,12 @@ the linearised model, the turn the controllers assume, every controller's 30 deg
 Expected numbers: MSS's exNomoto.m (Mariner at 15 kn: K = 0.185 1/s, T1 = 118 s, T2 = 7.8 s,
 T3 = 18.5 s, printed to their digits); python-control (a test-only dependency) on the Mariner's
 linear sway-yaw model typed here from MSS's mariner.m (its own convention, independent of the
-loader); the steady 20 deg turn of the full MSS force model, solved here.
+loader); the steady 20 deg turn of MSS's force model (with and without the terms the model
+drops), solved here.
 """
 
 import copy
+import inspect
 import json
 import math
 import tomllib
@@ -21,6 +23,7 @@ from scipy.optimize import fsolve
 
 from sptoc.cli import main
 from sptoc.errors import InputError
+from sptoc.laws.wl3_model import wl3_rhs
 from sptoc.nomoto import check_vehicle, nomoto_params
 from sptoc.ops import FLOAT
 from sptoc.registry import CONTROLLERS, make_plant
@@ -61,30 +64,46 @@ def test_mariner_nomoto_against_python_control():
     assert p["T3"] == pytest.approx(-1 / zeros[0], rel=1e-9)
 
 
-def _mss_sway_yaw(x, d, full):
-    """MSS mariner.m's sway force and yaw moment (primed, u = U0), lines 60-76 and 86-92."""
+def _mss_sway_yaw(x, d, terms):
+    """MSS mariner.m's sway force and yaw moment (primed, u = U0), lines 60-76 and 86-92:
+    ``terms`` "linear", "cubic" (+ Yvvv, Yvvr, Nvvv, Nvvr: what the model keeps) or "full"."""
     v, r = x
     Y, N = YV * v + YR * r + YD * d, NV * v + NR * r + ND * d
-    if full:
-        Y += -8078e-5 * v**3 + 15356e-5 * v**2 * r - 90e-5 * d**3 - 4e-5 * v * d**2
-        Y += 1190e-5 * v**2 * d - 4e-5
-        N += 1636e-5 * v**3 - 5483e-5 * v**2 * r + 45e-5 * d**3 + 13e-5 * v * d**2
-        N += -489e-5 * v**2 * d + 3e-5
+    if terms in ("cubic", "full"):
+        Y += -8078e-5 * v**3 + 15356e-5 * v**2 * r
+        N += 1636e-5 * v**3 - 5483e-5 * v**2 * r
+    if terms == "full":
+        Y += -90e-5 * d**3 - 4e-5 * v * d**2 + 1190e-5 * v**2 * d - 4e-5
+        N += 45e-5 * d**3 + 13e-5 * v * d**2 - 489e-5 * v**2 * d + 3e-5
     return [Y, N]
 
 
-def test_mariner_dropped_terms_change_a_20_deg_turn():
-    """What the Mariner file drops, measured: the steady turn rate at 20 deg rudder (starboard)."""
-    d = math.radians(-20.0)  # MSS's sign: -20 deg turns to starboard
+def _model_turn(delta: float) -> float:
+    """Steady turn rate (rad/s) of the generated (3) with the Mariner file at u = U0, rudder
+    ``delta`` (the model's sign), from dv = dr = 0 of wl3_rhs."""
+    c = load_vehicle("mariner").coeffs
+    names = list(inspect.signature(wl3_rhs).parameters)[9:]
+    coeffs = [c[n] for n in names]
+
+    def accel(x):
+        out = wl3_rhs(FLOAT, 0.0, U_MAR, x[0], x[1], delta, delta, 0.0, 0.0, *coeffs)
+        return [out[4], out[5]]
+
+    return float(fsolve(accel, [0.0, 0.0], xtol=1e-10)[1])
+
+
+def test_mariner_turn_with_the_kept_and_the_dropped_terms():
+    """The steady turn rate at 20 deg rudder to starboard (fixed speed 15 kn): the model against
+    MSS's force model with the same terms, with all of them, and with the linear part only."""
     rates = {}
-    for full in (False, True):
-        v, r = fsolve(_mss_sway_yaw, [0.0, 0.0], args=(d, full))
-        rates[full] = math.degrees(r * U_MAR / L_MAR)
-    # (3) with the file keeps the linear part: its steady turn is K delta (fixed speed).
-    K = nomoto_params(load_vehicle("mariner"), U_MAR)["K_sway_yaw"]
-    assert math.degrees(K * math.radians(20.0)) == pytest.approx(rates[False], rel=1e-9)
-    assert rates[False] == pytest.approx(3.700, abs=0.001)  # deg/s, without the cubic terms
-    assert rates[True] == pytest.approx(0.871, abs=0.001)  # deg/s, MSS's full model
+    for terms in ("linear", "cubic", "full"):
+        v, r = fsolve(_mss_sway_yaw, [0.0, 0.0], args=(math.radians(-20.0), terms), xtol=1e-10)
+        rates[terms] = math.degrees(r * U_MAR / L_MAR)  # MSS's -20 deg turns to starboard
+    ours = math.degrees(_model_turn(math.radians(20.0)))
+    assert ours == pytest.approx(rates["cubic"], rel=1e-8)  # the cubic terms as MSS has them
+    assert ours == pytest.approx(0.840, abs=0.001)  # deg/s
+    assert rates["full"] == pytest.approx(0.871, abs=0.001)  # + rudder nonlinearity, asymmetry
+    assert rates["linear"] == pytest.approx(3.700, abs=0.001)  # without the cubic terms
 
 
 @pytest.mark.parametrize("name", LIBRARY)
