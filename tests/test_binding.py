@@ -11,15 +11,17 @@ from sptoc.errors import InputError
 from sptoc.laws import nomoto as NL
 from sptoc.laws import wl3_model as WL
 from sptoc.plants import WL3_INPUTS
-from sptoc.vehicle import load_vehicle
+from sptoc.vehicle import HIGHER_ORDER, load_vehicle
 
 VEH = load_vehicle("wl3")
 
 
 def test_bind_fills_the_coefficients_by_name():
     b = bind(WL.wl3_rhs, VEH, *WL3_INPUTS)
-    # model (3) takes L, m, Iz, rho and the 20 hydrodynamic and rudder derivatives of Tables 2-3
-    assert b.names[:4] == ("L", "m", "Iz", "rho") and len(b.names) == 24
+    # model (3) takes L, m, Iz, rho, the 20 hydrodynamic and rudder derivatives of Tables 2-3 and
+    # the 4 higher-order terms a vehicle file may add (WL-3 states none: they bind as zero)
+    assert b.names[:4] == ("L", "m", "Iz", "rho") and len(b.names) == 28
+    assert b.names[-4:] == HIGHER_ORDER and b.values[-4:] == (0.0,) * 4
     assert b.values == tuple(VEH.coeffs[n] for n in b.names)
     # the bound law is the law called with the coefficients as keywords
     x = (0.3, 1.04, 0.01, 0.02, 0.1, 0.1, 40.0, 0.0)
