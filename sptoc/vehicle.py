@@ -571,7 +571,7 @@ def _convert(coeffs: dict[str, float], conv: Conventions, xG: float) -> None:
             coeffs[key] -= sign * mp * xGp**p
     if conv.rudder == "positive-turns-port":
         for key in RUDDER_ODD:
-            coeffs[key] = -coeffs[key]
+            coeffs[key] = 0.0 - coeffs[key]  # -x exactly, and 0.0 (not -0.0) for a zero term
     for key, (sign, p) in CG_FOLD.items():
         coeffs[key] += sign * mp * xGp**p
 
