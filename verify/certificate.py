@@ -22,7 +22,7 @@ Each check is a number with a tolerance and a verdict:
 - ``switching_function_at_switches``: |sigma| at each sharp switch over max |sigma| (away from
   bound arcs): sigma vanishes where the control switches (the rudder reverses; with a
   rate-limited rudder also where it reaches or leaves +-delta_max, H being continuous there).
-  Tolerance 1e-4 (fourth-order costates, IPOPT 1e-10).
+  Tolerance :data:`SWITCH_TOL` (fourth-order costates, IPOPT 1e-10).
 - ``minimum_principle`` (interior arcs only): max |u - argmin H| / u_max at the
   interval midpoints, argmin over a fine grid refined by a parabola. O(h^2); tolerance 1e-2.
 - ``n_switches``: the number of control reversals against Feldbaum's bound n - 1 for an n-th
@@ -46,9 +46,15 @@ nu, is the constraint's multiplier lumped over the arc, s nu = integral of eta d
 - ``state_constraint_sign``: fraction of the inner nodes of the bound arcs with eta > 0. Must
   be 1. (At the arc's ends eta may vanish: where the counted phase of the adjusting time ends
   on a bound arc the band takes over, lambda_r = 0 there.)
-- ``state_constraint_multiplier``: max over the bound arcs of |s nu - integral of eta dt| /
-  integral of eta dt (Simpson's rule on the arc's nodes, fourth order); fails also when s nu
-  <= 0 on any arc. Tolerance :data:`MULTIPLIER_TOL`.
+- ``state_constraint_multiplier``: max over the bound arcs of |s nu - integral of eta dt| over
+  max |sigma| (Simpson's rule on the arc's nodes); fails also when s nu <= 0 on any arc. With
+  lambda_delta' = -lambda.df/ddelta along the arc and the pin's jump nu at its start,
+  s nu - integral of eta dt = s (lambda_delta(entry-) - lambda_delta(exit)): the switching
+  function at the arc's two junctions, each within :data:`SWITCH_TOL` max |sigma| by
+  ``switching_function_at_switches``; tolerance 2 :data:`SWITCH_TOL`. The check ties the NLP's
+  multiplier of the state constraint to the density computed from the costates. An arc that
+  ends the counted phase of the adjusting time has no exit junction (the band takes over, the
+  costate of delta need not vanish there): only its sign is checked.
 - ``integration``: max over states of |x_end(RK4 at 10x the substeps) - x_end| / scale: the
   transcription's integration error on the solution's own rudder. Tolerance 1e-6.
 """
@@ -64,12 +70,8 @@ from sptoc.verify.phases import Trajectory
 
 from sptoc.ops import NUMPY
 
-#: Tolerance of ``state_constraint_multiplier``: both sides are multipliers, whose accuracy is
-#: IPOPT's tolerance on the scaled KKT system (1e-8 where a free control phase remains,
-#: :data:`sptoc.verify.phases.TOL_FREE`) times IPOPT's dual scaling (up to 100) and the
-#: multipliers' size (|nu| ~ 10 s/rad): measured 6e-7 on WL-3 (30 deg, 3 V, 10 deg/s,
-#: adjusting), 4e-9 on the Nomoto plant.
-MULTIPLIER_TOL = 1e-5
+#: Tolerance of ``switching_function_at_switches`` (|sigma| at a switch over max |sigma|).
+SWITCH_TOL = 1e-4
 
 
 @dataclass(frozen=True)
@@ -188,7 +190,7 @@ def certify(model: HeadingModel, traj: Trajectory) -> dict[str, Check]:
         smax = float(np.max(np.abs(ev.sigma[c & ~ev.hold])))
         checks["switching_function_at_switches"] = _at_most(
             float(np.max(np.abs(ev.sigma[sw]))) / smax,
-            1e-4,
+            SWITCH_TOL,
             "|sigma| at the sharp switches / max |sigma|",
         )
     interior = np.flatnonzero(~ev.fixed & c)[1:]
@@ -232,11 +234,13 @@ def certify(model: HeadingModel, traj: Trajectory) -> dict[str, Check]:
 
 def state_constraint(ev: Evaluated) -> dict[str, Check]:
     """The two checks of the bound arcs (module docstring)."""
+    from scipy.integrate import simpson
+
     traj, model = ev.traj, ev.model
-    i = model.rudder
     n = len(traj.u)
     lam_nodes = np.hstack([traj.lam[:, :1], traj.lam])  # lambda at every node (x part continuous)
     eta = np.asarray(ev.eta_of.map(n + 1)(traj.x, np.append(traj.u, 0.0), lam_nodes)).ravel()
+    smax = float(np.max(np.abs(ev.sigma[ev.counted & ~ev.hold])))
     right, mismatch, signs = [], [], []
     first = np.concatenate([[0], np.cumsum([ph.intervals for ph in traj.phases])])
     for p, ph in enumerate(traj.phases):
@@ -244,15 +248,14 @@ def state_constraint(ev: Evaluated) -> dict[str, Check]:
             continue
         nodes = np.arange(first[p], first[p + 1] + 1)
         right.append(eta[nodes[1:-1]] > 0.0)
-        h = traj.durations[p] / ph.intervals
-        w = np.ones(nodes.size)
-        w[1:-1:2], w[2:-1:2] = 4.0, 2.0
-        integral = float(h / 3.0 * np.dot(w, eta[nodes])) if ph.intervals % 2 == 0 else np.nan
-        lumped = float(np.sign(ph.hold) * traj.nu[i, first[p]])
+        integral = float(simpson(eta[nodes], dx=traj.durations[p] / ph.intervals))
+        lumped = float(np.sign(ph.hold) * traj.nu[model.rudder, first[p]])
         signs.append(lumped > 0.0)
-        mismatch.append(abs(lumped - integral) / abs(integral))
+        after = traj.phases[p + 1] if p + 1 < len(traj.phases) else None
+        if after is not None and after.counted and after.control is not None:
+            mismatch.append(abs(lumped - integral) / smax)  # an exit junction to a ramp
     frac = float(np.mean(np.concatenate(right)))
-    worst = float(np.max(mismatch))
+    worst = float(max(mismatch, default=0.0))
     return {
         "state_constraint_sign": Check(
             frac,
@@ -263,10 +266,10 @@ def state_constraint(ev: Evaluated) -> dict[str, Check]:
         ),
         "state_constraint_multiplier": Check(
             worst,
-            MULTIPLIER_TOL,
-            bool(all(signs) and worst <= MULTIPLIER_TOL),
-            "max over the bound arcs of |s nu - integral eta dt| / integral eta dt (nu: the "
-            "NLP multiplier of the pin delta = s delta_max, s nu > 0 required)",
+            2 * SWITCH_TOL,
+            bool(all(signs) and worst <= 2 * SWITCH_TOL),
+            "max over the bound arcs of |s nu - integral eta dt| / max |sigma| (nu: the NLP "
+            "multiplier of the pin delta = s delta_max, s nu > 0 required)",
         ),
     }
 

@@ -151,10 +151,35 @@ def corners(found: list[Arc]) -> list[float]:
     return [a.end for a in found[:-1]]
 
 
+def completed_sweep(model: HeadingModel, found: list[Arc]) -> list[Arc] | None:
+    """The other reading of arcs that end on a sweep from one bound towards the other (rate-
+    limited model): the sweep completes, 2 delta_max / rate, and the rudder is held at the far
+    bound until the end. When the end of the counted phase falls within a grid interval of the
+    rudder reaching that bound, the direct solution cannot tell the two apart. None when the
+    arcs do not end so."""
+    if model.rudder is None or len(found) < 2:
+        return None
+    held, last = found[-2], found[-1]
+    if not (held.bound and not last.bound and last.sign == -held.sign):
+        return None
+    sweep = 2.0 * model.delta_max / model.u_max
+    end = last.start + sweep
+    return [
+        *found[:-1],
+        Arc(last.sign, last.start, end),
+        Arc(last.sign, end, max(last.end, end + 0.25 * sweep), True),
+    ]
+
+
 def refine(
-    model: HeadingModel, direct: Trajectory, bang_intervals: int = 100, interior_intervals: int = 40
+    model: HeadingModel,
+    direct: Trajectory,
+    bang_intervals: int = 100,
+    interior_intervals: int = 40,
+    found: list[Arc] | None = None,
 ) -> Trajectory:
-    """Re-solve ``direct`` with its phase-1 arcs as arcs of free duration.
+    """Re-solve ``direct`` with its phase-1 arcs (``found``, default :func:`arcs` of ``direct``)
+    as arcs of free duration.
 
     Bang and bound arcs get a fixed control and ``bang_intervals`` RK4 intervals, interior arcs a
     free control on ``interior_intervals``. A one-phase ``direct`` is the rest-to-rest problem; a
@@ -162,7 +187,7 @@ def refine(
     rudder, same number of intervals). Every interval takes enough RK4 substeps that the step
     is at most T/5 (T the plant's Nomoto time constant), so long arcs stay accurate.
     """
-    found = arcs(direct, model, phase=0)
+    found = arcs(direct, model, phase=0) if found is None else found
     h_max = model.nomoto_KT[1] / 5.0
 
     def sub(duration, intervals):

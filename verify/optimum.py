@@ -5,7 +5,11 @@
 
 1. the direct method on N uniform intervals (:func:`sptoc.verify.ocp.solve_direct`);
 2. the refinement with the arcs of the direct solution as phases of free duration
-   (:func:`sptoc.verify.multiphase.refine`): the reported optimum;
+   (:func:`sptoc.verify.multiphase.refine`): the reported optimum; with a rate-limited rudder,
+   if IPOPT cannot solve it and the arcs end on a sweep between the bounds, once more with the
+   sweep completed and the rudder held at the far bound
+   (:func:`sptoc.verify.multiphase.completed_sweep`: the grid cannot tell the two apart when the
+   counted phase ends within an interval of the rudder reaching the bound);
 3. when the plant's right-hand side has |.| (the r|r|, v|v|, |v|r terms of (3)), the same
    refined problem on the twin with |x_i| smoothed at width :data:`SMOOTHING` times the largest
    |x_i| of the optimum (relative: a 5 deg step at 1 V has rates ten times below a 30 deg step
@@ -42,7 +46,15 @@ import numpy as np
 from sptoc.verify import adjusting as closed
 from sptoc.verify.certificate import Check, certify
 from sptoc.verify.model import HeadingModel, nomoto_model, plant_model, rate_limited
-from sptoc.verify.multiphase import Arc, corners, phase_arcs, refine, switches
+from sptoc.verify.multiphase import (
+    Arc,
+    arcs,
+    completed_sweep,
+    corners,
+    phase_arcs,
+    refine,
+    switches,
+)
 from sptoc.verify.ocp import solve_direct
 from sptoc.verify.phases import Trajectory, resolve
 
@@ -192,26 +204,19 @@ def closed_form(model: HeadingModel, metric: str) -> tuple[list[float], float] |
     return closed.adjusting(model)
 
 
-#: RK4 intervals per bang arc of the refinement: the ideal rudder's one or two arcs get 100; a
-#: rate-limited rudder's three to five arcs (ramps, holds) 50 each, which keeps RK4's error below
-#: 1e-8 relative on the Nomoto plant (tests) and the NLP small enough to build and solve the WL-3
-#: adjusting problem in a few seconds.
-BANG_INTERVALS = 100
-RATE_LIMITED_BANG_INTERVALS = 50
-
-
 def solve_optimum(
-    model: HeadingModel, metric: str = "rest", n: int = 100, bang_intervals: int | None = None
+    model: HeadingModel, metric: str = "rest", n: int = 100, bang_intervals: int = 100
 ) -> Optimum:
-    """Direct method, refinement, certificate (see the module docstring); ``bang_intervals``
-    defaults to :data:`BANG_INTERVALS` or :data:`RATE_LIMITED_BANG_INTERVALS`."""
+    """Direct method, refinement, certificate (see the module docstring)."""
     start = time.perf_counter()
-    if bang_intervals is None:
-        bang_intervals = (
-            BANG_INTERVALS if model.rudder_rate is None else RATE_LIMITED_BANG_INTERVALS
-        )
     direct = solve_direct(model, n, metric)
-    refined = refine(model, direct, bang_intervals=bang_intervals)
+    try:
+        refined = refine(model, direct, bang_intervals=bang_intervals)
+    except SolverFailed:
+        found = completed_sweep(model, arcs(direct, model))
+        if found is None:
+            raise
+        refined = refine(model, direct, bang_intervals=bang_intervals, found=found)
     if model.smoothed is None:
         twin, certified = model, refined
     else:

@@ -14,6 +14,14 @@ model |delta| <= delta_max at every node, except on a bound arc past its first n
 pin implies it, and a second active bound on the same value would make the multipliers
 non-unique).
 
+Build: the NLP is an MX graph around the map of one RK4 interval (an SX function), its constant
+matrices sparse. With the ideal rudder it is expanded to SX (IPOPT's callbacks are fastest
+there, and the numbers of the paper's optima stay those they have always been); a rate-limited
+model's NLP (three to seven arcs, several hundred intervals) stays MX, whose derivatives are
+those of the one interval, generated once: measured on WL-3 (30 deg, 3 V, 10 deg/s,
+adjusting, on a shared machine), building its three NLPs takes under 1 s instead of about 20 s,
+and the optimum is the same to 1e-15.
+
 Scaling: each duration is tau_p = tau_ref_p * s_p with s_p of order one, the states are divided
 by their largest magnitude on the initial guess, the control by u_max; the cost stays in
 seconds, so the NLP multipliers divided by the state scales are the costates lambda(t) of the
@@ -151,14 +159,14 @@ def solve(
     S = ca.MX.sym("s", n_ph)
     Z = ca.MX.sym("z", nx, n_int + 1)
     V = ca.MX.sym("v", n_free)
-    X = ca.mtimes(ca.DM(np.diag(scale)), Z)
+    X = ca.mtimes(_sparse(np.diag(scale)), Z)
     fixed = np.array([0.0 if phases[p].control is None else phases[p].control for p in phase_of])
     pick = np.zeros((n_int, max(n_free, 1)))
     pick[np.flatnonzero(free), np.arange(n_free)] = dm
-    U = (ca.DM(fixed) + (ca.mtimes(ca.DM(pick[:, :n_free]), V) if n_free else 0)).T
+    U = (ca.DM(fixed) + (ca.mtimes(_sparse(pick[:, :n_free]), V) if n_free else 0)).T
     per_interval = np.zeros((n_int, n_ph))
     per_interval[np.arange(n_int), phase_of] = t_ref[phase_of] / sizes[phase_of]
-    H = ca.mtimes(ca.DM(per_interval), S).T
+    H = ca.mtimes(_sparse(per_interval), S).T
 
     # one integrator per distinct substep count, mapped over its intervals
     groups = [
@@ -175,7 +183,7 @@ def solve(
     )
     order = np.argsort(np.concatenate(groups)).tolist()
     G = nxt[:, order] - X[:, 1:]
-    g = ca.vec(ca.mtimes(ca.DM(np.diag(1.0 / scale)), G))
+    g = ca.vec(ca.mtimes(_sparse(np.diag(1.0 / scale)), G))
     cost = sum(t_ref[p] * S[p] for p in range(n_ph) if phases[p].counted)
 
     lbz = np.full((nx, n_int + 1), -np.inf)
@@ -221,7 +229,7 @@ def solve(
     )
     w0 = np.clip(w0, lbx, ubx)
     opts = {
-        "expand": True,
+        "expand": model.rudder_rate is None,
         "print_time": False,
         "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter},
     }
@@ -269,6 +277,12 @@ def solve(
         build_s=build_s,
         solve_s=solve_s,
     )
+
+
+def _sparse(a: np.ndarray) -> ca.DM:
+    """A constant matrix with its zeros structural (so that MX derivatives stay sparse)."""
+    r, c = np.nonzero(a)
+    return ca.DM.triplet(r.tolist(), c.tolist(), a[r, c].tolist(), *a.shape)
 
 
 def resolve(model: HeadingModel, traj: Trajectory) -> Trajectory:
