@@ -87,6 +87,9 @@ class Section:
     equations: list[Equation] = field(default_factory=list)
     laws: list[Law] = field(default_factory=list)
     extra_md: str = ""  # Markdown appended after the equations (tables of numbers, remarks)
+    #: a section beyond the paper (a new controller's derivation): its equations restate the
+    #: paper's in a new setting and are kept out of the paper's verdict counts
+    beyond_paper: bool = False
 
 
 NOTES_DIR = Path(__file__).resolve().parent / "notes"

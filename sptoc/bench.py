@@ -90,6 +90,10 @@ class _Recorder:
         return self.inner.step(ops, state, *inputs)
 
 
+#: A controller beyond the paper costs at most this many times SPTOC's compiled step.
+COST_TARGET = 2.0
+
+
 def _run(scenario, steps: int):
     """The scenario's first run lasting ``steps`` samples, its step inside the run."""
     base = get_scenario(scenario).with_(sweep=())
@@ -369,3 +373,59 @@ def sweep_table(res: dict) -> str:
             f"{'met' if res['target_met'] else 'NOT met'}",
         ]
     )
+
+
+def controller_costs(
+    names: tuple[str, ...],
+    scenario: str = "sptoc-3v",
+    steps: int = 250_000,
+    repeats: int = 3,
+    jit: bool = True,
+) -> dict:
+    """The compiled closed loop of ``scenario`` with each controller of ``names`` in turn (same
+    plant, same run), best of ``repeats``: steps/s, ns per step and the cost per step over
+    SPTOC's (measured in the same process; SPTOC is added when not named)."""
+    from sptoc.registry import CONTROLLERS, lookup
+
+    for name in names:
+        lookup(CONTROLLERS, "controller", name)
+    limits.check("bench_samples", steps, "steps")
+    limits.check("repeats", repeats, "repeats")
+    order = ("sptoc", *(n for n in names if n != "sptoc"))
+    rates = {}
+    for name in order:
+        su = build(_run(scenario, steps).with_(controller=name))
+        fastpath.run_fast(su, jit=jit)  # build (cached) outside the timing
+        rates[name] = _best_rate(lambda su=su: fastpath.run_fast(su, jit=jit), su.n + 1, repeats)
+    base = rates["sptoc"]
+    rows = {
+        name: {
+            "fast_steps_per_s": rate,
+            "ns_per_step": 1e9 / rate,
+            "cost_vs_sptoc": base / rate,
+            "within_target": base / rate <= COST_TARGET,
+        }
+        for name, rate in rates.items()
+    }
+    return {
+        "scenario": scenario,
+        "steps": steps,
+        "jit": jit,
+        "cost_target": COST_TARGET,
+        "rows": rows,
+    }
+
+
+def costs_table(res: dict) -> str:
+    lines = [
+        f"sptoc bench --controllers: {res['scenario']}, compiled "
+        f"({'JIT, C' if res['jit'] else 'CasADi VM'}), {res['steps']:,} samples",
+        f"  {'controller':<12}{'steps/s':>14}{'ns/step':>10}{'cost / SPTOC':>14}",
+    ]
+    for name, row in res["rows"].items():
+        lines.append(
+            f"  {name:<12}{row['fast_steps_per_s']:>14,.0f}{row['ns_per_step']:>10.0f}"
+            f"{row['cost_vs_sptoc']:>13.2f}x"
+        )
+    lines.append(f"  target: at most {res['cost_target']:g}x SPTOC's cost per step")
+    return "\n".join(lines)

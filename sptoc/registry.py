@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from sptoc.controllers import MCADRC, RTOC, SPTOC, TOC, Controller, Design
+from sptoc.controllers import MCADRC, RTOC, SPTOC, SYTOC, TOC, Controller, Design
 from sptoc.errors import InputError
 from sptoc.plants import NomotoPlant, Plant, WL3Plant
 from sptoc.readings import PAPER, Readings
@@ -41,6 +41,7 @@ CONTROLLERS: dict[str, Entry] = _entries(
     (RTOC, "RTOC (30), (31), (33): TOC with an unsaturated slab, on MC-RESO (22) estimates"),
     (MCADRC, "MC-ADRC (23)-(25): compensated PD on MC-RESO (22) estimates"),
     (SPTOC, "SPTOC (34)-(37): the T-S soft switch between the PD and RTOC"),
+    (SYTOC, "beyond the paper: TOC on the braking curve of model (3), aimed inside the band"),
 )
 
 

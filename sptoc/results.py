@@ -36,6 +36,10 @@ SIGNAL_UNITS = {
     "f_hat": ("deg_s2", deg),
     "w_pd": ("", None),
     "w_rt": ("", None),
+    "v_hat": ("m_s", None),
+    "d_hat": ("deg_s2", deg),
+    "phase": ("", None),
+    "braking_distance": ("deg", deg),
 }
 
 

@@ -73,6 +73,7 @@ def build(scenario: Scenario) -> Setup:
         ts=sc.ts,
         self_tuning=sc.self_tuning,
         readings=sc.readings,
+        vehicle=vehicle,
     )
     controller = make_controller(sc.controller, design)
     n = int(round(sc.duration / sc.ts))

@@ -20,7 +20,7 @@ K0, T0 = nominal_nomoto(VEH)
 
 
 def design(**kw):
-    base = dict(u0=VEH.u0, delta_max=VEH.delta_max, ts=1e-3)
+    base = dict(u0=VEH.u0, delta_max=VEH.delta_max, ts=1e-3, vehicle=VEH)
     base.update(kw)
     return Design.perturbed(K0, T0, base.pop("b_scale", 1.0), base.pop("T_scale", 1.0), **base)
 
@@ -162,7 +162,7 @@ def test_step_is_ops_generic(name, readings):
         ((0.4, 0.05, 0.002), (2.0, 0.41, 0.7, 0.5, 0.0, 0.06)),
         ((-0.2, -0.01, 0.0), (3.0, -0.2, 1.6, -0.25, 0.1, -0.01)),
     ):
-        state = state[:n]
+        state = (state + c.initial_state(0.0)[len(state) :])[:n]
         new_f, d_f, sig_f = c.step(O.FLOAT, state, *args)
         got = [float(v) for v in f(state, args).full().ravel()]
         assert got == pytest.approx([*new_f, d_f, *sig_f], rel=1e-12, abs=1e-14)

@@ -59,7 +59,7 @@ def test_wl3_design_is_table8_at_3v(wl3_cli):
     code, res, png = wl3_cli
     assert code == 0 and res["ok"] and res["failures"] == []
     assert res["vehicle"] == "WL-3" and res["speed_m_s"] == 1.04 and res["self_tuning"] is False
-    assert [r["controller"] for r in res["rows"]] == ["toc", "rtoc", "mc-adrc", "sptoc"]
+    assert [r["controller"] for r in res["rows"]] == ["toc", "rtoc", "mc-adrc", "sptoc", "sytoc"]
     for row in res["rows"]:
         assert set(row) == {"controller", "adjusting_time_s", "optimal_s", "ratio", "overshoot_deg"}
         alone = simulate(table8_scenario(row["controller"], 3.0), path="fast").metrics()
@@ -93,7 +93,7 @@ def test_a_wl3_copy_at_another_speed(tmp_path):
     copy = wl3_copy(tmp_path)
     res = design(str(copy), n=N)
     assert res.ok and res.vehicle == "WL-3 copy" and res.speed_m_s == U_COPY
-    assert res.accepted == ["toc", "rtoc", "mc-adrc", "sptoc"]
+    assert res.accepted == ["toc", "rtoc", "mc-adrc", "sptoc", "sytoc"]
     assert all(r.ratio >= 1.0 - RATIO_TOL for r in res.rows)
     K0, T0 = nominal_nomoto(load_vehicle("wl3"))
     k = U_COPY / 1.04
@@ -121,7 +121,7 @@ def test_refusals_carry_their_reasons(monkeypatch):
         return build(sc)
 
     def run_case(case, controllers, n, progress, metrics, min_horizon_s):
-        assert controllers == ["toc", "mc-adrc", "sptoc"] and metrics == ("adjusting",)
+        assert controllers == ["toc", "mc-adrc", "sptoc", "sytoc"] and metrics == ("adjusting",)
         assert min_horizon_s == 30.0  # WL-3: 10 T1 = 28.6 s is below Table 8's 30 s
         rows = [
             {"controller": c, "controller_s": None if c == "toc" else 9.0, "optimal_s": 7.0,
@@ -137,7 +137,7 @@ def test_refusals_carry_their_reasons(monkeypatch):
     assert by["rtoc"].refused == "rtoc cannot steer this vehicle (test)"
     assert "never keeps the 2 % band" in by["toc"].refused
     assert by["sptoc"].refused is None and by["sptoc"].ratio == 9.0 / 7.0
-    assert res.accepted == ["mc-adrc", "sptoc"]
+    assert res.accepted == ["mc-adrc", "sptoc", "sytoc"]
     assert res.as_json()["rows"][1] == {"controller": "rtoc", "refused": by["rtoc"].refused}
 
 
@@ -151,7 +151,7 @@ def test_a_vehicle_no_controller_can_steer_is_refused_by_every_one(tmp_path, cap
     err = capsys.readouterr().err
     assert "no controller can be designed" in err and "rudder" in err
     res = json.loads(dest.read_text())
-    assert [r["controller"] for r in res["rows"]] == ["toc", "rtoc", "mc-adrc", "sptoc"]
+    assert [r["controller"] for r in res["rows"]] == ["toc", "rtoc", "mc-adrc", "sptoc", "sytoc"]
     assert all("turns the vehicle to port" in r["refused"] for r in res["rows"])
     assert res["optimum"] is None
 

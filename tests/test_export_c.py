@@ -28,7 +28,7 @@ from sptoc.simulation import build as build_setup
 from sptoc.simulation import run_reference
 from sptoc.vehicle import load_vehicle
 
-CONTROLLERS = ("toc", "rtoc", "mc-adrc", "sptoc")
+CONTROLLERS = ("toc", "rtoc", "mc-adrc", "sptoc", "sytoc")
 MARINER_U0 = load_vehicle("mariner").u0
 TOL_RAD = 1e-12
 needs_cc = pytest.mark.skipif(

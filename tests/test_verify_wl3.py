@@ -37,7 +37,7 @@ def test_every_controller_is_slower_than_the_optimum_on_wl3(quick):
         r for r in out["rows"] if r["plant"] == "wl3" and r["volt"] == 3.0 and r["step_deg"] == 30.0
     ]
     assert {(r["controller"], r["metric"]) for r in rows} == {
-        (c, m) for c in ("toc", "rtoc", "mc-adrc", "sptoc") for m in ("adjusting", "rest")
+        (c, m) for c in ("toc", "rtoc", "mc-adrc", "sptoc", "sytoc") for m in ("adjusting", "rest")
     }
     for r in rows:
         assert r["controller_s"] is not None, r

@@ -8,10 +8,15 @@ is the best of --repeats runs. The build of the compiled path is timed apart (bu
 A table goes to stderr. JSON keys: reference_steps_per_s, fast_steps_per_s, ratio, build_s,
 jit, steps, reference_steps, nproc, machine, vm_steps_per_s (with the JIT), trace_s,
 n_instructions (per sample), paths_max_heading_diff_rad (the paths' agreement on the short
-run), target and target_met (the issue's >= 500 000 steps/s and >= 20x)."""
+run), target and target_met (the issue's >= 500 000 steps/s and >= 20x).
+
+--controllers NAME,...: instead, the compiled rate of the scenario's closed loop with each named
+controller beside SPTOC's, in the same process (JSON: scenario, steps, jit, cost_target, rows:
+name -> fast_steps_per_s, ns_per_step, cost_vs_sptoc, within_target)."""
 
 from __future__ import annotations
 
+import argparse
 import sys
 
 from sptoc.cli.common import add_json_arg, ranged, write_json
@@ -58,11 +63,31 @@ def add_arguments(p):
         help="time a sweep of RUNS 30 s runs on every core instead, beside the single-run rate, "
         "and a 250 s CLI run against a plain-Python RK4 loop",
     )
+    p.add_argument(
+        "--controllers",
+        type=_names,
+        default=(),
+        metavar="NAME,...",
+        help="time the compiled loop with these controllers beside SPTOC (e.g. sytoc)",
+    )
     add_json_arg(p)
 
 
+def _names(text: str) -> tuple[str, ...]:
+    from sptoc.errors import InputError
+    from sptoc.registry import CONTROLLERS, lookup
+
+    names = tuple(n.strip() for n in text.split(",") if n.strip())
+    try:
+        for n in names:
+            lookup(CONTROLLERS, "controller", n)
+    except InputError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return names
+
+
 def run(args) -> int:
-    from sptoc.bench import bench, table
+    from sptoc.bench import bench, controller_costs, costs_table, table
     from sptoc.scenarios import get_scenario
 
     get_scenario(args.scenario)  # an unknown name is refused before the timing starts
@@ -74,6 +99,11 @@ def run(args) -> int:
         write_json(res, args.json)
         return 0
 
+    if args.controllers:
+        res = controller_costs(args.controllers, args.scenario, args.steps, args.repeats, args.jit)
+        print(costs_table(res), file=sys.stderr)
+        write_json(res, args.json)
+        return 0
     res = bench(
         args.scenario,
         steps=args.steps,

@@ -1,12 +1,12 @@
 """The optimality gap of every controller against the true optimum, with pass/fail checks.
 
-For the paper's cases (30 deg at 1, 3, 5 V, as in Table 8) and a sweep through them (steps of
-5 to 150 deg at 3 V, 2 and 4 V at 30 deg), on the Nomoto and the WL-3 plant: the optima of the
-adjusting and the rest metric (CasADi/IPOPT, certified), each controller (toc, rtoc, mc-adrc,
-sptoc) simulated on the same plant, and the ratio of its time to the optimum of the same metric
-(adjusting: the paper's 2 % adjusting time; rest: the time from which the state stays in the
-rest box |psi_e| <= 2 % of the step, |r| <= 2 % of K delta_max). Also the closed-form check of
-the Nomoto rest-to-rest optimum and the convergence of the direct method in N.
+For the paper's cases (30 deg at 1, 3, 5 V, as in Table 8) and a sweep through them (steps of 5 to
+150 deg at 3 V, 2 and 4 V at 30 deg), on the Nomoto and the WL-3 plant: the optima of the adjusting
+and the rest metric (CasADi/IPOPT, certified), each controller (toc, rtoc, mc-adrc, sptoc, and sytoc
+beyond the paper) simulated on the same plant, and the ratio of its time to the optimum of the same
+metric (adjusting: the paper's 2 % adjusting time; rest: the time from which the state stays in the
+rest box |psi_e| <= 2 % of the step, |r| <= 2 % of K delta_max). Also the closed-form check of the
+Nomoto rest-to-rest optimum and the convergence of the direct method in N.
 
 JSON: rows (plant, controller, volt, step_deg, metric, controller_s, optimal_s, ratio, ok,
 overshoot_deg, rudder_effort (deg s), optimal_rudder_effort, note), optima (each with its

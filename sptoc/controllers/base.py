@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from sptoc import ops as O
 from sptoc.laws import nomoto as nomoto_laws
 from sptoc.readings import PAPER, Readings, validate
+from sptoc.vehicle import Vehicle
 
 DEG_PER_RAD = 180.0 / math.pi
 
@@ -33,6 +34,8 @@ class Design:
     when the scenario asks for it (``b~ = b_scale b0``, ``T~ = T_scale T0``: the controller is built
     on a wrong model, the plant is not touched). ``self_tuning`` schedules b~, T~, kp, kd (29),
     r_max (36) and TOC's K, T (6) on the measured surge speed; without it they stay at u0.
+    ``vehicle`` is the vehicle the plant is built from, for a controller whose model is (3)
+    itself (its coefficients); the paper's controllers use K0, T0 only.
     """
 
     K0: float
@@ -42,6 +45,7 @@ class Design:
     ts: float
     self_tuning: bool = False
     readings: Readings = PAPER
+    vehicle: Vehicle | None = None
 
     def __post_init__(self):
         validate(self.readings)
