@@ -48,6 +48,7 @@ from pathlib import Path
 import numpy as np
 
 from sptoc import ops as O
+from sptoc.errors import InputError
 from sptoc.lifting import LIFTED_TYPES, Params
 from sptoc.results import ROWS, Result
 from sptoc.runsetup import Setup, build
@@ -91,6 +92,11 @@ def trace(su: Setup) -> Traced:
     """The closed-loop sample of a :class:`~sptoc.runsetup.Setup` on SX symbols."""
     import casadi as ca
 
+    if not su.controller.traceable:
+        raise InputError(
+            f"the {su.controller.name} controller cannot be traced into the compiled loop; "
+            "run it on the reference path"
+        )
     C = O.casadi_ops()
     par = Params(ca)
     plant, ctrl = par.lift(su.plant, "plant"), par.lift(su.controller, "controller")

@@ -45,6 +45,25 @@ CONTROLLERS: dict[str, Entry] = _entries(
 )
 
 
+#: controllers of a higher layer that run on the reference path only (the NMPC peer of
+#: :mod:`sptoc.verify.nmpc`, which needs the OCP code): they register themselves when their
+#: module is imported, and are kept apart from CONTROLLERS, the ones every loop over "all the
+#: controllers" (the gap, the export, the tests) runs on the compiled path
+PEERS: dict[str, Entry] = {}
+
+
+def register(cls: type, description: str) -> None:
+    """Add a reference-path-only controller to :data:`PEERS`."""
+    PEERS[cls.name] = Entry(cls.name, cls, description)
+
+
+def controller_entry(name: str) -> Entry:
+    """The entry of the controller ``name``: registered here or a registered peer."""
+    if name in PEERS and name not in CONTROLLERS:
+        return PEERS[name]
+    return lookup({**CONTROLLERS, **PEERS}, "controller", name)
+
+
 def lookup(registry: dict[str, Entry], kind: str, name: str) -> Entry:
     """The entry of ``name`` (InputError naming the known ones when there is none)."""
     try:
@@ -62,4 +81,4 @@ def make_plant(
 
 def make_controller(name: str, design: Design) -> Controller:
     """The controller ``name`` built on ``design``."""
-    return lookup(CONTROLLERS, "controller", name).cls(design)
+    return controller_entry(name).cls(design)

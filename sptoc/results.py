@@ -40,6 +40,8 @@ SIGNAL_UNITS = {
     "d_hat": ("deg_s2", deg),
     "phase": ("", None),
     "braking_distance": ("deg", deg),
+    "t_a_plan": ("s", None),
+    "solve_s": ("s", None),
 }
 
 

@@ -25,7 +25,7 @@ from sptoc import limits
 from sptoc.errors import InputError
 from sptoc.paper import paper
 from sptoc.readings import PAPER, Readings
-from sptoc.registry import CONTROLLERS, PLANTS, lookup
+from sptoc.registry import PLANTS, controller_entry, lookup
 from sptoc.vehicle import Vehicle
 
 #: The cases of Section IV and the TOC run of Sec. IV-A (sptoc/paper.toml).
@@ -40,7 +40,7 @@ _OPTIONAL = ("speed_m_s", "rudder_rate_max_deg_s")
 class Scenario:
     name: str = "custom"
     plant: str = "wl3"  # a name of sptoc.registry.PLANTS
-    controller: str = "sptoc"  # a name of sptoc.registry.CONTROLLERS
+    controller: str = "sptoc"  # a name of sptoc.registry.CONTROLLERS (or PEERS)
     vehicle: str | Vehicle = "wl3"  # bundled vehicle name, path to a vehicle TOML file, or record
     volt: float = CASE1_VOLT  # propeller input voltage (V)
     speed_m_s: float | None = None  # overrides the propeller: steady surge speed (m/s)
@@ -81,7 +81,7 @@ class Scenario:
         are in :func:`sptoc.runsetup.build`: the propeller's range and Ts against the plant's
         T)."""
         lookup(PLANTS, "plant", self.plant)
-        lookup(CONTROLLERS, "controller", self.controller)
+        controller_entry(self.controller)
         for name, key in limits.SCENARIO_FIELDS.items():
             if getattr(self, name) is not None or name not in _OPTIONAL:
                 limits.check(key, getattr(self, name), f"scenario {name}")

@@ -14,6 +14,8 @@ re-exported here, where the Python API has always had them.
 
 from __future__ import annotations
 
+import warnings
+
 from sptoc.errors import InputError
 from sptoc.fastpath import run_fast
 from sptoc.reference import run_reference
@@ -32,7 +34,15 @@ def simulate(scenario: Scenario, path: str = "reference", progress=None) -> Resu
     """
     if path not in PATHS:
         raise InputError(f"unknown simulation path {path!r}; choose one of: {', '.join(PATHS)}")
-    return PATHS[path](build(scenario), progress)
+    su = build(scenario)
+    if path == "fast" and not su.controller.traceable:
+        warnings.warn(
+            f"the {su.controller.name} controller cannot be traced into the compiled loop "
+            "(it calls an optimiser from Python): running it on the reference path",
+            stacklevel=2,
+        )
+        path = "reference"
+    return PATHS[path](su, progress)
 
 
 def simulate_runs(scenario: Scenario, path: str = "reference", progress=None) -> list[Result]:

@@ -37,7 +37,8 @@ from sptoc import registry
 from sptoc.scenarios import CASE1_VOLT, CASES, table8_scenario
 from sptoc.units import deg
 
-#: every registered controller and plant (sptoc.registry), in its order
+#: every registered controller and plant (sptoc.registry), in its order (the reference-path
+#: peers, registry.PEERS, are measured apart)
 CONTROLLERS, PLANTS = tuple(registry.CONTROLLERS), tuple(registry.PLANTS)
 RATIO_TOL = 1e-4
 #: row metric -> the OCP metric it is compared with

@@ -66,6 +66,12 @@ class HeadingModel:
     rudder_rate: float | None = None
     #: CasADi ops -> f evaluated with them (a plant's right-hand side), or None when f is final
     f_of: Callable[[SimpleNamespace], ca.Function] | None = None
+    #: the heading change whose 2 % band the adjusting time uses (rad; default: the initial
+    #: error psi_e(x0), the step); a manoeuvre re-planned on its way keeps its step's band
+    band_of: float | None = None
+    #: how far past the target the band phase may go (rad; default: the band): a planner that
+    #: limits its overshoot (sptoc.verify.nmpc) sets it below the band
+    overshoot: float | None = None
 
     @property
     def nx(self) -> int:
@@ -95,7 +101,7 @@ class HeadingModel:
     @property
     def band(self) -> float:
         """The 2 % band of the adjusting time, rad."""
-        return ADJUSTING_BAND * abs(self.step)
+        return ADJUSTING_BAND * abs(self.step if self.band_of is None else self.band_of)
 
     @property
     def rate_band(self) -> float:
@@ -106,6 +112,14 @@ class HeadingModel:
         """Heading error of a state (NumPy: the last axis, or rows of a (nx, n) array)."""
         x = np.asarray(x, dtype=float)
         return self.error_offset + self.error_sign * x[self.heading]
+
+    def band_bounds(self, band: float) -> tuple[float, float]:
+        """Bounds on x[heading] of a band phase: |psi_e| <= band, and at most ``overshoot``
+        past the target (on the side opposite to the initial error)."""
+        past = band if self.overshoot is None else min(band, self.overshoot)
+        towards = self.step if self.band_of is None else self.band_of
+        lo, hi = (-past, band) if towards > 0 else (-band, past)
+        return self.heading_bounds(lo, hi)
 
     def heading_bounds(self, lo: float, hi: float) -> tuple[float, float]:
         """Bounds on x[heading] equivalent to lo <= psi_e <= hi."""

@@ -65,21 +65,28 @@ def solve_direct(model: HeadingModel, n: int = 100, metric: str = "rest") -> Tra
         phases = (Phase(n),)
         durations = [bb.t_f]
     else:
-        t_a = _band_entry(model, bb)
-        rate_band = model.rate_band if metric == "settle" else None
-        phases, durations, nodes = [Phase(n)], [t_a], [np.linspace(0.0, t_a, n + 1)]
-        for length, (_, share) in zip(settle_lengths(model), SETTLE, strict=True):
-            m = max(int(share * n), 10)
-            phases.append(
-                Phase(m, band=model.band, rate_band=rate_band, counted=False, duration=length)
-            )
-            durations.append(length)
-            t0 = nodes[-1][-1]
-            nodes.append(np.linspace(t0, t0 + length, m + 1)[1:])
-        phases, nodes = tuple(phases), np.concatenate(nodes)
+        phases, durations, nodes = band_phases(model, n, metric, _band_entry(model, bb))
     control = bb.control(nodes)
     guess = Guess(np.array(durations), model.simulate(control, np.diff(nodes)), control)
     return solve(model, phases, guess, hit_target=metric == "rest", tol=DIRECT_TOL)
+
+
+def band_phases(
+    model: HeadingModel, n: int, metric: str, t_a: float
+) -> tuple[tuple[Phase, ...], list[float], np.ndarray]:
+    """(phases, durations, nodes) of the ``adjusting`` or ``settle`` problem with phase 1 of
+    duration ``t_a`` (N intervals) and the band phase of :data:`SETTLE`."""
+    rate_band = model.rate_band if metric == "settle" else None
+    phases, durations, nodes = [Phase(n)], [t_a], [np.linspace(0.0, t_a, n + 1)]
+    for length, (_, share) in zip(settle_lengths(model), SETTLE, strict=True):
+        m = max(int(share * n), 10)
+        phases.append(
+            Phase(m, band=model.band, rate_band=rate_band, counted=False, duration=length)
+        )
+        durations.append(length)
+        t0 = nodes[-1][-1]
+        nodes.append(np.linspace(t0, t0 + length, m + 1)[1:])
+    return tuple(phases), durations, np.concatenate(nodes)
 
 
 #: Phase 2 (the settling in the band, until rest) as (length in Nomoto time constants T, share

@@ -133,12 +133,18 @@ def solve(
     hit_target: bool,
     tol: float | None = None,
     max_iter: int = 1000,
+    scaling: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> Trajectory:
     """Solve the transcription; raises :class:`SolverFailed` unless IPOPT reports success.
 
     At the end the model's rest states are zero, and psi_e = 0 if ``hit_target`` (the
     rest-to-rest problem); otherwise the last phase's band bounds psi_e. ``tol`` defaults to
     :data:`TOL_FIXED` or :data:`TOL_FREE` by whether any control interval is free.
+
+    ``scaling`` = (state scales, duration references) fixes the scaling (default: from the
+    guess). The NLP then depends only on the model, the phases and the scaling, not on the
+    initial state or the guess (those are bounds and the start point), so it is built once and
+    kept (:data:`KEEP` of them): a receding-horizon controller re-solves it from each new state.
     """
     t_build = time.perf_counter()
     nx, dm = model.nx, model.u_max
@@ -152,39 +158,19 @@ def solve(
     if tol is None:
         tol = TOL_FREE if n_free else TOL_FIXED
 
-    scale = np.maximum(np.max(np.abs(guess.x), axis=1), 1e-3)
-    durations0 = np.asarray(guess.durations, dtype=float)
-    t_ref = np.maximum(durations0, 1e-3 * float(np.sum(durations0)))
-
-    S = ca.MX.sym("s", n_ph)
-    Z = ca.MX.sym("z", nx, n_int + 1)
-    V = ca.MX.sym("v", n_free)
-    X = ca.mtimes(_sparse(np.diag(scale)), Z)
+    if scaling is None:
+        scale = np.maximum(np.max(np.abs(guess.x), axis=1), 1e-3)
+        durations0 = np.asarray(guess.durations, dtype=float)
+        t_ref = np.maximum(durations0, 1e-3 * float(np.sum(durations0)))
+        solver = _nlp(model, phases, scale, t_ref, tol, max_iter)
+    else:
+        scale, t_ref = (np.asarray(a, dtype=float) for a in scaling)
+        key = (model.f, phases, tuple(scale), tuple(t_ref), tol, max_iter, dm)
+        solver = _KEPT.pop(key, None) or _nlp(model, phases, scale, t_ref, tol, max_iter)
+        _KEPT[key] = solver
+        while len(_KEPT) > KEEP:
+            _KEPT.pop(next(iter(_KEPT)))
     fixed = np.array([0.0 if phases[p].control is None else phases[p].control for p in phase_of])
-    pick = np.zeros((n_int, max(n_free, 1)))
-    pick[np.flatnonzero(free), np.arange(n_free)] = dm
-    U = (ca.DM(fixed) + (ca.mtimes(_sparse(pick[:, :n_free]), V) if n_free else 0)).T
-    per_interval = np.zeros((n_int, n_ph))
-    per_interval[np.arange(n_int), phase_of] = t_ref[phase_of] / sizes[phase_of]
-    H = ca.mtimes(_sparse(per_interval), S).T
-
-    # one integrator per distinct substep count, mapped over its intervals
-    groups = [
-        np.flatnonzero(np.array([phases[p].substeps for p in phase_of]) == sub)
-        for sub in sorted({p.substeps for p in phases})
-    ]
-    nxt = ca.horzcat(
-        *[
-            model.rk4(phases[phase_of[idx[0]]].substeps).map(len(idx))(
-                X[:, idx.tolist()], U[:, idx.tolist()], H[:, idx.tolist()]
-            )
-            for idx in groups
-        ]
-    )
-    order = np.argsort(np.concatenate(groups)).tolist()
-    G = nxt[:, order] - X[:, 1:]
-    g = ca.vec(ca.mtimes(_sparse(np.diag(1.0 / scale)), G))
-    cost = sum(t_ref[p] * S[p] for p in range(n_ph) if phases[p].counted)
 
     lbz = np.full((nx, n_int + 1), -np.inf)
     ubz = np.full((nx, n_int + 1), np.inf)
@@ -204,7 +190,7 @@ def solve(
         nodes = slice(first[p], first[p + 1] + 1)
         bounds = []
         if ph.band is not None:
-            bounds.append((hi_, *model.heading_bounds(-ph.band, ph.band)))
+            bounds.append((hi_, *model.band_bounds(ph.band)))
         if ph.rate_band is not None:
             bounds.append((model.rate, -ph.rate_band, ph.rate_band))
         for i, lo, hi in bounds:
@@ -217,7 +203,6 @@ def solve(
     for p, ph in enumerate(phases):
         if ph.duration is not None:
             lbs[p] = ubs[p] = ph.duration / t_ref[p]
-    w = ca.vertcat(S, ca.vec(Z), V)
     lbx = np.concatenate([lbs, lbz.ravel(order="F"), -np.ones(n_free)])
     ubx = np.concatenate([ubs, ubz.ravel(order="F"), np.ones(n_free)])
     w0 = np.concatenate(
@@ -228,12 +213,6 @@ def solve(
         ]
     )
     w0 = np.clip(w0, lbx, ubx)
-    opts = {
-        "expand": model.rudder_rate is None,
-        "print_time": False,
-        "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter},
-    }
-    solver = ca.nlpsol("ocp", "ipopt", {"x": w, "f": cost, "g": g}, opts)
     build_s = time.perf_counter() - t_build
 
     t_solve = time.perf_counter()
@@ -277,6 +256,61 @@ def solve(
         build_s=build_s,
         solve_s=solve_s,
     )
+
+
+#: NLPs with a fixed scaling kept for re-solves (most recent last)
+KEEP = 4
+_KEPT: dict = {}
+
+
+def _nlp(model, phases, scale, t_ref, tol, max_iter):
+    """The IPOPT solver of the transcription (decision variables: scaled durations, scaled
+    states at the nodes, free controls over their bound)."""
+    nx, dm = model.nx, model.u_max
+    n_ph = len(phases)
+    sizes = np.array([p.intervals for p in phases])
+    n_int = int(sizes.sum())
+    phase_of = np.repeat(np.arange(n_ph), sizes)
+    free = np.array([phases[p].control is None for p in phase_of])
+    n_free = int(free.sum())
+
+    S = ca.MX.sym("s", n_ph)
+    Z = ca.MX.sym("z", nx, n_int + 1)
+    V = ca.MX.sym("v", n_free)
+    X = ca.mtimes(_sparse(np.diag(scale)), Z)
+    fixed = np.array([0.0 if phases[p].control is None else phases[p].control for p in phase_of])
+    pick = np.zeros((n_int, max(n_free, 1)))
+    pick[np.flatnonzero(free), np.arange(n_free)] = dm
+    U = (ca.DM(fixed) + (ca.mtimes(_sparse(pick[:, :n_free]), V) if n_free else 0)).T
+    per_interval = np.zeros((n_int, n_ph))
+    per_interval[np.arange(n_int), phase_of] = t_ref[phase_of] / sizes[phase_of]
+    H = ca.mtimes(_sparse(per_interval), S).T
+
+    # one integrator per distinct substep count, mapped over its intervals
+    groups = [
+        np.flatnonzero(np.array([phases[p].substeps for p in phase_of]) == sub)
+        for sub in sorted({p.substeps for p in phases})
+    ]
+    nxt = ca.horzcat(
+        *[
+            model.rk4(phases[phase_of[idx[0]]].substeps).map(len(idx))(
+                X[:, idx.tolist()], U[:, idx.tolist()], H[:, idx.tolist()]
+            )
+            for idx in groups
+        ]
+    )
+    order = np.argsort(np.concatenate(groups)).tolist()
+    G = nxt[:, order] - X[:, 1:]
+    g = ca.vec(ca.mtimes(_sparse(np.diag(1.0 / scale)), G))
+    cost = sum(t_ref[p] * S[p] for p in range(n_ph) if phases[p].counted)
+
+    w = ca.vertcat(S, ca.vec(Z), V)
+    opts = {
+        "expand": model.rudder_rate is None,
+        "print_time": False,
+        "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter},
+    }
+    return ca.nlpsol("ocp", "ipopt", {"x": w, "f": cost, "g": g}, opts)
 
 
 def _sparse(a: np.ndarray) -> ca.DM:

@@ -224,11 +224,14 @@ def _progress(label: str, quiet: bool):
 
 def list_names(scenarios) -> None:
     """The registered plants and controllers and the named scenarios, one per line."""
-    from sptoc.registry import CONTROLLERS, PLANTS
+    from sptoc.registry import CONTROLLERS, PEERS, PLANTS
 
     for title, rows in (
         ("plants (--plant)", {n: e.description for n, e in PLANTS.items()}),
-        ("controllers (--controller)", {n: e.description for n, e in CONTROLLERS.items()}),
+        (
+            "controllers (--controller)",
+            {n: e.description for n, e in {**CONTROLLERS, **PEERS}.items()},
+        ),
         ("scenarios (--scenario)", {n: sc.description for n, sc in scenarios.items()}),
     ):
         print(f"{title}:")
@@ -237,6 +240,7 @@ def list_names(scenarios) -> None:
 
 
 def run(args) -> int:
+    import sptoc.verify.nmpc  # noqa: F401  (registers the NMPC peer, which needs sptoc.verify)
     from sptoc.scenarios import SCENARIOS
     from sptoc.simulation import PATHS, build, simulate
 

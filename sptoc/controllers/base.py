@@ -74,6 +74,9 @@ class Controller:
     signal_names: tuple[str, ...] = ()
     #: names of the entries of the state tuple :meth:`step` carries from sample to sample.
     state_names: tuple[str, ...] = ()
+    #: whether :meth:`step` can be traced on CasADi symbols (the compiled path); a controller
+    #: that calls an optimiser from Python cannot, and runs on the reference path only
+    traceable: bool = True
 
     def __init__(self, design: Design):
         self.design = design
