@@ -27,6 +27,7 @@ _UNARY = {
     "sin": "sin",
     "cos": "cos",
     "log1p": "log1p",
+    "floor": "floor",
 }
 
 

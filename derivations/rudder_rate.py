@@ -10,6 +10,13 @@ duration; :func:`rest_constant` and :func:`adjusting_constant` derive how much t
 costs to first order in tau = delta_max / R (the time the rudder takes from amidships to full):
 t_f(R) = t_f(inf) + c tau + O(tau^2), c = 1 rest-to-rest and c = 1/2 for the 2 % adjusting time
 entered under full rudder.
+
+The simulator's real rudder is the same model: :func:`servo` gives the rudder rate of the
+first-order servo T_s delta_dot = delta_c - delta, rate-limited to |delta_dot| <= R (generated
+``servo_lag``, ``servo_rate``; with no lag the servo's T_s is the sample time Ts, evaluated once
+per sample: the rudder ramps to the command by the next sample, at most at R, and is the OCP's
+d delta/dt = u with |u| <= R). :func:`quantiser` is a sensor's resolution (generated
+``quantise``).
 """
 
 from __future__ import annotations
@@ -27,6 +34,8 @@ psi_e, r, delta = sp.symbols("psi_e r delta", real=True)
 h1, h2, band = sp.symbols("h1 h2 b", positive=True)
 D, c = sp.symbols("D c", real=True)
 rate = sp.Symbol("rate", positive=True)
+delta_c, y = sp.symbols("delta_c y", real=True)
+T_s, q, Ts = sp.symbols("T_s q T_sample", positive=True)
 
 _NAMES = {dmax: r"\delta_{\max}", psi_e0: r"\psi_{e0}", r0: "r_0", delta0: r"\delta_0"}
 
@@ -110,6 +119,31 @@ def adjusting_constant(solution, first) -> sp.Expr:
     return const
 
 
+def servo() -> tuple[sp.Expr, sp.Expr]:
+    """(delta_dot of the servo T_s delta_dot = delta_c - delta, the same rate-limited to
+    |delta_dot| <= R). Checked: with T_s = Ts held over one sample from delta, a command within
+    R Ts is reached exactly at the next sample, a farther one is approached at exactly R."""
+    dd = sp.Symbol("delta_dot", real=True)
+    (lag_rate,) = sp.solve(sp.Eq(T_s * dd, delta_c - delta), dd)
+    limited = sp.Min(rate, sp.Max(lag_rate, -rate))
+    held = lag_rate.subs(T_s, Ts)
+    assert is_zero(delta + Ts * held - delta_c)
+    far = {delta_c: delta + 2 * rate * Ts}
+    assert is_zero(limited.subs(T_s, Ts).subs(far) - rate)
+    assert is_zero(limited.subs(T_s, Ts).subs({delta_c: delta - 2 * rate * Ts}) + rate)
+    return lag_rate, limited
+
+
+def quantiser() -> sp.Expr:
+    """A sensor of resolution q: y rounded to the nearest multiple of q (halves up). Checked:
+    the error is within q/2 at sample points and a multiple of q reads as itself."""
+    out = q * sp.floor(y / q + sp.Rational(1, 2))
+    for val, res in ((sp.Rational(7, 10), sp.Rational(1, 4)), (sp.Rational(-3, 2), 1)):
+        assert abs(out.subs({y: val, q: res}) - val) <= res / 2
+    assert out.subs({y: 3 * sp.Rational(1, 4), q: sp.Rational(1, 4)}) == sp.Rational(3, 4)
+    return out
+
+
 # --- prose with the derived forms ------------------------------------------------------------
 
 
@@ -131,9 +165,11 @@ def notes(solution, first, c_rest, c_adj) -> str:
 # --- laws handed to the code generator -------------------------------------------------------
 
 
-def laws(solution, c_rest, c_adj) -> list[Law]:
+def laws(solution, c_rest, c_adj, servo_rates, quantised) -> list[Law]:
     """nomoto_rate_arc (the arc of (8) under a constant rudder rate), rate_limit_cost (the
-    first-order cost of the rate limit)."""
+    first-order cost of the rate limit), servo_lag and servo_rate (the simulator's rudder
+    servo), quantise (a sensor's resolution)."""
+    lag_rate, limited = servo_rates
     return [
         Law(
             "nomoto_rate_arc",
@@ -154,6 +190,32 @@ def laws(solution, c_rest, c_adj) -> list[Law]:
             "2 % adjusting time entered under full rudder; O((delta_max/R)^2) beyond.",
             domain=(("delta_max", 0.1, 0.6), ("rate", 0.05, 20.0)),
         ),
+        Law(
+            "servo_lag",
+            (delta_c, delta, T_s),
+            lag_rate,
+            "T_s d delta/dt = delta_c - delta",
+            "Rudder rate of the first-order servo of lag T_s following the command delta_c.",
+            domain=(("T_s", 0.001, 5.0),),
+        ),
+        Law(
+            "servo_rate",
+            (delta_c, delta, T_s, rate),
+            limited,
+            "T_s d delta/dt = delta_c - delta, |d delta/dt| <= R",
+            "Rudder rate of the rate-limited servo: the first-order servo's rate saturated at "
+            "+-rate. With no lag, T_s is the sample time: the rudder ramps to the held command "
+            "by the next sample, at most at the rate limit.",
+            domain=(("T_s", 0.001, 5.0), ("rate", 0.01, 20.0)),
+        ),
+        Law(
+            "quantise",
+            (y, q),
+            quantised,
+            "sensor resolution",
+            "y read by a sensor of resolution q: rounded to the nearest multiple of q.",
+            domain=(("q", 0.001, 1.0),),
+        ),
     ]
 
 
@@ -166,6 +228,6 @@ def build() -> Section:
         title="A rate-limited rudder on the Nomoto model (beyond the paper)",
         intro=NOTES("intro"),
         equations=[],
-        laws=laws(solution, c_rest, c_adj),
+        laws=laws(solution, c_rest, c_adj, servo(), quantiser()),
         extra_md=notes(solution, first, c_rest, c_adj),
     )

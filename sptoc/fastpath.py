@@ -4,12 +4,16 @@ The sample is the one the reference loop (:mod:`sptoc.reference`) runs
 (:func:`sptoc.sampling.schedule` and :func:`sptoc.sampling.sample`), traced once on CasADi SX
 symbols. Its state is
 
-    z = (plant state x, controller state, rudder of the last sample, psi_s0 (35), sample index k)
+    z = (plant state x, controller state, psi_s0 (35), sample index k, the sensors' delay
+         buffer)
 
 and its parameters p are every number the plant and the controller hold (their float
 attributes, lifted to symbols by :mod:`sptoc.lifting`: coefficients, thrust, K~, T~, gains, Ts,
-...) plus the run's schedule (k_step, k_dist, psi0, psi_target, the disturbance, the rate limit).
-The traced sample ``F(z, p) -> (z_next, log)`` logs (psi, r, delta, u, psi_d, signals...) at t_k.
+a servo's rate limit and lag, ...) plus the run's schedule (k_step, k_dist, psi0, psi_target,
+the disturbance) and the heading's resolution. The traced sample ``F(z, p[, w]) -> (z_next,
+log)`` logs (psi, r, delta, u, psi_d, signals...) at t_k; with noisy sensors it takes the
+sample's noise w (heading, yaw rate) as a third input, drawn up front
+(:meth:`sptoc.runsetup.Setup.noise`) and fed to the rollout as an input sequence beside q.
 
 Build (:func:`compiled`): the parts of F that depend on p alone (1/T~, the scheduled gains, ...)
 are hoisted out (``casadi.extract_parametric``) into q = Q(p), evaluated once per run; the rest,
@@ -52,7 +56,7 @@ from sptoc.errors import InputError
 from sptoc.lifting import LIFTED_TYPES, Params
 from sptoc.results import ROWS, Result
 from sptoc.runsetup import Setup, build
-from sptoc.sampling import sample, schedule
+from sptoc.sampling import measure, sample, schedule, sensor_inputs
 from sptoc.scenarios import Scenario
 
 #: Samples per call of the compiled rollout (the last chunk of a run is cut to length). 1000
@@ -64,12 +68,14 @@ CFLAGS = ("-O2", "-fPIC", "-shared")
 
 @dataclass(frozen=True)
 class Traced:
-    """A run's sample on symbols: ``step(z, p) -> (z_next, log)``, the numbers to call it with."""
+    """A run's sample on symbols: ``step(z, p[, w]) -> (z_next, log)``, the numbers to call it
+    with (``noise``: the run's w of every sample, None when ``step`` takes none)."""
 
     step: object  # casadi.Function, SX
     p: np.ndarray
     z0: np.ndarray
     key: str  # sha256 of the C source of ``step``
+    noise: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -104,44 +110,43 @@ def trace(su: Setup) -> Traced:
     k_step, k_dist, psi0, psi_target, dist_on, ts = (
         par(v) for v in (su.k_step, k_dist, su.psi0, su.psi_target, su.dist_r, su.ts)
     )
-    rate = None if su.rate_step is None else par(su.rate_step)
+    resolution = None if su.sensors.quantisation == 0.0 else par(su.sensors.quantisation)
 
     x0 = su.plant.initial_state(su.psi0, su.r0)
     c0 = su.controller.initial_state(su.psi0)
-    nx, nc = len(x0), len(c0)
-    z = ca.SX.sym("z", nx + nc + 3)
+    nx, nc, nb = len(x0), len(c0), 3 * su.sensors.delay
+    z = ca.SX.sym("z", nx + nc + 2 + nb)
     x, cs = tuple(z[i] for i in range(nx)), tuple(z[nx + i] for i in range(nc))
-    rudder, psi_s0_prev, k = z[nx + nc], z[nx + nc + 1], z[nx + nc + 2]
+    psi_s0_prev, k = z[nx + nc], z[nx + nc + 1]
+    buffer = tuple(z[nx + nc + 2 + i] for i in range(nb))
+    w = ca.SX.sym("w", 2) if su.sensors.noisy else None
 
+    meas, buffer1 = measure(C, plant, x, None if w is None else (w[0], w[1]), resolution, buffer)
     psi_d, psi_s0, dist = schedule(
-        C, k, k_step, k_dist, psi0, psi_target, x[plant.HEADING], psi_s0_prev, dist_on
+        C, k, k_step, k_dist, psi0, psi_target, meas[0], psi_s0_prev, dist_on
     )
     x1, cs1, d, sig = sample(
-        C,
-        plant,
-        ctrl,
-        x,
-        cs,
-        rudder,
-        k * ts,
-        psi_d,
-        psi_s0,
-        dist,
-        rate,
-        ts / su.substeps,
-        su.substeps,
+        C, plant, ctrl, x, cs, meas, k * ts, psi_d, psi_s0, dist, ts / su.substeps, su.substeps
     )
-    z1 = ca.vertcat(*x1, *cs1, d, psi_s0, k + 1)
+    z1 = ca.vertcat(*x1, *cs1, psi_s0, k + 1, *buffer1)
     log = ca.vertcat(x[plant.HEADING], x[plant.RATE], d, plant.surge(x), psi_d, *sig)
     if log.numel() != len(ROWS) + len(ctrl.signal_names):
         raise RuntimeError(f"{ctrl.name}: {len(sig)} signals for names {ctrl.signal_names}")
     p = ca.vertcat(*par.symbols)
-    step = ca.Function("sptoc_sample", [z, p], [z1, log], ["z", "p"], ["z_next", "log"])
+    ins, names = ([z, p], ["z", "p"]) if w is None else ([z, p, w], ["z", "p", "w"])
+    step = ca.Function("sptoc_sample", ins, [z1, log], names, ["z_next", "log"])
     cg = ca.CodeGenerator("sptoc_sample", {"with_header": False})
     cg.add(step)
     key = hashlib.sha256(cg.dump().encode()).hexdigest()
-    z_init = np.array([*x0, *c0, 0.0, su.psi0, 0.0], dtype=float)
-    return Traced(step, np.asarray(par.values, dtype=float), z_init, key)
+    return Traced(step, np.asarray(par.values, dtype=float), initial(su), key, su.noise())
+
+
+def initial(su: Setup) -> np.ndarray:
+    """z at t_0: the plant's and the controller's initial states, psi_s0 = psi0, k = 0, the
+    sensors' buffer."""
+    x0 = su.plant.initial_state(su.psi0, su.r0)
+    buffer = sensor_inputs(su, x0)[2]
+    return np.array([*x0, *su.controller.initial_state(su.psi0), su.psi0, 0.0, *buffer])
 
 
 def _token(value):
@@ -191,14 +196,14 @@ def structure(su: Setup) -> tuple[tuple, list[float]]:
         _walk(su.plant, values),
         _walk(su.controller, values),
         su.substeps,
-        su.rate_step is None,
+        (su.sensors.noisy, su.sensors.quantisation == 0.0, su.sensors.delay),
         len(su.plant.initial_state(su.psi0, su.r0)),
         len(su.controller.initial_state(su.psi0)),
     )
     k_dist = su.n + 1 if su.k_dist is None else su.k_dist
     values += [float(v) for v in (su.k_step, k_dist, su.psi0, su.psi_target, su.dist_r, su.ts)]
-    if su.rate_step is not None:
-        values.append(float(su.rate_step))
+    if su.sensors.quantisation != 0.0:
+        values.append(float(su.sensors.quantisation))
     return key, values
 
 
@@ -216,10 +221,7 @@ def traced(su: Setup) -> Traced:
     p = np.asarray(values, dtype=float)
     if p.size != hit.p.size:  # the structure would have been wrong: a bug, not an input
         raise RuntimeError(f"structure of {su.scenario.name}: {p.size} != {hit.p.size} parameters")
-    x0 = su.plant.initial_state(su.psi0, su.r0)
-    c0 = su.controller.initial_state(su.psi0)
-    z0 = np.array([*x0, *c0, 0.0, su.psi0, 0.0], dtype=float)
-    return Traced(hit.step, p, z0, hit.key)
+    return Traced(hit.step, p, initial(su), hit.key, su.noise())
 
 
 def compiler() -> str | None:
@@ -256,12 +258,13 @@ def compiled(tr: Traced, jit: bool = True, fresh: bool = False) -> Compiled:
         return hit
     start = time.perf_counter()
     z, p = ca.SX.sym("z", tr.z0.size), ca.SX.sym("p", tr.p.size)
+    w = [ca.SX.sym("w", tr.step.size1_in(2))] if tr.step.n_in() == 3 else []
     (z1, log), qs, q_of_p = ca.extract_parametric(
-        ca.cse(list(tr.step(z, p))), p, {"extract_trivial": True}
+        ca.cse(list(tr.step(z, p, *w))), p, {"extract_trivial": True}
     )
     q = ca.vertcat(*qs)
     hoist = ca.Function("sptoc_hoist", [p], [ca.vertcat(*q_of_p)])
-    sample_q = ca.Function("sptoc_sample_q", [z, q], [z1, log])
+    sample_q = ca.Function("sptoc_sample_q", [z, q, *w], [z1, log])
     roll = sample_q.mapaccum("sptoc_roll", CHUNK, [0], [0])
     used_jit = False
     if jit:
@@ -292,7 +295,12 @@ def rollout(tr: Traced, fn: Compiled, n1: int, progress=None) -> np.ndarray:
     buf.set_arg(0, memoryview(zin))
     buf.set_arg(1, memoryview(qb))
     buf.set_res(0, memoryview(Z))
+    if tr.noise is not None:  # the noise of each chunk's samples, zero past the run's end
+        W = np.zeros((chunks * CHUNK, tr.noise.shape[1]))
+        W[:n1] = tr.noise[:n1]
     for c in range(chunks):
+        if tr.noise is not None:
+            buf.set_arg(2, memoryview(W[c * CHUNK : (c + 1) * CHUNK]))
         buf.set_res(1, memoryview(logs[c * CHUNK : (c + 1) * CHUNK]))
         call()
         zin[:] = Z[-1]

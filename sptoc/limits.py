@@ -111,6 +111,25 @@ LIMITS: dict[str, Range] = {
     "rudder_rate_deg_s": Range(
         0.0, 10000.0, "deg/s", "a rudder rate limit (servo speed)", lo_open=True
     ),
+    "servo_lag_s": Range(
+        0.0,
+        100.0,
+        "s",
+        "a rudder servo's first-order lag T_s (0: none); the run also needs it within 10 "
+        "time constants T of the plant and at least one integration step Ts / substeps",
+    ),
+    "noise_deg": Range(
+        0.0, 90.0, "deg", "a heading sensor's noise (standard deviation) or resolution"
+    ),
+    "noise_deg_s": Range(0.0, 360.0, "deg/s", "a yaw-rate sensor's noise (standard deviation)"),
+    "delay_samples": Range(
+        0,
+        10_000_000,
+        "samples",
+        "a measurement delay in samples; the run also needs it shorter than the run after the step",
+        integer=True,
+    ),
+    "seed": Range(0, 2**63 - 1, "", "a seed of numpy's random generator", integer=True),
     "substeps": Range(1, 1000, "", "RK4 steps of the plant per controller sample", integer=True),
     "samples": Range(
         1,
@@ -173,6 +192,12 @@ SCENARIO_FIELDS: dict[str, str] = {
     "b_scale": "model_scale",
     "T_scale": "model_scale",
     "rudder_rate_max_deg_s": "rudder_rate_deg_s",
+    "servo_lag_s": "servo_lag_s",
+    "heading_noise_deg": "noise_deg",
+    "rate_noise_deg_s": "noise_deg_s",
+    "quantisation_deg": "noise_deg",
+    "delay_samples": "delay_samples",
+    "sensor_seed": "seed",
 }
 
 

@@ -91,7 +91,17 @@ class Plant:
 
     def rhs(self, ops, x: tuple, delta, dist_r) -> tuple:
         """x_dot at rudder command ``delta`` (clipped here) and disturbance ``dist_r``."""
-        return self.f(ops, x, self.hold(ops, delta, dist_r))
+        return self.f(ops, x, self.hold_at(ops, x, delta, dist_r))
+
+    def hold_at(self, ops, x: tuple, delta, dist_r) -> tuple:
+        """The held inputs of a sample that starts in state ``x``: :meth:`hold` (a plant with
+        the rudder as a state, :class:`sptoc.actuator.ServoPlant`, also reads the rudder)."""
+        return self.hold(ops, delta, dist_r)
+
+    def rudder_angle(self, x: tuple, delta):
+        """The rudder angle over a sample from state ``x`` with the command ``delta`` applied:
+        the command itself (the ideal rudder acts at once)."""
+        return delta
 
     def hold(self, ops, delta, dist_r) -> tuple:  # pragma: no cover - abstract
         """The inputs as the dynamics take them (clipped rudder, ...), held over a sample."""

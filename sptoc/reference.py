@@ -4,14 +4,14 @@ At each sample t_k = k Ts of a :class:`~sptoc.runsetup.Setup` (k = 0..n):
 
 1. the setpoint: psi_d = psi0 before the step sample k_step, psi0 + step from it; psi_s0 (35)
    is the measured heading at the sample where psi_d changes;
-2. the controller's ``step`` with the measured heading, surge speed and yaw rate (exact
-   measurements: the paper has no sensor model);
-3. the optional rudder rate limit: the held rudder moves at most ``rate Ts`` per sample;
-4. the plant integrated over [t_k, t_k+1) by ``substeps`` classical RK4 steps with the rudder
-   and the disturbance held.
+2. the controller's ``step`` with the measured heading, surge speed and yaw rate (exact as in
+   the paper, or through the run's sensors: noise drawn up front, quantisation, delay);
+3. the plant integrated over [t_k, t_k+1) by ``substeps`` classical RK4 steps with the rudder
+   command and the disturbance held (with a servo the rudder is a state of the plant).
 
-Each sample is :func:`sptoc.sampling.schedule` and :func:`sptoc.sampling.sample`, the very
-functions the compiled path (:mod:`sptoc.fastpath`) traces: one semantics for both paths.
+Each sample is :func:`sptoc.sampling.measure`, :func:`sptoc.sampling.schedule` and
+:func:`sptoc.sampling.sample`, the very functions the compiled path (:mod:`sptoc.fastpath`)
+traces: one semantics for both paths.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ import numpy as np
 from sptoc import ops as O
 from sptoc.results import Result
 from sptoc.runsetup import Setup
-from sptoc.sampling import sample, schedule
+from sptoc.sampling import measure, sample, schedule, sensor_inputs
 
 
 def run_reference(su: Setup, progress=None) -> Result:
@@ -37,19 +37,21 @@ def run_reference(su: Setup, progress=None) -> Result:
     H, R, surge = plant.HEADING, plant.RATE, plant.surge
     n, ts, h, subs = su.n, su.ts, su.ts / su.substeps, su.substeps
     k_step, k_dist = su.k_step, (su.n + 1 if su.k_dist is None else su.k_dist)
-    psi0, psi_target, dist_on, rate = su.psi0, su.psi_target, su.dist_r, su.rate_step
+    psi0, psi_target, dist_on = su.psi0, su.psi_target, su.dist_r
     x = plant.initial_state(su.psi0, su.r0)
     cs = ctrl.initial_state(su.psi0)
     psi_s0 = su.psi0
-    d = 0.0
+    noise, resolution, buffer = sensor_inputs(su, x)
+    noise = None if noise is None else noise.tolist()  # floats, as the loop's state
     X, D, PD, S = [], [], [], []
     every = max(1, n // 100)
     for k in range(n + 1):
+        meas, buffer = measure(F, plant, x, None if noise is None else noise[k], resolution, buffer)
         psi_d, psi_s0, dist = schedule(
-            F, k, k_step, k_dist, psi0, psi_target, x[H], psi_s0, dist_on
+            F, k, k_step, k_dist, psi0, psi_target, meas[0], psi_s0, dist_on
         )
         X.append(x)
-        x, cs, d, sig = sample(F, plant, ctrl, x, cs, d, k * ts, psi_d, psi_s0, dist, rate, h, subs)
+        x, cs, d, sig = sample(F, plant, ctrl, x, cs, meas, k * ts, psi_d, psi_s0, dist, h, subs)
         D.append(d)
         PD.append(psi_d)
         S.append(sig)

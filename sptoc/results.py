@@ -30,6 +30,18 @@ if TYPE_CHECKING:
 #: The sampled rows of every run, before the controller's signals (the compiled path's log).
 ROWS = ("psi", "r", "delta", "u", "psi_d")
 
+#: The metrics of :meth:`Result.metrics`, in order.
+METRIC_KEYS = (
+    "adjusting_time_s",
+    "overshoot_deg",
+    "first_reversal_s",
+    "first_reversal_psi_e_deg",
+    "first_reversal_r_deg_s",
+    "settle_to_rest_s",
+    "rudder_effort",
+    "rudder_reversals",
+    "disturbance_peak_deg",
+)
 #: Units of the controllers' signals: (CSV/JSON suffix, SI -> report conversion).
 SIGNAL_UNITS = {
     "r_hat": ("deg_s", deg),
@@ -92,8 +104,19 @@ class Result:
             elapsed_s=elapsed_s,
         )
 
+    def diverged_at(self) -> float | None:
+        """The first instant (s) at which the heading, yaw rate or rudder is not finite (the
+        run diverged), or None."""
+        bad = ~(np.isfinite(self.psi) & np.isfinite(self.r) & np.isfinite(self.delta))
+        return float(self.t[int(np.argmax(bad))]) if bad.any() else None
+
     def metrics(self) -> dict:
-        """The run's metrics, keyed as in the JSON (degrees), with ``undefined`` reasons."""
+        """The run's metrics, keyed as in the JSON (degrees), with ``undefined`` reasons; every
+        metric undefined, with the reason, when the run diverged."""
+        t_bad = self.diverged_at()
+        if t_bad is not None:
+            why = f"the run diverged: its state is not finite from t = {t_bad:g} s"
+            return {**{k: None for k in METRIC_KEYS}, "undefined": dict.fromkeys(METRIC_KEYS, why)}
         w = slice(self.k_step, self.k_end)
         t, r, d = self.t[w], self.r[w], self.delta[w]
         err = M.heading_error(self.psi[w], self.psi_d[w])

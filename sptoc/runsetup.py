@@ -17,12 +17,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
+from sptoc.actuator import ServoPlant
 from sptoc.controllers import Controller, Design
 from sptoc.errors import InputError
 from sptoc.nomoto import check_vehicle
 from sptoc.plants import Plant, nominal_nomoto
 from sptoc.registry import make_controller, make_plant
 from sptoc.scenarios import Scenario
+from sptoc.sensors import Sensors
 from sptoc.units import rad
 from sptoc.vehicle import load_vehicle
 
@@ -45,8 +49,12 @@ class Setup:
     k_step: int
     k_dist: int | None  # first sample with the disturbance on (None: none in the run)
     dist_r: float  # the disturbance when on (rad/s^2)
-    rate_step: float | None  # largest rudder change per sample (rad), None: no rate limit
+    sensors: Sensors
     k_end: int  # end (exclusive) of the step-response window
+
+    def noise(self) -> np.ndarray | None:
+        """The sensor noise of samples 0..n, shape (n + 1, 2); None when the sensors have none."""
+        return self.sensors.noise(self.n + 1) if self.sensors.noisy else None
 
 
 def build(scenario: Scenario) -> Setup:
@@ -62,6 +70,10 @@ def build(scenario: Scenario) -> Setup:
             f"Ts = {sc.ts:g} s is larger than the plant's time constant "
             f"T = {plant.T:.4g} s at this speed; choose a smaller --ts"
         )
+    rate = sc.rudder_rate_max_deg_s
+    if rate is not None or sc.servo_lag_s > 0.0:
+        rate = None if rate is None else rad(rate)
+        plant = ServoPlant(plant, rate, sc.servo_lag_s, sc.ts, sc.ts / sc.substeps)
     K0, T0 = nominal_nomoto(vehicle)
     design = Design.perturbed(
         K0,
@@ -83,7 +95,13 @@ def build(scenario: Scenario) -> Setup:
         k_dist = None
     k_end = k_dist if k_dist is not None and k_dist > k_step + 1 else n + 1
     psi0 = rad(sc.psi0_deg)
-    rate = None if sc.rudder_rate_max_deg_s is None else rad(sc.rudder_rate_max_deg_s) * sc.ts
+    sensors = Sensors(
+        rad(sc.heading_noise_deg),
+        rad(sc.rate_noise_deg_s),
+        rad(sc.quantisation_deg),
+        sc.delay_samples,
+        sc.sensor_seed,
+    )
     return Setup(
         sc,
         vehicle,
@@ -99,7 +117,7 @@ def build(scenario: Scenario) -> Setup:
         k_step,
         k_dist,
         plant.b_nominal * rad(sc.dist_deg),
-        rate,
+        sensors,
         k_end,
     )
 

@@ -9,16 +9,25 @@ At sample k (t_k = k Ts):
 
 - :func:`schedule`: the setpoint psi_d = psi0 before the step sample k_step, psi_target from it;
   psi_s0 (35) latched as the measured heading at k_step; the disturbance dist_r from k_dist on;
-- :func:`sample`: the controller's step on the exact measurements (heading, surge, yaw rate),
-  the optional rudder rate limit (the held rudder moves at most ``rate_step`` per sample), the
-  saturation to +-delta_max (generated ``scaling.sat``), then ``substeps`` classical RK4 steps of
-  the plant over [t_k, t_k+1) with the rudder and the disturbance held (``plant.hold`` forms
-  the plant's inputs once per sample, ``plant.f`` is evaluated by RK4).
+- :func:`measure`: what the sensors read (heading, surge, yaw rate; :mod:`sptoc.sensors`): the
+  plant's state itself, or with the sample's noise added, the heading quantised, and delayed
+  through a buffer of the last ``delay`` readings;
+- :func:`sample`: the controller's step on the measurements, the saturation of its command to
+  +-delta_max (generated ``scaling.sat``), then ``substeps`` classical RK4 steps of the plant
+  over [t_k, t_k+1) with the command and the disturbance held (``plant.hold_at`` forms the
+  plant's inputs once per sample, ``plant.f`` is evaluated by RK4). A plant with a rudder servo
+  (:class:`sptoc.actuator.ServoPlant`) moves its rudder state towards the command.
 """
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from sptoc.laws import scaling
+from sptoc.laws.rudder_rate import quantise
+
+if TYPE_CHECKING:
+    from sptoc.runsetup import Setup
 
 
 def schedule(ops, k, k_step, k_dist, psi0, psi_target, psi_meas, psi_s0_prev, dist_on):
@@ -28,6 +37,23 @@ def schedule(ops, k, k_step, k_dist, psi0, psi_target, psi_meas, psi_s0_prev, di
     psi_s0 = ops.if_else(k == k_step, psi_meas, psi_s0_prev)
     dist = ops.if_else(k >= k_dist, dist_on, 0.0)
     return psi_d, psi_s0, dist
+
+
+def measure(ops, plant, x, noise, resolution, buffer):
+    """``((psi_m, u_m, r_m), buffer_next)``: the measurements the controller sees at t_k.
+
+    ``noise`` (heading, yaw rate) of this sample or None (exact), ``resolution`` the heading's
+    quantum or None (exact), ``buffer`` the readings of the last ``delay`` samples, oldest
+    first, three numbers each (empty: no delay).
+    """
+    psi, u, r = x[plant.HEADING], plant.surge(x), x[plant.RATE]
+    if noise is not None:
+        psi, r = psi + noise[0], r + noise[1]
+    if resolution is not None:
+        psi = quantise(ops, psi, resolution)
+    if not buffer:
+        return (psi, u, r), buffer
+    return tuple(buffer[:3]), (*buffer[3:], psi, u, r)
 
 
 def rk4(ops, f, x, held, h):
@@ -46,21 +72,29 @@ def rk4(ops, f, x, held, h):
     )
 
 
-def sample(ops, plant, controller, x, cs, rudder, t, psi_d, psi_s0, dist, rate_step, h, substeps):
+def sample(ops, plant, controller, x, cs, meas, t, psi_d, psi_s0, dist, h, substeps):
     """One sample: ``(x_next, cs_next, delta, signals)``.
 
-    ``x`` the plant state at t_k, ``cs`` the controller's state, ``rudder`` the rudder of the
-    previous sample (the rate limit's reference), ``rate_step`` the largest rudder change per
-    sample (rad; None: no limit), ``h`` = Ts / substeps. ``delta`` is the rudder applied over
-    [t_k, t_k+1) and ``signals`` the controller's signals at t_k.
+    ``x`` the plant state at t_k, ``cs`` the controller's state, ``meas`` the measurements of
+    :func:`measure`, ``h`` = Ts / substeps. ``delta`` is the rudder angle over [t_k, t_k+1)
+    (the clipped command; with a servo, the rudder state at t_k) and ``signals`` the
+    controller's signals at t_k.
     """
-    cs, d, sig = controller.step(
-        ops, cs, t, x[plant.HEADING], plant.surge(x), psi_d, psi_s0, x[plant.RATE]
-    )
-    if rate_step is not None:
-        d = rudder + scaling.sat(ops, d - rudder, rate_step)
+    psi_m, u_m, r_m = meas
+    cs, d, sig = controller.step(ops, cs, t, psi_m, u_m, psi_d, psi_s0, r_m)
     d = scaling.sat(ops, d, plant.delta_max)
-    held, f = plant.hold(ops, d, dist), plant.f
+    held, f = plant.hold_at(ops, x, d, dist), plant.f
+    rudder = plant.rudder_angle(x, d)
     for _ in range(substeps):
         x = rk4(ops, f, x, held, h)
-    return x, cs, d, sig
+    return x, cs, rudder, sig
+
+
+def sensor_inputs(su: Setup, x0) -> tuple:
+    """(noise of samples 0..n or None, the heading's resolution or None, the delay buffer at
+    the start): the sensors' part of :func:`sptoc.sampling.measure`, for both paths. The
+    buffer holds the exact reading of the initial state ``x0``, ``delay`` times."""
+    sensors = su.sensors
+    resolution = sensors.quantisation if sensors.quantisation > 0.0 else None
+    first = (x0[su.plant.HEADING], su.plant.surge(x0), x0[su.plant.RATE])
+    return su.noise(), resolution, tuple(float(v) for v in first) * sensors.delay

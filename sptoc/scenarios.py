@@ -59,6 +59,12 @@ class Scenario:
     self_tuning: bool = False  # schedule the controller on the measured speed (29), (36)
     readings: Readings = PAPER
     rudder_rate_max_deg_s: float | None = None  # rudder rate limit (deg/s); None = none (paper)
+    servo_lag_s: float = 0.0  # rudder servo lag T_s (s); 0 = none (paper)
+    heading_noise_deg: float = 0.0  # heading noise, standard deviation (deg); 0 = exact
+    rate_noise_deg_s: float = 0.0  # yaw-rate noise, standard deviation (deg/s); 0 = exact
+    quantisation_deg: float = 0.0  # heading resolution (deg); 0 = exact
+    delay_samples: int = 0  # measurement delay (samples)
+    sensor_seed: int = 0  # seed of the sensor noise
     sweep: tuple[dict, ...] = ()  # overrides, one dict per run of a multi-run case
     label: str = ""  # what distinguishes this run within its sweep
     description: str = ""
@@ -98,6 +104,13 @@ class Scenario:
         if self.ts > self.duration - self.t_step:
             raise InputError(f"Ts = {self.ts!r} s is longer than the run after the step")
         limits.check_samples(self.duration, self.ts, self.substeps)
+        after = int(round(self.duration / self.ts)) - int(round(self.t_step / self.ts))
+        if self.delay_samples >= after:
+            raise InputError(
+                f"delay_samples = {self.delay_samples} is as long as the run after the step "
+                f"({after} samples): the controller would never see the response; give a "
+                "shorter delay or a longer run"
+            )
         return self
 
     def to_dict(self) -> dict:

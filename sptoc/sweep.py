@@ -40,6 +40,7 @@ import numpy as np
 
 from sptoc.errors import InputError
 from sptoc.readings import CHOICES, Readings
+from sptoc.results import METRIC_KEYS
 from sptoc.scenarios import Scenario, get_scenario
 
 #: Scenario fields that are bookkeeping, not inputs of a run.
@@ -49,17 +50,7 @@ READING = "readings."
 #: Above this many runs a sweep needs ``yes=True`` (``--yes``).
 MAX_RUNS_UNASKED = 1_000_000
 #: The metrics of a row (those of :meth:`sptoc.results.Result.metrics`, degrees and seconds).
-METRICS = (
-    "adjusting_time_s",
-    "overshoot_deg",
-    "first_reversal_s",
-    "first_reversal_psi_e_deg",
-    "first_reversal_r_deg_s",
-    "settle_to_rest_s",
-    "rudder_effort",
-    "rudder_reversals",
-    "disturbance_peak_deg",
-)
+METRICS = METRIC_KEYS
 
 
 def _kinds() -> dict[str, str]:

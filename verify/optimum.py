@@ -58,7 +58,7 @@ from sptoc.verify.multiphase import (
 from sptoc.verify.ocp import solve_direct
 from sptoc.verify.phases import Trajectory, resolve
 
-from sptoc.errors import SolverFailed
+from sptoc.errors import InputError, SolverFailed
 from sptoc.units import deg, rad
 
 #: relative width of the |x| smoothing of the certificate's twin, and the relative tolerance of
@@ -327,7 +327,13 @@ def model_from_scenario(scenario) -> HeadingModel:
     """The OCP of a scenario's heading change, on the very plant its simulation builds; with
     the scenario's rudder rate limit (``rudder_rate_max_deg_s``) the rudder is a state
     (:func:`sptoc.verify.model.rate_limited`)."""
-    rate = scenario.check().rudder_rate_max_deg_s
+    sc = scenario.check()
+    if sc.servo_lag_s > 0.0:
+        raise InputError(
+            f"servo_lag_s = {sc.servo_lag_s:g} s: the minimum-time OCP has the rate-limited "
+            "rudder but no servo lag; give a servo lag of 0 for the optimum"
+        )
+    rate = sc.rudder_rate_max_deg_s
     model = _ideal_rudder_model(scenario)
     return model if rate is None else rate_limited(model, rad(rate))
 

@@ -36,6 +36,12 @@ _OVERRIDES = {
     "t_scale": "T_scale",
     "self_tuning": "self_tuning",
     "rudder_rate_max": "rudder_rate_max_deg_s",
+    "servo_lag": "servo_lag_s",
+    "heading_noise_deg": "heading_noise_deg",
+    "rate_noise_deg_s": "rate_noise_deg_s",
+    "quantisation_deg": "quantisation_deg",
+    "delay_samples": "delay_samples",
+    "seed": "sensor_seed",
 }
 #: Runs with more samples than this report progress on stderr.
 PROGRESS_SAMPLES = 50_000
@@ -47,6 +53,12 @@ def add_arguments(p):
         "--list",
         action="store_true",
         help="list the plants, the controllers and the named scenarios, and exit",
+    )
+    p.add_argument(
+        "--seed",
+        type=ranged("seed"),
+        metavar="S",
+        help="seed of the sensor noise (default 0; the same seed, the same noise)",
     )
     add_json_arg(p)
     outputs.add_argument(
@@ -119,7 +131,38 @@ def add_run_arguments(p, path: str = "fast"):
         "--rudder-rate-max",
         type=ranged("rudder_rate_deg_s"),
         metavar="DEG_S",
-        help="rudder rate limit (deg/s; default none, as in the paper)",
+        help="rudder rate limit (deg/s; default none, as in the paper): the rudder becomes a "
+        "state of the plant",
+    )
+    p.add_argument(
+        "--servo-lag",
+        type=ranged("servo_lag_s"),
+        metavar="S",
+        help="first-order rudder servo lag T_s (s; default 0: none): the rudder becomes a state",
+    )
+    p.add_argument(
+        "--heading-noise-deg",
+        type=ranged("noise_deg"),
+        metavar="DEG",
+        help="heading sensor noise, standard deviation (deg; default 0)",
+    )
+    p.add_argument(
+        "--rate-noise-deg-s",
+        type=ranged("noise_deg_s"),
+        metavar="DEG_S",
+        help="yaw-rate sensor noise, standard deviation (deg/s; default 0)",
+    )
+    p.add_argument(
+        "--quantisation-deg",
+        type=ranged("noise_deg"),
+        metavar="DEG",
+        help="heading sensor resolution (deg; default 0: exact)",
+    )
+    p.add_argument(
+        "--delay-samples",
+        type=ranged("delay_samples"),
+        metavar="K",
+        help="measurement delay (samples; default 0)",
     )
     p.add_argument(
         "--reading",

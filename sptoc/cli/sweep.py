@@ -4,7 +4,10 @@ product is run) and/or random draws (--random FIELD=uniform:LO:HI; repeatable; -
 --seed; every grid point runs the same draws), or a TOML spec (--spec FILE).
 
 FIELD is a field of a scenario (step_deg, volt, speed_m_s, b_scale, T_scale, disturbance,
-dist_t, dist_deg, rudder_rate_max_deg_s, controller, plant, duration, ...) or readings.NAME.
+dist_t, dist_deg, rudder_rate_max_deg_s, servo_lag_s, heading_noise_deg, rate_noise_deg_s,
+quantisation_deg, delay_samples, sensor_seed, controller, plant, duration, ...) or readings.NAME.
+--seed seeds the draws and is the base's sensor_seed: every run meets the same sensor noise
+(common random numbers) unless sensor_seed is swept.
 --out DIR writes DIR/runs.json ({"spec": ..., "runs": [...]}: one row per run, its varied inputs
 and its metrics, "undefined" naming why a metric is null) and DIR/runs.csv (the same rows),
 atomically after each batch; run again with the same spec and --out, a killed sweep goes on
@@ -46,7 +49,13 @@ def add_arguments(p):
         help="a field drawn at random (--n draws)",
     )
     p.add_argument("--n", type=ranged("runs"), default=1, metavar="N", help="random draws")
-    p.add_argument("--seed", type=_seed, default=0, metavar="S", help="seed of the draws")
+    p.add_argument(
+        "--seed",
+        type=_seed,
+        default=0,
+        metavar="S",
+        help="seed of the draws and of every run's sensor noise (grid sensor_seed for others)",
+    )
     p.add_argument("--spec", metavar="FILE", help="the sweep as a TOML file (see the docs)")
     p.add_argument("--out", required=True, metavar="DIR", help="folder of runs.json, runs.csv")
     p.add_argument("--jobs", type=ranged("jobs"), default=1, metavar="N", help="processes")
