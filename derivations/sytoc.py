@@ -72,7 +72,7 @@ _NAMES = {
 }
 #: The vehicle coefficients the sway-yaw rates take (after the state), in the laws' order.
 COEFFS = (L, m, Iz, rho) + tuple(
-    C[n] for n in W.COEFF_NAMES if n[0] in "YN"
+    C[n] for n in W.COEFFICIENT_NAMES if n[0] in "YN"
 )  # the surge coefficients do not enter sway and yaw
 #: the floor of the braking yaw acceleration, as a fraction of the rudder's own (a guard: the
 #: braking integral divides by rdot)

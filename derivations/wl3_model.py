@@ -30,6 +30,7 @@ from sptoc.derivations.record import Equation, Notes, Section, is_zero
 from sptoc.readings import FIXED
 from sptoc.vehicle import (
     CG_FOLD,
+    COEFFICIENT_NAMES,
     DIMENSIONAL_UNIT,
     HIGHER_ORDER,
     RIGID_BODY,
@@ -46,31 +47,9 @@ u, v, r, delta, delta_surge, tau_u, dist_r = sp.symbols(
 )
 udot, vdot, rdot = sp.symbols("udot vdot rdot", real=True)
 
-#: The primed coefficients of (3), Tables 2-3, by the vehicle file's keys.
-COEFF_NAMES = (
-    "X_udot",
-    "X_uu",
-    "X_vr",
-    "X_rr",
-    "X_delta",
-    "Y_vdot",
-    "Y_rdot",
-    "Y_vv",
-    "Y_rr",
-    "Y_r",
-    "Y_v",
-    "Y_delta",
-    "N_rdot",
-    "N_vdot",
-    "N_vv",
-    "N_rr",
-    "N_r",
-    "N_v",
-    "N_vr",
-    "N_delta",
-    *HIGHER_ORDER,
-)
-C = {name: sp.Symbol(name, real=True) for name in COEFF_NAMES}
+#: The primed coefficients of (3), Tables 2-3, as symbols named by the vehicle file's keys
+#: (sptoc.vehicle.COEFFICIENT_NAMES, in (3)'s order).
+C = {name: sp.Symbol(name, real=True) for name in COEFFICIENT_NAMES}
 
 #: LaTeX for the symbols, as the paper writes them.
 LATEX_NAMES = {
@@ -498,7 +477,7 @@ def laws() -> list[Law]:
         Law(
             name="wl3_rhs",
             args=(psi, u, v, r, delta, delta_surge, tau_u, dist_r, L, m, Iz, rho)
-            + tuple(C[n] for n in COEFF_NAMES),
+            + tuple(C[n] for n in COEFFICIENT_NAMES),
             outputs=rhs_outputs(),
             equation="(1)-(3)",
             doc="""WL-3 3-DOF model (3) with the corrected kinematics (1)-(2): state derivative.
@@ -511,7 +490,7 @@ is not clipped here (the plant clips it). SI units, radians; coefficients are th
 Y_vvv, Y_vvr, N_vvv, N_vvr are the higher-order sway-yaw terms some vehicles add to (3) (the
 Mariner's cubic terms; zero for WL-3), multiplying v^3/u and L v^2 r/u; u > 0.""",
             domain=STATE_DOMAIN
-            + wl3_domain(*PHYSICAL, *(n for n in COEFF_NAMES if n not in HIGHER_ORDER))
+            + wl3_domain(*PHYSICAL, *(n for n in COEFFICIENT_NAMES if n not in HIGHER_ORDER))
             + HIGHER_ORDER_DOMAIN,
         ),
         Law(

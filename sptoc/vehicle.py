@@ -47,30 +47,39 @@ SCHEMA = 2
 #: v'^3 and v'^2 r' with u for the speed), see the derivation.
 HIGHER_ORDER = ("Y_vvv", "Y_vvr", "N_vvv", "N_vvr")
 
-#: The coefficients of (3) by section. These names are the argument names of the generated laws
-#: (model (3), Nomoto (5)/(7)/(38)).
+#: The coefficients of (3), in the order (3) and the generated laws take them (their argument
+#: names: model (3), Nomoto (5)/(7)/(38)); derivations/wl3_model.py makes its symbols from it.
+COEFFICIENT_NAMES = (
+    "X_udot",
+    "X_uu",
+    "X_vr",
+    "X_rr",
+    "X_delta",
+    "Y_vdot",
+    "Y_rdot",
+    "Y_vv",
+    "Y_rr",
+    "Y_r",
+    "Y_v",
+    "Y_delta",
+    "N_rdot",
+    "N_vdot",
+    "N_vv",
+    "N_rr",
+    "N_r",
+    "N_v",
+    "N_vr",
+    "N_delta",
+    *HIGHER_ORDER,
+)
+
+#: The rudder terms of (3) odd in delta (as (3) prints them): negated for a port-turning rudder.
+RUDDER_ODD = ("X_delta", "Y_delta", "N_delta")
+
+#: The coefficients by section of a vehicle file: the rudder's, and the rest.
 COEFFICIENTS = {
-    "hydrodynamics": (
-        "X_udot",
-        "X_uu",
-        "X_vr",
-        "X_rr",
-        "Y_vdot",
-        "Y_rdot",
-        "Y_vv",
-        "Y_rr",
-        "Y_r",
-        "Y_v",
-        "N_rdot",
-        "N_vdot",
-        "N_vv",
-        "N_rr",
-        "N_r",
-        "N_v",
-        "N_vr",
-        *HIGHER_ORDER,
-    ),
-    "rudder": ("X_delta", "Y_delta", "N_delta"),
+    "hydrodynamics": tuple(n for n in COEFFICIENT_NAMES if n not in RUDDER_ODD),
+    "rudder": RUDDER_ODD,
 }
 
 #: SI unit of each coefficient's dimensional form: the coefficient times the rho/2 L^k that
@@ -109,9 +118,6 @@ RIGID_BODY = {"X_vr": (1.0, 0), "X_rr": (1.0, 1), "Y_r": (-1.0, 0), "N_r": (-1.0
 
 #: (3) with the CG offset equals (3) at xG = 0 with these coefficients + sign m' x'G, (sign, p).
 CG_FOLD = {"X_rr": (1.0, 1), "Y_rdot": (-1.0, 1), "N_vdot": (-1.0, 1), "N_r": (-1.0, 1)}
-
-#: The rudder terms of (3) odd in delta (as (3) prints them): negated for a port-turning rudder.
-RUDDER_ODD = ("X_delta", "Y_delta", "N_delta")
 
 #: Physical entries: section -> key -> {unit: factor to SI}. "primed" marks the entries that may
 #: be given in the prime system instead (converted with their SI unit's powers of rho/2 and L).

@@ -200,3 +200,15 @@ def test_design_rejects_bad_input_before_the_work(argv, message, capsys):
     assert main(["design", "--quiet", *argv]) == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
+
+
+def test_a_course_unstable_vehicle_gets_a_certified_optimum():
+    """The REMUS 100 is straight-line unstable at u0 (sway-yaw pole +1.0 1/s): the optimum's
+    certificate must hold all the same (its integration check measures the transcription over
+    the counted phases, not the vehicle's open-loop divergence over the 50 s hold), so the design
+    reports no failure; TOC within 1 % of the optimum, as on WL-3 (it is time-optimal on (38))."""
+    d = design("remus100")  # n = 100, the CLI's (at n = 30 IPOPT stops in an evaluation error)
+    bad = [k for k, c in d.optimum.certificate.items() if not c.ok]
+    assert bad == [] and d.failures == ()
+    toc = next(r for r in d.rows if r.controller == "toc")
+    assert 1.0 - RATIO_TOL <= toc.ratio <= 1.01

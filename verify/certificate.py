@@ -55,8 +55,9 @@ nu, is the constraint's multiplier lumped over the arc, s nu = integral of eta d
   multiplier of the state constraint to the density computed from the costates. An arc that
   ends the counted phase of the adjusting time has no exit junction (the band takes over, the
   costate of delta need not vanish there): only its sign is checked.
-- ``integration``: max over states of |x_end(RK4 at 10x the substeps) - x_end| / scale: the
-  transcription's integration error on the solution's own rudder. Tolerance 1e-6.
+- ``integration``: max over states of |x(RK4 at 10x the substeps) - x| / scale at the end of
+  the counted phases: the transcription's integration error on the solution's own rudder over
+  the time that is the cost (:func:`integration_error`). Tolerance 1e-6.
 """
 
 from __future__ import annotations
@@ -222,14 +223,31 @@ def certify(model: HeadingModel, traj: Trajectory) -> dict[str, Check]:
         checks["costates_11"] = _at_most(
             costate_fit(model, traj)[2], 1e-5, "max |lambda - (11) fitted| / max |lambda|"
         )
-    fine = model.simulate(traj.u, traj.h, substeps=10 * max(p.substeps for p in traj.phases))[:, -1]
-    xs = np.maximum(np.max(np.abs(traj.x), axis=1), 1e-3)
     checks["integration"] = _at_most(
-        float(np.max(np.abs(fine - traj.x[:, -1]) / xs)),
+        integration_error(model, traj),
         1e-6,
-        "terminal state, RK4 at 10x the substeps vs the transcription, / state scale",
+        "state at the end of the counted phases, RK4 at 10x the substeps vs the transcription, "
+        "/ state scale",
     )
     return checks
+
+
+def integration_error(model: HeadingModel, traj: Trajectory) -> float:
+    """The ``integration`` check: the solution's own rudder over the counted phases (those whose
+    durations are the cost t_f), replayed from x0 by RK4 at 10x the substeps, against the
+    transcription's node where they end; max over the states of the error over the state scale.
+
+    The band phases of the adjusting problem (fixed length, kept inside the band, after t_f) are
+    left out: their integration does not enter t_f, and an open-loop replay through them grows
+    the NLP's 1e-9 defects like e^(t/|T|) on a course-unstable vehicle (the REMUS 100's sway-yaw
+    pole at +1.0 1/s over a 50 s hold), which measures the vehicle, not the transcription.
+    """
+    counted = np.array([traj.phases[p].counted for p in traj.phase_of])
+    end = int(np.flatnonzero(counted)[-1]) + 1  # replayed: every interval up to the last counted
+    sub = 10 * max(traj.phases[p].substeps for p in set(traj.phase_of[:end]))
+    fine = model.simulate(traj.u[:end], traj.h[:end], substeps=sub)[:, -1]
+    xs = np.maximum(np.max(np.abs(traj.x), axis=1), 1e-3)
+    return float(np.max(np.abs(fine - traj.x[:, end]) / xs))
 
 
 def state_constraint(ev: Evaluated) -> dict[str, Check]:
