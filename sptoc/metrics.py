@@ -16,6 +16,8 @@ event, summarised by :func:`disturbance_peak`). Every time is measured FROM the 
   sample instant; no interpolation). Also returns that sample's index.
 - :func:`rudder_reversals`: the number of sign changes of the rudder (angles within
   :data:`RUDDER_DEADBAND` of zero skipped).
+- :func:`reversals_in_band`: the rudder reversals from the heading's first entry into the 2 %
+  band to the end of the window (the hunting a controller does once it is nearly there).
 - :func:`rudder_effort`: the integral of |delta| dt (rad s): exact for the held rudder.
 - :func:`settle_to_rest`: the first sample from which the heading stays in the 2 % band AND
   |r| stays <= 2 % of the window's peak |r| (the rate band scales with the manoeuvre).
@@ -88,6 +90,15 @@ def rudder_reversals(delta) -> int:
     s = _signs(delta)
     s = s[s != 0]
     return int(np.count_nonzero(s[1:] != s[:-1]))
+
+
+def reversals_in_band(err, delta, band: float) -> int | None:
+    """Rudder reversals (:func:`rudder_reversals`) from the first sample with |err| <= band to
+    the end of the window; None when the heading never enters the band."""
+    inside = np.flatnonzero(np.abs(np.asarray(err, dtype=float)) <= band)
+    if not inside.size:
+        return None
+    return rudder_reversals(np.asarray(delta, dtype=float)[int(inside[0]) :])
 
 
 def rudder_effort(delta, ts: float) -> float:

@@ -42,6 +42,15 @@ def test_reversals_and_effort():
     assert M.first_reversal(t, np.abs(d), 0.0) == (None, None)
 
 
+def test_reversals_in_band_count_from_the_first_entry():
+    # the heading enters the 2 % band (0.02) at index 3; the rudder reverses twice before
+    # (+ - +) and twice after (+ - + from index 3 on: + at 3, - at 4, + at 6)
+    err = np.array([1.0, 0.5, 0.1, 0.01, -0.01, 0.03, 0.0, 0.0])
+    d = np.array([0.4, -0.4, 0.4, 0.1, -0.1, 0.0, 0.2, 0.2])
+    assert M.reversals_in_band(err, d, 0.02) == 2
+    assert M.reversals_in_band(err[:3], d[:3], 0.02) is None  # never in the band
+
+
 def test_settle_to_rest():
     t = np.arange(6, dtype=float)
     err = np.array([1.0, 0.5, 0.01, 0.01, 0.0, 0.0])

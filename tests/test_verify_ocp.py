@@ -16,7 +16,7 @@ from scipy.optimize import brentq
 from sptoc.verify.model import bang_bang
 from sptoc.verify.ocp import solve_direct
 from sptoc.verify.optimum import model_from_scenario, solve_optimum
-from sptoc.verify.phases import Guess, Phase, solve
+from sptoc.verify.phases import Guess, Phase, Settings, solve
 
 from sptoc.errors import InputError, SolverFailed
 from sptoc.ops import FLOAT
@@ -118,7 +118,7 @@ def test_unconverged_solve_raises_with_its_status(model):
     u = bb.rudder(t)
     guess = Guess(np.array([bb.t_f]), model.simulate(u, np.diff(t)), u)
     with pytest.raises(SolverFailed) as info:
-        solve(model, (Phase(20),), guess, hit_target=True, max_iter=1)
+        solve(model, (Phase(20),), guess, hit_target=True, settings=Settings(max_iter=1))
     assert info.value.status == "Maximum_Iterations_Exceeded"
 
 

@@ -27,7 +27,7 @@ from sptoc.verify import adjusting
 from sptoc.verify.model import ramped_bang_bang, rate_limited
 from sptoc.verify.ocp import solve_direct
 from sptoc.verify.optimum import arc_label, model_from_scenario, solve_optimum
-from sptoc.verify.phases import Guess, solve
+from sptoc.verify.phases import Guess, Settings, solve
 
 from sptoc.cli import main
 from sptoc.errors import InputError, SolverFailed
@@ -166,7 +166,7 @@ def test_unconverged_solve_reports_its_status():
     direct = solve_direct(model, 20)
     guess = Guess(direct.durations, direct.x, direct.u)
     with pytest.raises(SolverFailed) as info:
-        solve(model, direct.phases, guess, hit_target=True, max_iter=1)
+        solve(model, direct.phases, guess, hit_target=True, settings=Settings(max_iter=1))
     assert info.value.status == "Maximum_Iterations_Exceeded"
 
 

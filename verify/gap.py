@@ -27,6 +27,7 @@ that never enters (or keeps) the band within the run has no time and no ratio (`
 from __future__ import annotations
 
 import sys
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -90,6 +91,53 @@ def rest_time(res, rate_band: float) -> float | None:
     return M.adjusting_time(res.t[w], worst, 1.0, float(res.t[res.k_step]))
 
 
+@dataclass(frozen=True)
+class Run:
+    """One controller's run on a case (times in s from the step, ``None`` where the heading never
+    keeps the band, or the state the rest box, within the run)."""
+
+    adjusting_s: float | None
+    rest_s: float | None
+    overshoot_deg: float
+    rudder_effort: float
+    #: rudder reversals after the heading's first entry into the 2 % band (None: never enters)
+    reversals_in_band: int | None
+    #: the run's end (s from the step)
+    horizon_s: float
+    #: wall seconds of the simulation and its metrics
+    elapsed_s: float
+
+
+def horizon_s(t_opt: float, min_horizon_s: float = 30.0) -> float:
+    """How long a controller runs after the step: max(``min_horizon_s``, 3 t_opt)."""
+    return max(min_horizon_s, 3.0 * t_opt)
+
+
+def run_controller(
+    case: Case, controller: str, horizon: float, rate_band: float | None = None
+) -> Run:
+    """Simulate ``controller`` on ``case`` (compiled path) for ``horizon`` s after the step; the
+    rest box's yaw-rate band is ``rate_band`` (rad/s, :attr:`HeadingModel.rate_band`; None: no
+    time to rest)."""
+    from sptoc.simulation import simulate
+
+    start = time.perf_counter()
+    sc = case.scenario(controller)
+    res = simulate(sc.with_(duration=sc.t_step + horizon), path="fast")
+    met = res.metrics()
+    w = slice(res.k_step, res.k_end)
+    err = M.heading_error(res.psi[w], res.psi_d[w])
+    return Run(
+        met["adjusting_time_s"],
+        None if rate_band is None else rest_time(res, rate_band),
+        met["overshoot_deg"],
+        met["rudder_effort"],
+        M.reversals_in_band(err, res.delta[w], M.BAND * abs(res.step)),
+        horizon,
+        time.perf_counter() - start,
+    )
+
+
 def run_case(
     case: Case,
     controllers=CONTROLLERS,
@@ -99,18 +147,14 @@ def run_case(
     min_horizon_s: float = 30.0,
 ):
     """(rows, optima) of one case: the optima of ``metrics`` (default both) and one row per
-    controller and metric. Each run lasts max(``min_horizon_s``, 3 t_opt) after the step."""
-    from sptoc.simulation import simulate
-
+    controller and metric. Each run lasts :func:`horizon_s` of the longest optimum."""
     model = model_from_scenario(case.scenario(controllers[0]))
     optima = {m: solve_optimum(model, OPTIMUM_OF[m], n) for m in metrics}
-    horizon = max(min_horizon_s, 3.0 * max(o.tf for o in optima.values()))
+    horizon = horizon_s(max(o.tf for o in optima.values()), min_horizon_s)
     rows = []
     for ctrl in controllers:
-        sc = case.scenario(ctrl)
-        res = simulate(sc.with_(duration=sc.t_step + horizon), path="fast")
-        met = res.metrics()
-        times = {"adjusting": met["adjusting_time_s"], "rest": rest_time(res, model.rate_band)}
+        run = run_controller(case, ctrl, horizon, model.rate_band)
+        times = {"adjusting": run.adjusting_s, "rest": run.rest_s}
         for metric, opt in optima.items():
             t = times[metric]
             ratio = None if t is None else t / opt.tf
@@ -124,16 +168,24 @@ def run_case(
                     "controller_s": t,
                     "optimal_s": opt.tf,
                     "ratio": ratio,
-                    "ok": ratio is None or ratio >= 1.0 - RATIO_TOL,
-                    "overshoot_deg": met["overshoot_deg"],
-                    "rudder_effort": met["rudder_effort"],
+                    "ok": ratio_ok(ratio),
+                    "overshoot_deg": run.overshoot_deg,
+                    "rudder_effort": run.rudder_effort,
                     "optimal_rudder_effort": rudder_effort(opt),
-                    "note": "" if t is not None else "never keeps the band within the run",
+                    "note": "" if t is not None else NEVER_KEEPS_BAND,
                 }
             )
         if progress is not None:
             progress(f"{case.plant} {case.volt:g} V {case.step_deg:g} deg {ctrl}")
     return rows, optima
+
+
+NEVER_KEEPS_BAND = "never keeps the band within the run"
+
+
+def ratio_ok(ratio: float | None) -> bool:
+    """No controller beats the optimum: ratio >= 1 - :data:`RATIO_TOL` (None: no ratio, ok)."""
+    return ratio is None or ratio >= 1.0 - RATIO_TOL
 
 
 def rudder_effort(opt: Optimum) -> float:

@@ -408,8 +408,8 @@ def _check_step(step: float) -> None:
         f"the heading step must be a finite, non-zero angle (got {step!r} rad)",
     )
     _check(
-        abs(step) < math.pi,
-        "the heading step must be smaller than 180 deg in magnitude "
+        abs(step) <= math.pi,
+        "the heading step must be at most 180 deg in magnitude "
         "(a larger command is the shorter turn the other way)",
     )
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from sptoc.verify.model import HeadingModel
-from sptoc.verify.phases import Guess, Phase, Trajectory, solve
+from sptoc.verify.phases import DEFAULT, Guess, Phase, Settings, Trajectory, solve
 
 #: An interval is on a bang arc when |control| >= SATURATED * u_max (IPOPT's tolerance); on a
 #: bound arc when the rudder state is at |delta| >= SATURATED * delta_max at both its nodes.
@@ -177,6 +177,7 @@ def refine(
     bang_intervals: int = 100,
     interior_intervals: int = 40,
     found: list[Arc] | None = None,
+    settings: Settings = DEFAULT,
 ) -> Trajectory:
     """Re-solve ``direct`` with its phase-1 arcs (``found``, default :func:`arcs` of ``direct``)
     as arcs of free duration.
@@ -230,7 +231,7 @@ def refine(
         ]
     )
     guess = Guess(np.array(durations), direct.x_at(nodes), rudder)
-    return solve(model, tuple(phases), guess, hit_target=not band)
+    return solve(model, tuple(phases), guess, hit_target=not band, settings=settings)
 
 
 def phase_arcs(traj: Trajectory) -> list[Arc]:

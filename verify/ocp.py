@@ -45,7 +45,7 @@ from __future__ import annotations
 
 import numpy as np
 from sptoc.verify.model import HeadingModel, bang_bang, ramped_bang_bang
-from sptoc.verify.phases import Guess, Phase, Trajectory, solve
+from sptoc.verify.phases import DEFAULT, Guess, Phase, Settings, Trajectory, solve
 
 from sptoc.errors import InputError
 
@@ -53,22 +53,45 @@ METRICS = ("rest", "adjusting", "settle")
 DIRECT_TOL = 1e-6
 
 
-def solve_direct(model: HeadingModel, n: int = 100, metric: str = "rest") -> Trajectory:
-    """The direct solution with N intervals (and 1.5 N in phase 2 of ``adjusting``/``settle``)."""
+def solve_direct(
+    model: HeadingModel,
+    n: int = 100,
+    metric: str = "rest",
+    settings: Settings = DEFAULT,
+    warm: tuple[Trajectory, float] | None = None,
+) -> Trajectory:
+    """The direct solution with N intervals (and 1.5 N in phase 2 of ``adjusting``/``settle``).
+
+    ``warm`` = (a direct solution of the same metric and N on a neighbouring model, time scale):
+    the guess is its control, interval by interval, on its counted phase stretched by the time
+    scale (the band phase keeps this model's lengths), and the states this model reaches under
+    it, instead of the bang-bang manoeuvre."""
     if metric not in METRICS:
         raise InputError(f"unknown metric {metric!r}; choose one of: {', '.join(METRICS)}")
     if isinstance(n, bool) or not isinstance(n, int) or n < 10:
         raise InputError(f"the number of intervals N must be an integer >= 10 (got {n!r})")
-    bb = bang_bang(model) if model.rudder_rate is None else ramped_bang_bang(model)
-    if metric == "rest":
-        nodes = np.linspace(0.0, bb.t_f, n + 1)
-        phases = (Phase(n),)
-        durations = [bb.t_f]
+    if warm is None:
+        bb = bang_bang(model) if model.rudder_rate is None else ramped_bang_bang(model)
+        t_1 = bb.t_f if metric == "rest" else _band_entry(model, bb)
     else:
-        phases, durations, nodes = band_phases(model, n, metric, _band_entry(model, bb))
-    control = bb.control(nodes)
+        prev, scale = warm
+        t_1 = scale * float(prev.durations[0])
+    if metric == "rest":
+        nodes = np.linspace(0.0, t_1, n + 1)
+        phases = (Phase(n),)
+        durations = [t_1]
+    else:
+        phases, durations, nodes = band_phases(model, n, metric, t_1)
+    if warm is None:
+        control = bb.control(nodes)
+    else:
+        if tuple(p.intervals for p in prev.phases) != tuple(p.intervals for p in phases):
+            raise InputError("a warm start needs a direct solution of the same metric and N")
+        control = prev.u
     guess = Guess(np.array(durations), model.simulate(control, np.diff(nodes)), control)
-    return solve(model, phases, guess, hit_target=metric == "rest", tol=DIRECT_TOL)
+    return solve(
+        model, phases, guess, hit_target=metric == "rest", tol=DIRECT_TOL, settings=settings
+    )
 
 
 def band_phases(

@@ -56,7 +56,7 @@ from sptoc.verify.multiphase import (
     switches,
 )
 from sptoc.verify.ocp import solve_direct
-from sptoc.verify.phases import Trajectory, resolve
+from sptoc.verify.phases import DEFAULT, Settings, Trajectory, resolve
 
 from sptoc.errors import InputError, SolverFailed
 from sptoc.units import deg, rad
@@ -205,23 +205,32 @@ def closed_form(model: HeadingModel, metric: str) -> tuple[list[float], float] |
 
 
 def solve_optimum(
-    model: HeadingModel, metric: str = "rest", n: int = 100, bang_intervals: int = 100
+    model: HeadingModel,
+    metric: str = "rest",
+    n: int = 100,
+    bang_intervals: int = 100,
+    settings: Settings = DEFAULT,
+    warm: tuple[Trajectory, float] | None = None,
 ) -> Optimum:
-    """Direct method, refinement, certificate (see the module docstring)."""
+    """Direct method, refinement, certificate (see the module docstring). ``settings``: how the
+    NLPs are built and solved; ``warm``: the direct solve's guess from a neighbour's direct
+    solution and a time scale (:func:`sptoc.verify.ocp.solve_direct`)."""
     start = time.perf_counter()
-    direct = solve_direct(model, n, metric)
+    direct = solve_direct(model, n, metric, settings, warm)
     try:
-        refined = refine(model, direct, bang_intervals=bang_intervals)
+        refined = refine(model, direct, bang_intervals=bang_intervals, settings=settings)
     except SolverFailed:
         found = completed_sweep(model, arcs(direct, model))
         if found is None:
             raise
-        refined = refine(model, direct, bang_intervals=bang_intervals, found=found)
+        refined = refine(
+            model, direct, bang_intervals=bang_intervals, found=found, settings=settings
+        )
     if model.smoothed is None:
         twin, certified = model, refined
     else:
         twin = model.smoothed(SMOOTHING * np.maximum(np.max(np.abs(refined.x), axis=1), 1e-9))
-        certified = resolve(twin, refined)
+        certified = resolve(twin, refined, settings)
     checks = certify(twin, certified)
     tf = float(refined.cost)
     found = phase_arcs(refined)

@@ -64,6 +64,20 @@ DURATION_BOUND = 50.0
 
 
 @dataclass(frozen=True)
+class Settings:
+    """How an NLP is built and solved. ``expand``: the MX graph expanded to SX (None: the rule
+    of the module docstring, SX with the ideal rudder and MX with a rate-limited one; False: MX
+    always, which builds a WL-3 adjusting-time NLP in about 0.03 s instead of 1.5-2 s, with
+    optima equal to about 1e-15: what a study of many cells uses). ``max_iter``: IPOPT's cap."""
+
+    expand: bool | None = None
+    max_iter: int = 1000
+
+
+DEFAULT = Settings()
+
+
+@dataclass(frozen=True)
 class Phase:
     intervals: int
     #: the fixed control of the arc (the rudder in rad, or the rudder rate in rad/s), or None for
@@ -132,7 +146,7 @@ def solve(
     guess: Guess,
     hit_target: bool,
     tol: float | None = None,
-    max_iter: int = 1000,
+    settings: Settings = DEFAULT,
     scaling: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> Trajectory:
     """Solve the transcription; raises :class:`SolverFailed` unless IPOPT reports success.
@@ -162,11 +176,11 @@ def solve(
         scale = np.maximum(np.max(np.abs(guess.x), axis=1), 1e-3)
         durations0 = np.asarray(guess.durations, dtype=float)
         t_ref = np.maximum(durations0, 1e-3 * float(np.sum(durations0)))
-        solver = _nlp(model, phases, scale, t_ref, tol, max_iter)
+        solver = _nlp(model, phases, scale, t_ref, tol, settings)
     else:
         scale, t_ref = (np.asarray(a, dtype=float) for a in scaling)
-        key = (model.f, phases, tuple(scale), tuple(t_ref), tol, max_iter, dm)
-        solver = _KEPT.pop(key, None) or _nlp(model, phases, scale, t_ref, tol, max_iter)
+        key = (model.f, phases, tuple(scale), tuple(t_ref), tol, settings, dm)
+        solver = _KEPT.pop(key, None) or _nlp(model, phases, scale, t_ref, tol, settings)
         _KEPT[key] = solver
         while len(_KEPT) > KEEP:
             _KEPT.pop(next(iter(_KEPT)))
@@ -263,7 +277,7 @@ KEEP = 4
 _KEPT: dict = {}
 
 
-def _nlp(model, phases, scale, t_ref, tol, max_iter):
+def _nlp(model, phases, scale, t_ref, tol, settings: Settings):
     """The IPOPT solver of the transcription (decision variables: scaled durations, scaled
     states at the nodes, free controls over their bound)."""
     nx, dm = model.nx, model.u_max
@@ -306,9 +320,9 @@ def _nlp(model, phases, scale, t_ref, tol, max_iter):
 
     w = ca.vertcat(S, ca.vec(Z), V)
     opts = {
-        "expand": model.rudder_rate is None,
+        "expand": model.rudder_rate is None if settings.expand is None else settings.expand,
         "print_time": False,
-        "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter},
+        "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": settings.max_iter},
     }
     return ca.nlpsol("ocp", "ipopt", {"x": w, "f": cost, "g": g}, opts)
 
@@ -319,6 +333,7 @@ def _sparse(a: np.ndarray) -> ca.DM:
     return ca.DM.triplet(r.tolist(), c.tolist(), a[r, c].tolist(), *a.shape)
 
 
-def resolve(model: HeadingModel, traj: Trajectory) -> Trajectory:
+def resolve(model: HeadingModel, traj: Trajectory, settings: Settings = DEFAULT) -> Trajectory:
     """The same transcription on another model (the smoothed twin), warm-started from ``traj``."""
-    return solve(model, traj.phases, Guess(traj.durations, traj.x, traj.u), traj.hit_target)
+    guess = Guess(traj.durations, traj.x, traj.u)
+    return solve(model, traj.phases, guess, traj.hit_target, settings=settings)

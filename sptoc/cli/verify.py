@@ -14,7 +14,13 @@ certificate verdict), checks, convergence, failures, ok. Exit 1 if any check fai
 faster than the optimum, a certificate that does not hold). A row without a number (a controller
 that never keeps the band within the run: data, not a failure) is named on stderr with its note.
 --quick: 3 V, 30 deg only (the tests' set, well under a minute); the full run takes a few
-minutes. Progress on stderr."""
+minutes. Progress on stderr.
+
+--map: the certified gap map instead, every controller over steps 2 ... 180 deg x 1 ... 5 V on one
+plant (--plant), each cell's optimum (minimum 2 % adjusting time) solved, certified and
+warm-started from the previous voltage's, on --jobs processes or a Dask cluster (--scheduler);
+writes --out DIR/map.json (see sptoc.cli.gapmap). Exit 1 if a controller beats a certified
+optimum; a cell without a number says why (reason)."""
 
 from __future__ import annotations
 
@@ -22,6 +28,7 @@ import sys
 import time
 
 from sptoc.cli.common import add_json_arg, ranged, write_json
+from sptoc.cli.gapmap import add_map_arguments, run_map
 
 
 def add_arguments(p):
@@ -35,9 +42,12 @@ def add_arguments(p):
     )
     add_json_arg(p)
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    add_map_arguments(p)
 
 
 def run(args) -> int:
+    if args.map:
+        return run_map(args)
     from sptoc.verify.gap import PAPER_CASES, QUICK_CASES, SWEEP_CASES, stderr_progress
     from sptoc.verify.suite import verify
 
