@@ -44,6 +44,8 @@ a_pen = sp.Symbol("a_pen", nonnegative=True)
 a_v, a_r, g_v, g_r = sp.symbols("a_v a_r g_v g_r", real=True)
 psi_e, e, D, b, c = sp.symbols("psi_e e D b c", real=True)
 psi_e0, band, kappa, c_max, eps = sp.symbols("psi_e0 band kappa c_max epsilon", positive=True)
+d_peak = sp.Symbol("d_peak", nonnegative=True)
+m_0 = sp.Symbol("m_0", positive=True)
 v_hat, r_hat, d_hat, r_meas = sp.symbols("v_hat r_hat d_hat r_meas", real=True)
 omega_o, omega_r, k_rate = sp.symbols("omega_o omega_r k_rate", positive=True)
 k_ts, ts = sp.symbols("k_ts T_s", positive=True)
@@ -58,6 +60,8 @@ _NAMES = {
     a_pen: r"a_{pen}",
     psi_e: r"\psi_e",
     psi_e0: r"\psi_{e0}",
+    d_peak: r"\hat d_{\max}",
+    m_0: "m_0",
     c_max: r"c_{\max}",
     v_hat: r"\hat v",
     r_hat: r"\hat r",
@@ -130,6 +134,13 @@ def aim_offset() -> tuple[sp.Expr, sp.Expr]:
     """(b, c): the band b = band psi_e0 and the aim c = clip(D - b, 0, min(kappa b, c_max))."""
     b_ = band * psi_e0
     return b_, sp.Min(sp.Max(D - b_, 0), kappa * b_, c_max)
+
+
+def aim_confidence() -> sp.Expr:
+    """gamma = max(0, 1 - d^_max/(m_0 g_r delta_max)): the share of c_max the aim keeps when
+    the observer has seen the mismatch d^_max (the largest |d^| of the manoeuvre) against the
+    rudder's own yaw acceleration g_r delta_max; 1 on the exact model, 0 from m_0 on."""
+    return sp.Max(0, 1 - d_peak / (m_0 * g_r * dmax))
 
 
 def reversal_margin() -> sp.Expr:
@@ -423,6 +434,24 @@ reaches beyond the band edge, at most kappa b and c_max.""",
                 ("band", 0.01, 0.05),
                 ("kappa", 0.1, 1.0),
                 ("c_max", 1e-4, 0.01),
+            ),
+        ),
+        Law(
+            name="aim_confidence",
+            args=(d_peak, g_r, dmax, m_0),
+            outputs=aim_confidence(),
+            equation="(35)",
+            doc="""The share of c_max the aim keeps: max(0, 1 - d^_max/(m_0 g_r delta_max)).
+
+d^_max is the largest |d^| of the manoeuvre, g_r delta_max the rudder's yaw acceleration of the
+controller's model: on the exact model d^ stays near zero and the aim is kept; a model error the
+observer sees (a wrong b~ or T~ predicts the braking wrong) shrinks the aim towards the target,
+and from m_0 on the braking is aimed at the target itself.""",
+            domain=(
+                ("d_peak", 0.0, 0.1),
+                ("g_r", 0.05, 2.0),
+                ("delta_max", 0.2, 0.5),
+                ("m_0", 0.01, 0.5),
             ),
         ),
         Law(

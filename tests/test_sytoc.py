@@ -120,8 +120,8 @@ def test_step_is_odd():
         v_h, r_h, d_h = rng.uniform(-0.05, 0.05, 3)
         phase = float(k % 3)
         prev = psi_d if k % 2 else 0.5 * psi_d  # the same setpoint, or a new one
-        st = (psi - r * 1e-3, v_h, r_h, d_h, phase, 1e-4, prev)
-        mirrored = (-st[0], -v_h, -r_h, -d_h, phase, 1e-4, -prev)
+        st = (psi - r * 1e-3, v_h, r_h, d_h, phase, 1e-4, abs(d_h), prev)
+        mirrored = (-st[0], -v_h, -r_h, -d_h, phase, 1e-4, abs(d_h), -prev)
         a = ctl.step(O.FLOAT, st, 0.0, psi, 1.0, psi_d, 0.0, r)
         b = ctl.step(O.FLOAT, mirrored, 0.0, -psi, 1.0, -psi_d, 0.0, -r)
         assert b[1] == pytest.approx(-a[1], rel=1e-12, abs=1e-15)
@@ -143,3 +143,32 @@ def test_needs_the_vehicle():
     d = Design(K0=K0, T0=T0, u0=VEH.u0, delta_max=VEH.delta_max, ts=1e-3)
     with pytest.raises(InputError, match="vehicle"):
         make_controller("sytoc", d)
+
+
+def test_corners_no_worse_than_sptoc():
+    # The target: with b~ and T~ off by +-30 % (the four corners) at the Table 8 case of 3 V,
+    # SYTOC's worst adjusting time and overshoot are no worse than SPTOC's worst (both measured
+    # here on the same plant). The corner b~ 1.3, T~ 0.7 predicts the braking too strong while
+    # the acceleration phase hardly shows it: the aim's confidence (the peak |d^|) keeps it in.
+    worst = {}
+    for ctrl in ("sptoc", "sytoc"):
+        times, peaks = [], []
+        for bs, ts in ((0.7, 0.7), (0.7, 1.3), (1.3, 0.7), (1.3, 1.3)):
+            sc = Case("wl3", 3.0, 30.0).scenario(ctrl).with_(b_scale=bs, T_scale=ts, t_step=0.5)
+            met = simulate(sc.with_(duration=25.0), path="fast").metrics()
+            times.append(met["adjusting_time_s"])
+            peaks.append(met["overshoot_deg"])
+        worst[ctrl] = (max(times), max(peaks))
+    assert worst["sytoc"][0] <= worst["sptoc"][0]
+    assert worst["sytoc"][1] <= worst["sptoc"][1]
+
+
+def test_aim_kept_on_the_exact_model_and_shrunk_by_a_seen_mismatch():
+    # gamma = max(0, 1 - d^_max/(m_0 g_r delta_max)): 1 at d^_max = 0, 1/2 at half of m_0,
+    # 0 from m_0 on (closed form of the law).
+    from sptoc.laws import sytoc as laws
+
+    g, dm, m0 = 0.4, 0.35, 0.05
+    assert laws.aim_confidence(O.FLOAT, 0.0, g, dm, m0) == 1.0
+    assert laws.aim_confidence(O.FLOAT, 0.5 * m0 * g * dm, g, dm, m0) == pytest.approx(0.5)
+    assert laws.aim_confidence(O.FLOAT, 2 * m0 * g * dm, g, dm, m0) == 0.0

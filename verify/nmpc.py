@@ -98,7 +98,7 @@ class NMPC(SYTOC):
     def step(self, ops, state, t, psi_meas, u_meas, psi_d, psi_s0, r_meas):
         if getattr(ops, "name", "") != "float":
             raise InputError("the nmpc controller runs on floats only (the reference path)")
-        *sy, phase, _, psi_d_prev, plan = state
+        *sy, phase, _, _, psi_d_prev, plan = state
         v_h, r_h, d_h = sy[1:4]
         u = u_meas
         model = self.model(ops, u, v_h, r_h, *self.theta)
@@ -120,7 +120,7 @@ class NMPC(SYTOC):
         delta = self.rudder(ops, phase, far, psi_e, r_h, d_h, model, u)
         nxt = self.observe(ops, sy, model, delta, psi_meas, u, r_meas)
         t_left = 0.0 if plan is None else max(0.0, plan.t_a - (t - plan.t0))
-        return (*nxt, phase, 0.0, psi_d, plan), delta, (r_h, v_h, d_h, phase, t_left, solve_s)
+        return (*nxt, phase, 0.0, 0.0, psi_d, plan), delta, (r_h, v_h, d_h, phase, t_left, solve_s)
 
     def resolve_s(self, u: float) -> float:
         return RESOLVE * self.length / u

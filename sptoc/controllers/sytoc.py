@@ -9,8 +9,10 @@ and a fuzzy blend normalised by the step and a fixed r_max. SYTOC takes every pa
   until r = 0 (the sway moving along), which on the first-order model is the paper's
   switching curve (15); the measured surge speed enters through the similarity of (3);
 - it aims the braking at the band, as the optimum does: at an overshoot
-  c = clip(D - b, 0, min(AIM_FRACTION b, AIM_MAX)) inside the 2 % band b of the step (35), and
-  it reverses before the band entry when the braking fits inside the band;
+  c = clip(D - b, 0, gamma min(AIM_FRACTION b, AIM_MAX)) inside the 2 % band b of the step (35),
+  and it reverses before the band entry when the braking fits inside the band; gamma <= 1 shrinks
+  the aim towards the target as far as the observer has seen a model error in the manoeuvre
+  (a wrong b~ or T~ predicts the braking wrong, so the band's far edge is no longer a safe aim);
 - it brakes with the fraction D/(e + c) of delta_max, recomputed every sample, so a braking
   stronger than the model's is eased off instead of stopping short;
 - after the braking, the yaw channel of (3) is inverted: a critically damped heading loop with
@@ -23,7 +25,8 @@ estimated by the model. Every equation is a generated law of :mod:`sptoc.laws.sy
 
 Design numbers (not tuned per case; every rate is a constant times u/l by the similarity):
 :data:`OBSERVER_RATE`, :data:`TERMINAL_RATE`, :data:`END_RATE`, :data:`AIM_FRACTION`,
-:data:`AIM_MAX_DEG`, :data:`REVERSAL_EPS`, :data:`MISMATCH_WEIGHT`, :data:`BRAKING_STEPS`.
+:data:`AIM_MAX_DEG`, :data:`AIM_MISMATCH`, :data:`REVERSAL_EPS`, :data:`MISMATCH_WEIGHT`,
+:data:`BRAKING_STEPS`.
 
 The controller's model error of a perturbed design (b~ = b_scale b0, T~ = T_scale T0) is
 applied to (3) as theta_b = b_scale on the rudder gains and theta_h = 1/T_scale on the rest
@@ -32,9 +35,9 @@ against the vehicle's (38). It computes in SI whatever ``Readings.controller_uni
 parameter is an angle without a unit), and schedules on the measured speed whether or not
 ``Design.self_tuning`` is set (the similarity of (3) is part of its model).
 
-State: ``(psi_prev, v_hat, r_hat, d_hat, phase, c, psi_d_prev)``; phase ACCEL (full rudder),
-BRAKE (braking fraction) or HOLD (terminal law; also before the first step). A new setpoint
-(psi_d changes) starts ACCEL.
+State: ``(psi_prev, v_hat, r_hat, d_hat, phase, c, d_peak, psi_d_prev)`` (d_peak: the largest
+|d^| since the setpoint change); phase ACCEL (full rudder), BRAKE (braking fraction) or HOLD
+(terminal law; also before the first step). A new setpoint (psi_d changes) starts ACCEL.
 """
 
 from __future__ import annotations
@@ -61,8 +64,11 @@ TERMINAL_RATE = 8.0
 #: the braking ends (HOLD) when the yaw rate towards the target is <= END_RATE u/l.
 END_RATE = 2e-3
 #: the aim inside the band: at most AIM_FRACTION of the band and AIM_MAX_DEG.
-AIM_FRACTION = 0.5
-AIM_MAX_DEG = 0.05
+AIM_FRACTION = 0.8
+AIM_MAX_DEG = 0.25
+#: the aim shrinks with the largest |d^| of the manoeuvre, to the target itself when it reaches
+#: AIM_MISMATCH of the rudder's yaw acceleration g_r delta_max (a model error the observer sees).
+AIM_MISMATCH = 0.05
 #: the reversal comes before the band entry, at (1 + REVERSAL_EPS) b, when the braking fits.
 REVERSAL_EPS = 0.01
 #: a_pen = MISMATCH_WEIGHT |d^|: the braking predicted as if the observed mismatch opposed it.
@@ -84,7 +90,7 @@ class Schedule(NamedTuple):
 class SYTOC(Controller):
     name = "sytoc"
     signal_names = ("r_hat", "v_hat", "d_hat", "phase", "braking_distance")
-    state_names = ("psi_prev", "v_hat", "r_hat", "d_hat", "phase", "aim", "psi_d_prev")
+    state_names = ("psi_prev", "v_hat", "r_hat", "d_hat", "phase", "aim", "d_peak", "psi_d_prev")
 
     def __init__(self, design: Design):
         super().__init__(design)
@@ -109,7 +115,7 @@ class SYTOC(Controller):
         self.gyro = design.readings.rate_measurement == "gyro"
 
     def initial_state(self, psi0: float) -> tuple[float, ...]:
-        return (psi0, 0.0, 0.0, 0.0, HOLD, 0.0, psi0)
+        return (psi0, 0.0, 0.0, 0.0, HOLD, 0.0, 0.0, psi0)
 
     def braking_distance(self, ops, u, v, r, a_pen):
         """D: the braking integral of :func:`sptoc.laws.sytoc.braking_rates` from r (>= 0) to 0,
@@ -127,19 +133,22 @@ class SYTOC(Controller):
         return x[0]
 
     def step(self, ops, state, t, psi_meas, u_meas, psi_d, psi_s0, r_meas):
-        psi_prev, v_h, r_h, d_h, phase, c_held, psi_d_prev = state
+        psi_prev, v_h, r_h, d_h, phase, c_held, d_peak, psi_d_prev = state
         u, dm = u_meas, self.dm
         band, kappa, c_max, eps = self.aim
         k_d = self.rates[3]
         model = self.model(ops, u, v_h, r_h, *self.theta)
 
-        phase = ops.if_else(ops.fabs(psi_d - psi_d_prev) > 0.0, ACCEL, phase)
+        new = ops.fabs(psi_d - psi_d_prev) > 0.0
+        phase = ops.if_else(new, ACCEL, phase)
+        d_peak = ops.fmax(ops.if_else(new, 0.0, d_peak), ops.fabs(d_h))  # since the setpoint
         psi_e = wrap(ops, psi_d - psi_meas)
         step = wrap(ops, psi_d - psi_s0)
         s = ops.sign(step)
         e, rho = s * psi_e, s * r_h
         D = self.braking_distance(ops, u, s * v_h, ops.fmax(rho, 0.0), k_d * ops.fabs(d_h))
-        b, c_new = laws.aim_offset(ops, D, ops.fabs(step), band, kappa, c_max)
+        kept = laws.aim_confidence(ops, d_peak, model[3], dm, AIM_MISMATCH)
+        b, c_new = laws.aim_offset(ops, D, ops.fabs(step), band, kappa, c_max * kept)
         c = ops.if_else(phase == BRAKE, c_held, c_new)
         due = laws.reversal_margin(ops, e, D, b, c, eps) <= 0.0
         phase = ops.if_else(ops.logic_and(phase == ACCEL, due), BRAKE, phase)
@@ -149,7 +158,7 @@ class SYTOC(Controller):
         far = s * dm * ops.if_else(phase == ACCEL, 1.0, -alpha)
         delta = self.rudder(ops, phase, far, psi_e, r_h, d_h, model, u)
         nxt = self.observe(ops, state, model, delta, psi_meas, u, r_meas)
-        return (*nxt, phase, c, psi_d), delta, (r_h, v_h, d_h, phase, s * D)
+        return (*nxt, phase, c, d_peak, psi_d), delta, (r_h, v_h, d_h, phase, s * D)
 
     def braking_ended(self, ops, phase, rho, u):
         """HOLD once the yaw rate towards the target rho falls to END_RATE u/l while braking."""
