@@ -21,6 +21,11 @@ through ctypes per pass). Each time is the best of ``repeats``; the C loop repla
 :data:`C_PASSES` times per call, re-initialising the state at each pass, and its last pass's
 rudder commands are compared with Python's (``c_step_max_rudder_diff_rad``). Without a C
 compiler the C step is not measured (``c_step_us`` null).
+
+The real rudder and sensors (:data:`REAL_RUDDER`: a rate-limited, lagging servo as a plant
+state, heading and yaw-rate noise, the heading quantised, a measurement delay) on the same run of
+the compiled path, timed in the same way right after the ideal one: ``real_rudder_steps_per_s``
+and its ratio to ``fast_steps_per_s`` (the target: at least :data:`REAL_RUDDER_TARGET`).
 """
 
 from __future__ import annotations
@@ -89,6 +94,18 @@ class _Recorder:
         self.inputs.append(inputs)
         return self.inner.step(ops, state, *inputs)
 
+
+#: The servo and sensors of the real-rudder row: every part of them on.
+REAL_RUDDER = {
+    "rudder_rate_max_deg_s": 30.0,
+    "servo_lag_s": 0.05,
+    "heading_noise_deg": 0.1,
+    "rate_noise_deg_s": 0.1,
+    "quantisation_deg": 0.01,
+    "delay_samples": 5,
+}
+#: The real rudder's compiled rate at least this fraction of the ideal rudder's.
+REAL_RUDDER_TARGET = 0.8
 
 #: A controller beyond the paper costs at most this many times SPTOC's compiled step.
 COST_TARGET = 2.0
@@ -174,11 +191,20 @@ def bench(
     trace_s = time.perf_counter() - start
     built = fastpath.compiled(tr, jit, fresh=True)
     fast_rate = _best_rate(lambda: fastpath.run_fast(su_fast, jit=jit), n_fast, repeats)
+    su_real = build(su_fast.scenario.with_(**REAL_RUDDER))
+    fastpath.run_fast(su_real, jit=jit)  # its build (cached) outside the timing
+    real_rate = _best_rate(lambda: fastpath.run_fast(su_real, jit=jit), n_fast, repeats)
     out = {
         "scenario": scenario,
         "reference_steps_per_s": reference_rate,
         "fast_steps_per_s": fast_rate,
         "ratio": fast_rate / reference_rate,
+        "real_rudder": dict(REAL_RUDDER),
+        "real_rudder_steps_per_s": real_rate,
+        "real_rudder_ratio": real_rate / fast_rate,
+        "real_rudder_target": REAL_RUDDER_TARGET,
+        "real_rudder_target_met": bool(real_rate / fast_rate >= REAL_RUDDER_TARGET),
+        "load_average_1min": os.getloadavg()[0],
         "build_s": built.build_s,
         "jit": built.jit,
         "steps": su_fast.n,
@@ -226,8 +252,10 @@ def table(res: dict) -> str:
     ]
     if "vm_steps_per_s" in res:
         rows.append(("fast (CasADi VM)", f"{res['steps']:,}", res["vm_steps_per_s"]))
+    rows.append(("fast, servo and sensors", f"{res['steps']:,}", res["real_rudder_steps_per_s"]))
     lines = [
-        f"sptoc bench: {res['scenario']}, best of {res['repeats']}, {res['nproc']} CPUs",
+        f"sptoc bench: {res['scenario']}, best of {res['repeats']}, {res['nproc']} CPUs, "
+        f"load average {res['load_average_1min']:.1f}",
         f"  {'path':<28}{'samples':>10}{'steps/s':>14}",
     ]
     lines += [f"  {name:<28}{n:>10}{rate:>14,.0f}" for name, n, rate in rows]
@@ -240,6 +268,11 @@ def table(res: dict) -> str:
     lines.append(
         f"  target >= {t['fast_steps_per_s']:,.0f} steps/s and >= {t['ratio']:g}x: "
         f"{'met' if res['target_met'] else 'NOT met'}"
+    )
+    lines.append(
+        f"  servo and sensors / ideal rudder {res['real_rudder_ratio']:.2f} "
+        f"(target >= {res['real_rudder_target']:g}: "
+        f"{'met' if res['real_rudder_target_met'] else 'NOT met'})"
     )
     lines.append(f"  controller step alone   {'us/sample':>14}")
     lines.append(f"  {'Python (floats)':<28}{res['python_step_us']:>14.3f}")

@@ -56,7 +56,7 @@ from sptoc.errors import InputError
 from sptoc.lifting import LIFTED_TYPES, Params
 from sptoc.results import ROWS, Result
 from sptoc.runsetup import Setup, build
-from sptoc.sampling import measure, sample, schedule, sensor_inputs
+from sptoc.sampling import delay_buffer, measure, sample, schedule
 from sptoc.scenarios import Scenario
 
 #: Samples per call of the compiled rollout (the last chunk of a run is cut to length). 1000
@@ -145,7 +145,7 @@ def initial(su: Setup) -> np.ndarray:
     """z at t_0: the plant's and the controller's initial states, psi_s0 = psi0, k = 0, the
     sensors' buffer."""
     x0 = su.plant.initial_state(su.psi0, su.r0)
-    buffer = sensor_inputs(su, x0)[2]
+    buffer = delay_buffer(su, x0)
     return np.array([*x0, *su.controller.initial_state(su.psi0), su.psi0, 0.0, *buffer])
 
 

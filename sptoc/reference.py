@@ -23,7 +23,7 @@ import numpy as np
 from sptoc import ops as O
 from sptoc.results import Result
 from sptoc.runsetup import Setup
-from sptoc.sampling import measure, sample, schedule, sensor_inputs
+from sptoc.sampling import delay_buffer, measure, sample, schedule
 
 
 def run_reference(su: Setup, progress=None) -> Result:
@@ -41,8 +41,10 @@ def run_reference(su: Setup, progress=None) -> Result:
     x = plant.initial_state(su.psi0, su.r0)
     cs = ctrl.initial_state(su.psi0)
     psi_s0 = su.psi0
-    noise, resolution, buffer = sensor_inputs(su, x)
+    noise = su.noise()
     noise = None if noise is None else noise.tolist()  # floats, as the loop's state
+    resolution = su.sensors.quantisation if su.sensors.quantisation > 0.0 else None
+    buffer = delay_buffer(su, x)
     X, D, PD, S = [], [], [], []
     every = max(1, n // 100)
     for k in range(n + 1):

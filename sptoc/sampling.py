@@ -90,11 +90,8 @@ def sample(ops, plant, controller, x, cs, meas, t, psi_d, psi_s0, dist, h, subst
     return x, cs, rudder, sig
 
 
-def sensor_inputs(su: Setup, x0) -> tuple:
-    """(noise of samples 0..n or None, the heading's resolution or None, the delay buffer at
-    the start): the sensors' part of :func:`sptoc.sampling.measure`, for both paths. The
-    buffer holds the exact reading of the initial state ``x0``, ``delay`` times."""
-    sensors = su.sensors
-    resolution = sensors.quantisation if sensors.quantisation > 0.0 else None
+def delay_buffer(su: Setup, x0) -> tuple:
+    """The sensors' delay buffer at the start of a run (for both paths): the exact reading of
+    the initial state ``x0``, ``delay`` times (empty without a delay)."""
     first = (x0[su.plant.HEADING], su.plant.surge(x0), x0[su.plant.RATE])
-    return su.noise(), resolution, tuple(float(v) for v in first) * sensors.delay
+    return tuple(float(v) for v in first) * su.sensors.delay

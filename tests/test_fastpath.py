@@ -202,6 +202,9 @@ def test_bench_cli_reports_both_paths(capsys):
         assert key in res
     assert res["jit"] is False and res["steps"] == 3000 and res["reference_steps"] == 2000
     assert res["ratio"] == pytest.approx(res["fast_steps_per_s"] / res["reference_steps_per_s"])
+    real = res["real_rudder_steps_per_s"] / res["fast_steps_per_s"]
+    assert res["real_rudder_ratio"] == pytest.approx(real)
+    assert res["real_rudder"]["delay_samples"] > 0 and "servo and sensors" in out.err
     assert res["paths_max_heading_diff_rad"] <= RTOL * math.radians(30.0)
     assert "steps/s" in out.err
 
