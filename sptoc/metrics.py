@@ -19,6 +19,8 @@ event, summarised by :func:`disturbance_peak`). Every time is measured FROM the 
 - :func:`reversals_in_band`: the rudder reversals from the heading's first entry into the 2 %
   band to the end of the window (the hunting a controller does once it is nearly there).
 - :func:`rudder_effort`: the integral of |delta| dt (rad s): exact for the held rudder.
+- :func:`reversals_per_s`, :func:`rudder_rate_rms`: how busy the rudder is (sign changes per
+  second; the RMS of its rate from sample to sample).
 - :func:`settle_to_rest`: the first sample from which the heading stays in the 2 % band AND
   |r| stays <= 2 % of the window's peak |r| (the rate band scales with the manoeuvre).
 """
@@ -121,3 +123,15 @@ def settle_to_rest(t, err, r, band: float, t_step: float) -> float | None:
 def disturbance_peak(err) -> float:
     """Largest |psi - psi_d| (rad) after the disturbance's onset."""
     return float(np.max(np.abs(np.asarray(err, dtype=float))))
+
+
+def reversals_per_s(delta, ts: float) -> float:
+    """Rudder sign changes (:func:`rudder_reversals`) per second of the samples ``delta``."""
+    d = np.asarray(delta, dtype=float)
+    return rudder_reversals(d) / (d.size * ts)
+
+
+def rudder_rate_rms(delta, ts: float) -> float:
+    """Root mean square of the rudder's rate (rad/s) from sample to sample, (delta_k+1 -
+    delta_k) / Ts: a held rudder's jumps count as the rate a servo would need to follow it."""
+    return float(np.sqrt(np.mean((np.diff(np.asarray(delta, dtype=float)) / ts) ** 2)))

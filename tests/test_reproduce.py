@@ -3,7 +3,8 @@ report and results.json hold this run's numbers (nothing pasted), the README's T
 the one this run writes, and a second run gives the same numbers.
 
 One reproduction (full resolution, compiled path, with the optimum; the sensitivity re-runs are
-skipped here: tests/test_readings_sensitivity.py runs them) is shared by the tests of this
+skipped here: tests/test_readings_sensitivity.py runs them; so is the section on a real
+rudder: tests/test_real_rudder_section.py runs it at reduced size) is shared by the tests of this
 module. It runs with a private temporary folder, to see that it leaves nothing behind there.
 """
 
@@ -57,7 +58,9 @@ def private_tmp(tmp_path_factory):
 @pytest.fixture(scope="module")
 def repro(tmp_path_factory, private_tmp):
     out = tmp_path_factory.mktemp("reproduction")
-    rep = reproduce(out, optimum=True, jobs=2, path="fast", quiet=True, sensitivity=False)
+    rep = reproduce(
+        out, optimum=True, jobs=2, path="fast", quiet=True, sensitivity=False, real_rudder=False
+    )
     return out, rep
 
 

@@ -20,6 +20,7 @@ from sptoc.reproduction.records import (
     PaperToc,
     ParameterTables,
     Propeller,
+    RealRudder,
     Report,
     RunKey,
     ScaledRow,
@@ -212,6 +213,7 @@ def collect(
     derivations: dict,
     claims: list,
     figures: list[DrawnFigure],
+    real_rudder: RealRudder | None = None,
 ) -> Report:
     """Every number of the report.
 
@@ -241,4 +243,5 @@ def collect(
         optimum=None if optima is None else optima.table8,
         figures=[p.name for f in figures for p in f.files],
         figure_panels={f.stem: f.description for f in figures},
+        real_rudder=real_rudder,
     )

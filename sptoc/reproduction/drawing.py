@@ -33,6 +33,7 @@ COLORS = {
     "rtoc": "#7d3c98",
     "optimum": "#e67e22",
     "reference": "#7f8c8d",
+    "sytoc": "#b7950b",
 }
 #: The figures' matplotlib settings (applied by :func:`styled`, never to the process).
 STYLE = {
@@ -453,4 +454,41 @@ def fig_heading_rudder(runs, title, weights=False, rate=False):
         axes[i].set_ylabel("strength coefficient (-)")
         _label(axes[i], i, "Strength coefficients of controllers")
         axes[i].legend()
+    return fig
+
+
+#: How long after the step the real-rudder figures show (s): the slowest optimum (2.5 deg/s)
+#: takes about 15 s.
+REAL_RUDDER_WINDOW_S = 30.0
+
+
+def fig_real_rudder(rows, title):
+    """A real rudder: one row per rudder rate limit, heading (left) and rudder (right) of the
+    rate-limited optimum (black, dashed) beside each controller's run; time from the step.
+    ``rows``: (title, optimum Trajectory or None, {controller: Result})."""
+    fig = Figure(figsize=(9.0, 2.2 * len(rows)), layout="constrained")
+    axes = fig.subplots(len(rows), 2, squeeze=False, sharex=True)
+    fig.suptitle(title, fontsize=10)
+    for i, (name, optimum, runs) in enumerate(rows):
+        head, rud = axes[i]
+        for controller, res in runs.items():
+            t = res.t - res.scenario.t_step
+            keep = (t >= -1.0) & (t <= REAL_RUDDER_WINDOW_S)
+            color = COLORS.get(controller)
+            _line(head, t[keep], deg(res.psi[keep]), color=color, lw=1.0, label=controller)
+            _line(
+                rud, t[keep], deg(res.delta[keep]), color=color, lw=0.7, alpha=0.8, label=controller
+            )
+        if optimum is not None:
+            kw = {"color": "k", "ls": "--", "lw": 1.4, "label": "optimum"}
+            head.plot(optimum.t, deg(optimum.psi), **kw)
+            rud.plot(optimum.t, deg(optimum.delta), **kw)
+        head.set_title(f"({'abcdefghij'[2 * i]}) heading, {name}", loc="left")
+        rud.set_title(f"({'abcdefghij'[2 * i + 1]}) rudder, {name}", loc="left")
+        head.set_ylabel("heading $\\psi$ (deg)")
+        rud.set_ylabel("rudder $\\delta$ (deg)")
+        head.set_xlim(-1.0, REAL_RUDDER_WINDOW_S)
+    for ax in axes[-1]:
+        ax.set_xlabel("time after the step (s)")
+    axes[0][1].legend(ncol=3, fontsize=7, loc="upper right")
     return fig

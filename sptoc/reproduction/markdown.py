@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from sptoc.reproduction.records import ParameterTables, Report, Table8Row, to_json
+from sptoc.reproduction.records import ParameterTables, RealRudder, Report, Table8Row, to_json
 
 #: How the report names the controllers of Table 8.
 TITLES = {"mc-adrc": "MC-ADRC", "sptoc": "SPTOC"}
@@ -95,6 +95,73 @@ def tables_markdown(t: ParameterTables) -> str:
 
 def _measured(v) -> str:
     return _f(v, 3) if isinstance(v, (int, float)) else str(v)
+
+
+def _rate(rate) -> str:
+    return "ideal" if rate is None else f"{rate:g} deg/s"
+
+
+def degradation_markdown(rr: RealRudder) -> str:
+    """The degradation table: one row per controller and rudder, a column group per noise."""
+    lines = [
+        "| controller | rudder | "
+        + " | ".join(
+            f"t_a / optimum, overshoot (deg), reversals/s, rate RMS (deg/s), noise {n.name}"
+            for n in rr.noise
+        )
+        + " |",
+        "|---|---" + "|---" * len(rr.noise) + "|",
+    ]
+    cells = {(r.controller, r.rate_deg_s, r.noise): r for r in rr.table}
+    for c in dict.fromkeys(r.controller for r in rr.table):
+        for rate in rr.rates_deg_s:
+            row = []
+            for n in rr.noise:
+                r = cells[(c, rate, n.name)]
+                ratio = "no settling" if r.adjusting_time_s is None else _f(r.ratio_to_optimum, 3)
+                row.append(
+                    f"{ratio}, {_f(r.overshoot_deg, 2)}, {_f(r.reversals_per_s, 2)}, "
+                    f"{_f(r.rudder_rate_rms_deg_s, 1)}"
+                )
+            lines.append(f"| {TITLES.get(c, c)} | {_rate(rate)} | " + " | ".join(row) + " |")
+    return "\n".join(lines)
+
+
+def real_rudder_markdown(rr: RealRudder) -> list[str]:
+    """The section "a real rudder": the optima, the degradation table, the claims under
+    noise, the figures."""
+    out = [
+        "## A real rudder (beyond the paper)",
+        "",
+        f"{rr.case}; the rudder rate-limited (a plant state, the same model as the rate-limited "
+        "minimum-time OCP) and the sensors noisy (white, standard deviations as named).",
+        "",
+    ]
+    if rr.optima is not None:
+        out += [
+            "| rudder | minimum 2 % adjusting time (s) | IPOPT | certificate |",
+            "|---|---|---|---|",
+        ]
+        out += [
+            f"| {_rate(o.rate_deg_s)} | {_f(o.adjusting_s, 4)} | {o.ipopt_status} | "
+            f"{'ok' if o.certificate_ok else 'FAILED'} |"
+            for o in rr.optima
+        ]
+        out.append("")
+    out += [
+        degradation_markdown(rr),
+        "",
+        "t_a / optimum: the 2 % adjusting time over the optimum with the same rudder; reversals "
+        "and rate RMS over the step response.",
+        "",
+        "| claim under noise | holds | criterion | measured |",
+        "|---|---|---|---|",
+    ]
+    for c in rr.claims:
+        meas = "; ".join(f"{k}: {_measured(v)}" for k, v in c.measured.items())
+        out.append(f"| {c.claim} | {'yes' if c.holds else 'NO'} | {c.criterion} | {meas} |")
+    out += [""] + [f"- [{f}]({f})" for f in rr.figures if f.endswith(".png")] + [""]
+    return out
 
 
 def render(rep: Report) -> str:
@@ -195,6 +262,8 @@ def render(rep: Report) -> str:
             )
             out.append(f"- Alternative `{s.value}`: Table 8 moves by up to {moved} ({cells})")
         out.append("")
+    if rep.real_rudder is not None:
+        out += real_rudder_markdown(rep.real_rudder)
     out += ["## Figures", ""] + [f"- [{f}]({f})" for f in rep.figures if f.endswith(".png")]
     return "\n".join(out).rstrip() + "\n"
 

@@ -297,6 +297,65 @@ class DrawnFigure:
     description: FigureDescription
 
 
+# --- a real rudder (beyond the paper) -----------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Noise:
+    """A level of sensor noise: standard deviations of the heading and the yaw rate."""
+
+    name: str
+    heading_deg: float
+    rate_deg_s: float
+
+
+@dataclass(frozen=True)
+class RateOptimum:
+    """The minimum 2 % adjusting time with the rudder rate-limited at ``rate_deg_s`` (None: the
+    ideal rudder), IPOPT's status, its certificate and the trajectory (for the figure)."""
+
+    rate_deg_s: float | None
+    adjusting_s: float
+    ipopt_status: str
+    certificate_ok: bool
+    solve_s: float
+    trajectory: Trajectory | None = field(default=None, metadata={"json": False})
+
+
+@dataclass(frozen=True)
+class DegradationRow:
+    """One controller with one rudder and one noise level: its adjusting time over the optimum
+    with the same rudder, overshoot, rudder reversals per second and rudder rate RMS over the
+    step-response window (``undefined``: why a number is missing)."""
+
+    controller: str
+    rate_deg_s: float | None
+    noise: str
+    adjusting_time_s: float | None
+    optimum_s: float | None
+    ratio_to_optimum: float | None
+    overshoot_deg: float | None
+    reversals_per_s: float | None
+    rudder_rate_rms_deg_s: float | None
+    undefined: dict
+
+
+@dataclass(frozen=True)
+class RealRudder:
+    """The section "a real rudder": the degradation table over rudder rate limits x sensor
+    noise, the rate-limited optima it is measured against, the paper's claims under noise and
+    the figures."""
+
+    case: str
+    rates_deg_s: list[float | None]
+    noise: list[Noise]
+    optima: list[RateOptimum] | None
+    table: list[DegradationRow]
+    claims: list[Claim]
+    figures: list[str]
+    figure_panels: dict[str, FigureDescription]
+
+
 @dataclass(frozen=True)
 class Report:
     """Every number of the reproduction (``results.json`` is :func:`to_json` of it).
@@ -319,3 +378,4 @@ class Report:
     optimum: dict[float, Optimum] | None
     figures: list[str]
     figure_panels: dict[str, FigureDescription]
+    real_rudder: RealRudder | None = field(default=None, metadata=OMIT_NONE)

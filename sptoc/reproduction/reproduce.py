@@ -2,9 +2,11 @@
 
 One call runs every simulation the paper's figures and tables need (:mod:`.runs`), the optimum
 of each Table 8 case (:mod:`.optima`, on ``sptoc.verify``), Table 8 under every alternative of
-the assumptions register (:mod:`.variants`), and writes the figures, ``report.md`` and
-``results.json``. Every number in the report comes from this run: nothing is pasted. The
-paper's own numbers (``sptoc/paper.toml``) are shown beside, never used to tune.
+the assumptions register (:mod:`.variants`), a real rudder beyond the paper (:mod:`.rudder`:
+the degradation table over rudder rate limits and sensor noise, the claims under noise), and
+writes the figures, ``report.md`` and ``results.json``. Every number in the report comes from
+this run: nothing is pasted. The paper's own numbers (``sptoc/paper.toml``) are shown beside,
+never used to tune.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ import time
 from pathlib import Path
 
 from sptoc import readings as RD
-from sptoc.reproduction import figures, markdown
+from sptoc.reproduction import figures, markdown, rudder
 from sptoc.reproduction.claims import claims
 from sptoc.reproduction.collect import collect
 from sptoc.reproduction.records import Report
@@ -46,10 +48,12 @@ def reproduce(
     path: str = "fast",
     quiet: bool = False,
     sensitivity: bool = True,
+    real_rudder: bool = True,
 ) -> Report:
     """Run everything and write the figures, report.md and results.json into ``out_dir``;
     ``optimum``: solve the optimal-control problems (``sptoc.verify``), ``sensitivity``: re-run
-    Table 8 under every alternative of the register."""
+    Table 8 under every alternative of the register, ``real_rudder``: the section on a real
+    rudder (:mod:`.rudder`)."""
     from sptoc.derivations import build
     from sptoc.nomoto import nomoto_params
     from sptoc.vehicle import load_vehicle
@@ -62,7 +66,8 @@ def reproduce(
     alt_vehicles = vehicle_alternatives(vehicle) if sensitivity else []
     n_optima = 8 if optimum else 0
     n_sens = 6 * (len(alt_readings) + len(alt_vehicles))
-    prog = Progress(len(runs) + n_sens + n_optima + 2, quiet=quiet)
+    n_rudder = rudder.work(optimum) if real_rudder else 0
+    prog = Progress(len(runs) + n_sens + n_optima + n_rudder + 2, quiet=quiet)
 
     results = run_many(runs, jobs, path, prog)
     opt = None
@@ -81,6 +86,7 @@ def reproduce(
     inputs = figures.Inputs(results, opt, vehicle, RD.PAPER)
     drawn = figures.draw(inputs, out_dir)
     prog("figures")
+    real = rudder.real_rudder(out_dir, prog, jobs, path, optimum) if real_rudder else None
     rep = collect(
         results=results,
         optima=opt,
@@ -91,6 +97,7 @@ def reproduce(
         derivations=build.record(),
         claims=claims(results),
         figures=drawn,
+        real_rudder=real,
     )
     markdown.write(rep, out_dir)
     prog("report.md and results.json")
