@@ -86,9 +86,9 @@ def run(args) -> int:
         with outputs.atomic(readme.figure_path(args.readme.path)) as tmp:
             shutil.copyfile(out / readme.FIGURE, tmp)
     bad = [c.claim for c in rep.claims if not c.holds]
+    n_figures = len(rep.figures) + (0 if rep.real_rudder is None else len(rep.real_rudder.figures))
     print(
-        f"sptoc reproduce: wrote {out}/report.md, {out}/results.json and "
-        f"{len(rep.figures)} figure files",
+        f"sptoc reproduce: wrote {out}/report.md, {out}/results.json and {n_figures} figure files",
         file=sys.stderr,
     )
     if bad:
