@@ -118,6 +118,7 @@ OUTPUT_PATHS = [
     (["reproduce", "--out", "{file}"], "--out: {file}: is a file, not a folder"),
     (["reproduce", "--out", "{dir}/missing/rep"], "does not exist"),
     (["reproduce", "--out", "/proc/rep"], "is not writable"),
+    (["reproduce", "--map", "{dir}", "--out", "{dir}/r"], "--map {dir}: no map.json there"),
     (["reproduce", "--out", ""], "empty folder name"),
     # bench
     (["bench", "--json", "{dir}/b.txt"], "writes .json files"),

@@ -98,3 +98,32 @@ def test_the_cli_writes_map_json_and_a_heat_map_per_controller(tmp_path, capsys)
         "map.json"
     ]
     assert "1 cells x 2 controllers on nomoto: 1 optima certified, 0 not" in err
+
+
+def test_the_reproduction_section_of_a_map(nomoto_map, tmp_path):
+    from sptoc.reproduction import gapmap as G
+
+    s = G.section(nomoto_map, "a test map", tmp_path)
+    assert s.controllers == ["sptoc", "mc-adrc"] and s.beyond_paper == ["sytoc"]
+    for ctrl in G.controllers():
+        ratios = [c.ratio for c in nomoto_map.cells if c.controller == ctrl and c.ratio]
+        assert s.ratio_range[ctrl] == [min(ratios), max(ratios)]
+        assert s.worst[ctrl]["ratio"] == max(ratios)
+    assert sorted(s.figures) == sorted(p.name for p in tmp_path.iterdir())
+    assert {c["controller"] for c in s.cells} == set(G.controllers())
+
+
+def test_reproduce_reads_only_a_wl3_map_folder(nomoto_map, tmp_path):
+    import json
+
+    from sptoc.errors import InputError
+    from sptoc.reproduction.gapmap import read_map
+
+    with pytest.raises(InputError, match="no map.json there"):
+        read_map(tmp_path)
+    (tmp_path / "map.json").write_text(json.dumps(nomoto_map.as_json()))
+    with pytest.raises(InputError, match="a WL-3 map of sptoc, mc-adrc, sytoc is needed"):
+        read_map(tmp_path)
+    (tmp_path / "map.json").write_text("{}")
+    with pytest.raises(InputError, match="map.json is not a gap map"):
+        read_map(tmp_path)

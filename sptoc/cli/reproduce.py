@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 import shutil
 import sys
+from pathlib import Path
 
 from sptoc.cli import outputs
 from sptoc.cli.common import ranged
@@ -53,6 +54,12 @@ def add_arguments(p):
         "optimum)",
         metavar="README.md",
     )
+    p.add_argument(
+        "--map",
+        metavar="DIR",
+        help="show the full gap map of DIR/map.json ('sptoc verify --map --out DIR') instead of "
+        "the coarse one solved in the run",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
 
 
@@ -69,6 +76,10 @@ def run(args) -> int:
                 "drop --no-optimum (or --readme)"
             )
         readme.check(args.readme.path)
+    if args.map is not None:  # before the run, too
+        from sptoc.reproduction.gapmap import read_map
+
+        read_map(args.map)
     out = args.out
     with outputs.staged_dir(out) as staging:
         rep = reproduce(
@@ -78,6 +89,7 @@ def run(args) -> int:
             path=args.path,
             quiet=args.quiet,
             sensitivity=not args.no_sensitivity,
+            gap_map=None if args.map is None else Path(args.map),
         )
     if args.readme is not None:
         text = args.readme.path.read_text(encoding="utf-8")

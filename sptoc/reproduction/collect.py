@@ -16,6 +16,7 @@ from sptoc.reproduction.records import (
     Assumption,
     DrawnFigure,
     Gains,
+    GapMapSection,
     Optima,
     PaperToc,
     ParameterTables,
@@ -214,6 +215,7 @@ def collect(
     claims: list,
     figures: list[DrawnFigure],
     real_rudder: RealRudder | None = None,
+    gap_map: GapMapSection | None = None,
 ) -> Report:
     """Every number of the report.
 
@@ -244,4 +246,5 @@ def collect(
         figures=[p.name for f in figures for p in f.files],
         figure_panels={f.stem: f.description for f in figures},
         real_rudder=real_rudder,
+        gap_map=gap_map,
     )

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from sptoc.reproduction.gapmap import markdown as gapmap_markdown
 from sptoc.reproduction.records import ParameterTables, RealRudder, Report, Table8Row, to_json
 
 #: How the report names the controllers of Table 8.
@@ -264,6 +265,8 @@ def render(rep: Report) -> str:
         out.append("")
     if rep.real_rudder is not None:
         out += real_rudder_markdown(rep.real_rudder)
+    if rep.gap_map is not None:
+        out += gapmap_markdown(rep.gap_map)
     out += ["## Figures", ""] + [f"- [{f}]({f})" for f in rep.figures if f.endswith(".png")]
     return "\n".join(out).rstrip() + "\n"
 

@@ -357,6 +357,31 @@ class RealRudder:
 
 
 @dataclass(frozen=True)
+class GapMapSection:
+    """The certified gap map of the paper's controllers (and SYTOC's, ``beyond_paper``): where
+    it comes from, its axes, each controller's ratio range and worst cell, its cells (the rows
+    of ``map.json`` of these controllers) and its heat maps."""
+
+    source: str
+    plant: str
+    steps_deg: list[float]
+    volts: list[float]
+    controllers: list[str]
+    beyond_paper: list[str]
+    certified: int
+    cells_total: int
+    #: controller -> [min, max] of its time over the optimum (None: no cell with a ratio)
+    ratio_range: dict[str, list[float] | None]
+    #: controller -> its worst cell (the largest ratio)
+    worst: dict[str, dict | None]
+    #: controller -> the cells without a ratio
+    no_number: dict[str, int]
+    cells: list[dict]
+    figures: list[str]
+    wall_s: float
+
+
+@dataclass(frozen=True)
 class Report:
     """Every number of the reproduction (``results.json`` is :func:`to_json` of it).
 
@@ -379,3 +404,5 @@ class Report:
     figures: list[str]
     figure_panels: dict[str, FigureDescription]
     real_rudder: RealRudder | None = field(default=None, metadata=OMIT_NONE)
+    #: the certified gap map's section (:mod:`sptoc.reproduction.gapmap`), None without one
+    gap_map: GapMapSection | None = field(default=None, metadata=OMIT_NONE)

@@ -49,11 +49,13 @@ def reproduce(
     quiet: bool = False,
     sensitivity: bool = True,
     real_rudder: bool = True,
+    gap_map: Path | None = None,
 ) -> Report:
     """Run everything and write the figures, report.md and results.json into ``out_dir``;
     ``optimum``: solve the optimal-control problems (``sptoc.verify``), ``sensitivity``: re-run
     Table 8 under every alternative of the register, ``real_rudder``: the section on a real
-    rudder (:mod:`.rudder`)."""
+    rudder (:mod:`.rudder`); ``gap_map``: the folder of a full gap map (``sptoc verify --map``)
+    to show instead of the coarse one solved with the optima."""
     from sptoc.derivations import build
     from sptoc.nomoto import nomoto_params
     from sptoc.vehicle import load_vehicle
@@ -67,7 +69,8 @@ def reproduce(
     n_optima = 8 if optimum else 0
     n_sens = 6 * (len(alt_readings) + len(alt_vehicles))
     n_rudder = rudder.work(optimum) if real_rudder else 0
-    prog = Progress(len(runs) + n_sens + n_optima + n_rudder + 2, quiet=quiet)
+    with_map = optimum or gap_map is not None
+    prog = Progress(len(runs) + n_sens + n_optima + n_rudder + 2 + with_map, quiet=quiet)
 
     results = run_many(runs, jobs, path, prog)
     opt = None
@@ -87,6 +90,16 @@ def reproduce(
     drawn = figures.draw(inputs, out_dir)
     prog("figures")
     real = rudder.real_rudder(out_dir, prog, jobs, path, optimum) if real_rudder else None
+    map_section = None
+    if with_map:
+        from sptoc.reproduction import gapmap as G
+
+        if gap_map is None:
+            m, source = G.coarse_map(jobs), "a coarse map solved in this run"
+        else:
+            m, source = G.read_map(gap_map), "the full map given with --map"
+        map_section = G.section(m, source, out_dir)
+        prog("gap map")
     rep = collect(
         results=results,
         optima=opt,
@@ -98,6 +111,7 @@ def reproduce(
         claims=claims(results),
         figures=drawn,
         real_rudder=real,
+        gap_map=map_section,
     )
     markdown.write(rep, out_dir)
     prog("report.md and results.json")
