@@ -212,7 +212,7 @@ def laws(solution, c_rest, c_adj, servo_rates, quantised) -> list[Law]:
             "quantise",
             (y, q),
             quantised,
-            "sensor resolution",
+            "a sensor's resolution q: q round(y / q)",
             "y read by a sensor of resolution q: rounded to the nearest multiple of q.",
             domain=(("q", 0.001, 1.0),),
         ),

@@ -41,8 +41,10 @@ class Sensors:
 
     def noise(self, samples: int) -> np.ndarray:
         """The (heading, yaw rate) noise of ``samples`` samples, shape (samples, 2)."""
-        rng = np.random.default_rng(self.seed)
-        return rng.standard_normal((samples, 2)) * np.array([self.heading_noise, self.rate_noise])
+        out = np.empty((samples, 2))
+        np.random.default_rng(self.seed).standard_normal(out=out)
+        out *= np.array([self.heading_noise, self.rate_noise])
+        return out
 
 
 IDEAL = Sensors()

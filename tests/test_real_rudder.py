@@ -166,3 +166,27 @@ def test_sweep_fields_include_the_servo_and_sensors():
         assert parse_value(name, "0.5") == 0.5
     assert parse_value("delay_samples", "3") == 3 and parse_value("sensor_seed", "7") == 7
     assert FIELDS["rudder_rate_max_deg_s"].endswith("| None")
+
+
+def test_the_plant_s_rudder_is_the_rate_limited_ocp_s():
+    # The simulator's rate-limited WL-3 plant, driven open loop by the certified rate-limited
+    # optimum's rudder rate (held over each of its intervals), reproduces the optimum's states
+    # at its nodes: the same equations. Their gap is the OCP's own RK4 error (~1e-8 here); a
+    # rudder held instead of ramped over an interval would miss by ~1e-3 rad.
+    from sptoc.verify.optimum import model_from_scenario, solve_optimum
+
+    sc = table8_scenario("sptoc", 3.0).with_(rudder_rate_max_deg_s=30.0, disturbance=False)
+    su = build(sc)
+    opt = solve_optimum(model_from_scenario(sc), "adjusting")
+    assert opt.ok
+    tr, plant = opt.refined, su.plant
+    x, xs = plant.initial_state(su.psi0), []
+    xs.append(x)
+    for u, h in zip(tr.u, np.diff(tr.t), strict=True):
+        for _ in range(8):
+            x = rk4(O.FLOAT, plant.f, x, (0.0, float(u), 0.0), h / 8)
+        xs.append(x)
+    cols = [plant.state_names.index(n) for n in opt.model.state_names]
+    sim = np.asarray(xs)[:, cols].T
+    scale = np.max(np.abs(tr.x), axis=1)
+    assert np.all(np.max(np.abs(sim - tr.x), axis=1) <= 1e-6 * scale)
