@@ -33,6 +33,7 @@ from __future__ import annotations
 import ctypes
 import os
 import platform
+import resource
 import tempfile
 import time
 from dataclasses import replace
@@ -291,9 +292,13 @@ def table(res: dict) -> str:
     return "\n".join(lines)
 
 
-#: The issue's targets of the sweep bench: a 250 s CLI run against the plain-Python RK4 loop,
-#: and the sweep's closed-loop steps per second per core.
-SWEEP_TARGET = {"cli_vs_python_loop": 4.0, "sweep_steps_per_s_per_core": 2_000_000.0}
+#: The targets of the sweep bench: a 250 s CLI run against the plain-Python RK4 loop, the
+#: sweep's closed-loop steps per second per core, and its peak resident memory (all processes).
+SWEEP_TARGET = {
+    "cli_vs_python_loop": 4.0,
+    "sweep_steps_per_s_per_core": 2_000_000.0,
+    "peak_rss_mb": 1024.0,
+}
 
 
 def python_rk4_loop(samples: int, ts: float = 0.001) -> float:
@@ -345,11 +350,25 @@ def cli_run_s(duration: float = 250.0) -> float:
         return time.perf_counter() - start
 
 
+def _cpu_s() -> float:
+    """CPU seconds (user + system) of this process and of its reaped children."""
+    me, kids = (
+        resource.getrusage(resource.RUSAGE_SELF),
+        resource.getrusage(resource.RUSAGE_CHILDREN),
+    )
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
+
+
 def bench_sweep(runs: int = 400, jobs: int | None = None, duration: float = 30.0) -> dict:
     """The sweep's end-to-end rate (set-up, rollout, metrics; the pool's start and each
     worker's build included) beside the single-run rate in this process, and the 250 s CLI run
-    against the plain-Python RK4 loop of the same length."""
-    from sptoc.executor import open_executor
+    against the plain-Python RK4 loop of the same length.
+
+    The rate per core is the closed-loop steps over the wall time over ``jobs``, and over the
+    CPU seconds the sweep used (this process and its workers: what it would be on idle cores
+    when the machine is shared). The peak resident memory of this process and of its largest
+    worker is :func:`sptoc.executor.peak_rss_mb` after the pool has closed."""
+    from sptoc.executor import open_executor, peak_rss_mb
     from sptoc.sweep import SweepSpec, Uniform, run_sweep
 
     jobs = jobs or os.cpu_count() or 1
@@ -360,10 +379,12 @@ def bench_sweep(runs: int = 400, jobs: int | None = None, duration: float = 30.0
     su = build(base)
     fastpath.run_fast(su)  # built once; the single run's rate is its rollout and set-up
     single = _best_rate(lambda: fastpath.run_fast(build(base)), su.n + 1, 3)
-    start = time.perf_counter()
+    load = os.getloadavg()[0]
+    cpu, start = _cpu_s(), time.perf_counter()
     with open_executor(jobs) as ex:
         rows = run_sweep(spec, ex)
-    sweep_s = time.perf_counter() - start
+    sweep_s, cpu_s = time.perf_counter() - start, _cpu_s() - cpu
+    rss = peak_rss_mb(jobs)
     steps = len(rows) * (su.n + 1)
     cli_s = cli_run_s(250.0)
     loop_s = python_rk4_loop(250_001)
@@ -373,37 +394,47 @@ def bench_sweep(runs: int = 400, jobs: int | None = None, duration: float = 30.0
         "run_duration_s": duration,
         "single_run_steps_per_s": single,
         "sweep_s": sweep_s,
+        "sweep_cpu_s": cpu_s,
         "sweep_steps_per_s": steps / sweep_s,
         "sweep_steps_per_s_per_core": steps / sweep_s / jobs,
+        "sweep_steps_per_cpu_s": steps / cpu_s,
         "runs_per_min": len(rows) / sweep_s * 60.0,
+        "peak_rss_mb": rss,
         "cli_250s_run_s": cli_s,
         "python_rk4_loop_250s_s": loop_s,
         "cli_vs_python_loop": loop_s / cli_s,
-        "load_average_1min": os.getloadavg()[0],
+        "load_average_1min": load,
+        "load_average_1min_after": os.getloadavg()[0],
         "target": dict(SWEEP_TARGET),
     }
     out["target_met"] = bool(
         out["cli_vs_python_loop"] >= SWEEP_TARGET["cli_vs_python_loop"]
         and out["sweep_steps_per_s_per_core"] >= SWEEP_TARGET["sweep_steps_per_s_per_core"]
+        and rss["total_bound"] <= SWEEP_TARGET["peak_rss_mb"]
     )
     return out
 
 
 def sweep_table(res: dict) -> str:
-    t = res["target"]
+    t, rss = res["target"], res["peak_rss_mb"]
     return "\n".join(
         [
             f"sptoc bench --sweep: {res['runs']} runs of {res['run_duration_s']:g} s on "
-            f"{res['jobs']} processes (load average {res['load_average_1min']:.1f})",
+            f"{res['jobs']} processes (load average {res['load_average_1min']:.1f} before, "
+            f"{res['load_average_1min_after']:.1f} after)",
             f"  single run (this process)  {res['single_run_steps_per_s']:>14,.0f} steps/s",
             f"  sweep, end to end          {res['sweep_steps_per_s']:>14,.0f} steps/s "
             f"({res['sweep_steps_per_s_per_core']:,.0f} per core, "
-            f"{res['runs_per_min']:,.0f} runs/min)",
+            f"{res['runs_per_min']:,.0f} runs/min, {res['sweep_s']:.1f} s)",
+            f"  sweep, per CPU second      {res['sweep_steps_per_cpu_s']:>14,.0f} steps/s "
+            f"({res['sweep_cpu_s']:.1f} CPU s)",
+            f"  peak resident memory       {rss['parent']:>10,.0f} MB here, "
+            f"{rss['worker']:,.0f} MB the largest worker, at most {rss['total_bound']:,.0f} MB",
             f"  250 s run from the CLI     {res['cli_250s_run_s']:>10.2f} s, plain-Python RK4 "
             f"loop {res['python_rk4_loop_250s_s']:.2f} s: {res['cli_vs_python_loop']:.1f}x",
-            f"  targets >= {t['cli_vs_python_loop']:g}x and >= "
-            f"{t['sweep_steps_per_s_per_core']:,.0f} steps/s per core: "
-            f"{'met' if res['target_met'] else 'NOT met'}",
+            f"  targets >= {t['cli_vs_python_loop']:g}x, >= "
+            f"{t['sweep_steps_per_s_per_core']:,.0f} steps/s per core and <= "
+            f"{t['peak_rss_mb']:,.0f} MB: {'met' if res['target_met'] else 'NOT met'}",
         ]
     )
 

@@ -31,6 +31,9 @@ and balances; nothing scheduler-like is written here. An address that does not a
 from __future__ import annotations
 
 import contextlib
+import multiprocessing
+import os
+import resource
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 
@@ -43,10 +46,14 @@ CHUNKS_PER_WORKER = 4
 
 
 class LocalExecutor:
-    """``jobs`` local processes (``jobs == 1``: the calling process, no pool)."""
+    """``jobs`` local processes (``jobs == 1``: the calling process, no pool).
+
+    ``inherits``: the pool's workers start (forked) at the first :meth:`map`, with a copy of
+    what this process has built by then (the compiled loops, the parsed vehicles)."""
 
     def __init__(self, jobs: int = 1):
         self.workers = jobs
+        self.inherits = jobs > 1 and multiprocessing.get_start_method() == "fork"
         self._pool = ProcessPoolExecutor(jobs) if jobs > 1 else None
 
     def map(self, fn: Callable, tasks: Sequence) -> list:
@@ -78,6 +85,7 @@ class DaskExecutor:
                 "('dask scheduler' and 'dask worker ADDRESS') or fix the address"
             ) from None
         self.workers = max(1, sum(self._client.nthreads().values()))
+        self.inherits = False  # the cluster's workers build their own
 
     def map(self, fn: Callable, tasks: Sequence) -> list:
         # pure=False: a task given twice is run twice (its rows are equal anyway, and the keys
@@ -86,6 +94,17 @@ class DaskExecutor:
 
     def close(self) -> None:
         self._client.close()
+
+
+def peak_rss_mb(workers: int | None = None) -> dict:
+    """Peak resident memory (MB) of this process (``parent``) and of its largest reaped child
+    process (``worker``: a local pool's workers, once it has closed), and ``total_bound`` =
+    parent + ``workers`` x worker (default: the CPU count), an upper bound of the sum."""
+    kib = 1024.0  # ru_maxrss is in KiB on Linux
+    parent = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / kib
+    worker = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / kib
+    n = workers if workers is not None else os.cpu_count() or 1
+    return {"parent": parent, "worker": worker, "total_bound": parent + n * worker}
 
 
 @contextlib.contextmanager
@@ -99,4 +118,10 @@ def open_executor(jobs: int = 1, scheduler=None) -> Iterator[LocalExecutor | Das
         ex.close()
 
 
-__all__ = ["CONNECT_TIMEOUT_S", "DaskExecutor", "LocalExecutor", "open_executor"]
+__all__ = [
+    "CONNECT_TIMEOUT_S",
+    "DaskExecutor",
+    "LocalExecutor",
+    "open_executor",
+    "peak_rss_mb",
+]

@@ -58,6 +58,7 @@ from sptoc.results import ROWS, Result
 from sptoc.runsetup import Setup, build
 from sptoc.sampling import delay_buffer, measure, sample, schedule
 from sptoc.scenarios import Scenario
+from sptoc.vehicle import Vehicle
 
 #: Samples per call of the compiled rollout (the last chunk of a run is cut to length). 1000
 #: measured a little faster than 10 000 (the chunk's arrays stay in cache) and builds faster.
@@ -132,6 +133,8 @@ def trace(su: Setup) -> Traced:
     log = ca.vertcat(x[plant.HEADING], x[plant.RATE], d, plant.surge(x), psi_d, *sig)
     if log.numel() != len(ROWS) + len(ctrl.signal_names):
         raise RuntimeError(f"{ctrl.name}: {len(sig)} signals for names {ctrl.signal_names}")
+    unseen = unobserved(z, z1, log)
+    z1 = ca.vertcat(*(z[i] if i in unseen else z1[i] for i in range(z.numel())))
     p = ca.vertcat(*par.symbols)
     ins, names = ([z, p], ["z", "p"]) if w is None else ([z, p, w], ["z", "p", "w"])
     step = ca.Function("sptoc_sample", ins, [z1, log], names, ["z_next", "log"])
@@ -149,12 +152,42 @@ def initial(su: Setup) -> np.ndarray:
     return np.array([*x0, *su.controller.initial_state(su.psi0), su.psi0, 0.0, *buffer])
 
 
+def unobserved(z, z1, log) -> frozenset[int]:
+    """The entries of the state ``z`` that the log does not depend on, through any number of
+    samples (structurally: ``z1 = F(z)``, ``log = L(z)``). On WL-3 these are the positions x, y,
+    whose kinematics (the sin/cos of psi) feed nothing logged: the compiled sample holds them
+    constant instead of rolling them out, and every logged value stays the same to the bit."""
+    import casadi as ca
+
+    step = np.array(ca.DM(ca.jacobian_sparsity(z1, z), 1)) != 0  # step[i, j]: z1_i needs z_j
+    seen = np.array(ca.DM(ca.jacobian_sparsity(log, z), 1)).any(axis=0)
+    while True:
+        more = seen | step[seen].any(axis=0)
+        if (more == seen).all():
+            break
+        seen = more
+    return frozenset(int(i) for i in np.flatnonzero(~seen))
+
+
+#: id -> (vehicle, its token): a vehicle is frozen and every run of a sweep holds the same one
+#: (sptoc.vehicle.load_vehicle's cache), so its ~1000-node token is made once per process
+_VEHICLE_TOKENS: dict[int, tuple[Vehicle, object]] = {}
+
+
 def _token(value):
     """What of ``value`` the traced program depends on, as a hashable value: every number that
     is not lifted (it is a constant of the code), every type, name and length. Floats of the
     lifted objects are left out (they are parameters): :func:`structure` walks them."""
     if isinstance(value, (bool, int, str, bytes, type(None))):
         return value
+    if isinstance(value, Vehicle):
+        hit = _VEHICLE_TOKENS.get(id(value))
+        if hit is None or hit[0] is not value:
+            hit = _VEHICLE_TOKENS[id(value)] = (
+                value,
+                (type(value).__qualname__, _token(vars(value))),
+            )
+        return hit[1]
     if isinstance(value, float):
         return ("float", value.hex())
     if isinstance(value, (tuple, list)):

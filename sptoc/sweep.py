@@ -2,7 +2,8 @@
 
 A :class:`SweepSpec` is a base :class:`~sptoc.scenarios.Scenario` (a named scenario's first
 run, with any overrides), a grid (``field -> values``; the runs are their product) and random
-draws (``field -> uniform(lo, hi)``, ``n`` of them from ``numpy.random.default_rng(seed)``).
+draws (``field -> uniform(lo, hi)``, or uniform on the integers lo..hi, ``n`` of them from
+``numpy.random.default_rng(seed)``).
 With both, every grid point runs the same ``n`` draws (common random numbers: two controllers
 of a grid meet the same steps and model errors). :func:`tasks` expands a spec into
 :class:`Task` values (in a fixed order: grid points in the order given, the last field fastest,
@@ -24,7 +25,9 @@ float fields. A spec file (TOML) says the same as the command line::
     [grid]
     controller = ["sptoc", "mc-adrc"]
     [random]
-    step_deg = "uniform:5:90"
+    step_deg = "uniform:5:90"         # or "integers:5:90": whole degrees 5, 6, ..., 90
+
+Specs shipped with the package (``sptoc/specs/``, :func:`bundled_specs`) are given by name.
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ import io
 import math
 import tomllib
 from dataclasses import dataclass, field, fields
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -107,24 +111,38 @@ def parse_value(name: str, value):
 
 @dataclass(frozen=True)
 class Uniform:
-    """A field drawn uniformly in [lo, hi)."""
+    """A field drawn uniformly in [lo, hi) (``uniform:LO:HI``), or, with ``integers``, uniformly
+    among the integers lo, lo + 1, ..., hi (``integers:LO:HI``: a lattice, e.g. whole degrees of
+    step, each of which can have its own optimum)."""
 
     field: str
     lo: float
     hi: float
+    integers: bool = False
 
     @classmethod
     def parse(cls, name: str, text: str) -> Uniform:
-        """``uniform:LO:HI`` for float field ``name``."""
+        """``uniform:LO:HI`` or ``integers:LO:HI`` for float field ``name``."""
         if not _kind(name).startswith("float"):
             raise InputError(f"--random {name}: only number fields are drawn, {name} is not one")
         kind, *bounds = str(text).split(":")
-        if kind != "uniform" or len(bounds) != 2:
-            raise InputError(f"--random {name}={text!r}: expected uniform:LO:HI")
+        if kind not in ("uniform", "integers") or len(bounds) != 2:
+            raise InputError(f"--random {name}={text!r}: expected uniform:LO:HI or integers:LO:HI")
         lo, hi = (parse_value(name, b) for b in bounds)
         if not lo < hi:
             raise InputError(f"--random {name}={text!r}: empty range (need LO < HI)")
-        return cls(name, lo, hi)
+        if kind == "integers" and not (float(lo).is_integer() and float(hi).is_integer()):
+            raise InputError(f"--random {name}={text!r}: integers:LO:HI needs whole LO and HI")
+        return cls(name, lo, hi, kind == "integers")
+
+    def draw(self, u: np.ndarray) -> np.ndarray:
+        """The values for uniform numbers ``u`` in [0, 1)."""
+        if self.integers:
+            return self.lo + np.floor((self.hi - self.lo + 1.0) * u)
+        return self.lo + (self.hi - self.lo) * u
+
+    def __str__(self) -> str:
+        return f"{'integers' if self.integers else 'uniform'}:{self.lo!r}:{self.hi!r}"
 
 
 @dataclass(frozen=True)
@@ -163,7 +181,7 @@ class SweepSpec:
         return {
             "base": self.base.to_dict(),
             "grid": {k: list(v) for k, v in self.grid},
-            "random": {u.field: f"uniform:{u.lo!r}:{u.hi!r}" for u in self.random},
+            "random": {u.field: str(u) for u in self.random},
             "n": self.n,
             "seed": self.seed,
             "path": self.path,
@@ -208,20 +226,23 @@ def with_fields(base: Scenario, values: dict) -> Scenario:
     return base.with_(**plain)
 
 
+def points(spec: SweepSpec) -> list[tuple]:
+    """The grid's points (values in the grid's field order), the last field fastest."""
+    out = [()]
+    for _, values in spec.grid:
+        out = [p + (v,) for p in out for v in values]
+    return out
+
+
 def tasks(spec: SweepSpec) -> list[Task]:
     """The runs of a spec, in order, each scenario checked (InputError names the run)."""
     names = [k for k, _ in spec.grid]
-    points = [()]
-    for _, values in spec.grid:
-        points = [p + (v,) for p in points for v in values]
     draws: np.ndarray = np.empty((1, 0))
     if spec.random:
-        rng = np.random.default_rng(spec.seed)
-        lo = np.array([u.lo for u in spec.random])
-        hi = np.array([u.hi for u in spec.random])
-        draws = lo + (hi - lo) * rng.random((spec.n, len(spec.random)))
+        u = np.random.default_rng(spec.seed).random((spec.n, len(spec.random)))
+        draws = np.stack([r.draw(u[:, i]) for i, r in enumerate(spec.random)], axis=1)
     out = []
-    for point in points:
+    for point in points(spec):
         for draw in draws:
             inputs = {**dict(zip(names, point, strict=True))}
             inputs.update({u.field: float(x) for u, x in zip(spec.random, draw, strict=True)})
@@ -265,6 +286,11 @@ def run_sweep(spec: SweepSpec, executor=None, done: dict | None = None, on_batch
     rows = dict(done or {})
     pending = [t for t in todo if t.index not in rows]
     ex = executor if executor is not None else LocalExecutor(1)
+    if getattr(ex, "inherits", False) and pending:
+        firsts = first_of_each_point(pending, len(todo) // len(points(spec)))
+        for task in firsts[: max(1, len(pending) // (WARM_SHARE * ex.workers))]:
+            rows[task.index] = run_task(task).to_dict()
+            pending.remove(task)
     size = batch_size(len(pending), ex.workers)
     for start in range(0, len(pending), size):
         for row in ex.map(run_task, pending[start : start + size]):
@@ -272,6 +298,24 @@ def run_sweep(spec: SweepSpec, executor=None, done: dict | None = None, on_batch
         if on_batch is not None:
             on_batch([rows[k] for k in sorted(rows)], len(rows), len(todo))
     return [rows[t.index] for t in todo]
+
+
+#: A sweep on a local pool runs at most one run in WARM_SHARE x workers in this process first.
+WARM_SHARE = 8
+
+
+def first_of_each_point(pending: list[Task], per_point: int) -> list[Task]:
+    """The first pending run of each grid point (``per_point`` runs each, in order). A sweep on
+    a local pool runs them in this process first (at most one in :data:`WARM_SHARE` x workers,
+    so that a grid of single runs stays parallel): it builds the compiled loop of every program
+    structure a grid point can change (controller, plant, readings...) once, and the workers,
+    forked after it, inherit what it built instead of each building it again."""
+    seen, out = set(), []
+    for task in pending:
+        if task.index // per_point not in seen:
+            seen.add(task.index // per_point)
+            out.append(task)
+    return out
 
 
 def batch_size(pending: int, workers: int) -> int:
@@ -304,24 +348,47 @@ def _cell(v) -> str:
     return str(v)
 
 
-def spec_from_toml(path: Path, **overrides) -> SweepSpec:
-    """A spec file (see the module doc); ``overrides`` (path, keep_trajectories) win."""
+def bundled_specs() -> list[str]:
+    """The names of the spec files shipped in ``sptoc/specs/`` (``--spec NAME``)."""
+    files = (resources.files("sptoc") / "specs").iterdir()
+    return sorted(p.name[:-5] for p in files if p.name.endswith(".toml"))
+
+
+def spec_text(name_or_file) -> tuple[str, str]:
+    """(TOML text, where it is from) of a spec: a bundled spec by name, else a file."""
+    name = str(name_or_file)
+    if name in bundled_specs():
+        return (resources.files("sptoc") / "specs" / f"{name}.toml").read_text("utf-8"), name
     try:
-        doc = tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    except (OSError, tomllib.TOMLDecodeError) as exc:
-        raise InputError(f"--spec {path}: cannot read it as TOML ({exc})") from None
+        return Path(name).read_text(encoding="utf-8"), name
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(
+            f"--spec {name}: cannot read it as TOML ({exc}); give a file or one of the "
+            f"bundled specs: {', '.join(bundled_specs())}"
+        ) from None
+
+
+def spec_from_toml(spec_file, **overrides) -> SweepSpec:
+    """A spec (see the module doc): a bundled spec's name (:func:`bundled_specs`) or a TOML
+    file; ``overrides`` (path, keep_trajectories, n, seed) win over the file's."""
+    text, where = spec_text(spec_file)
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InputError(f"--spec {where}: cannot read it as TOML ({exc})") from None
     unknown = sorted(set(doc) - {"scenario", "base", "grid", "random", "n", "seed"})
     if unknown:
-        raise InputError(f"--spec {path}: unknown key {unknown[0]!r}")
+        raise InputError(f"--spec {where}: unknown key {unknown[0]!r}")
     base = get_scenario(doc.get("scenario", "sptoc-3v")).with_(sweep=())
     base = with_fields(base, {k: parse_value(k, v) for k, v in doc.get("base", {}).items()})
     grid = []
     for k, v in doc.get("grid", {}).items():
         if not isinstance(v, list):
-            raise InputError(f"--spec {path}: grid.{k} must be a list of values")
+            raise InputError(f"--spec {where}: grid.{k} must be a list of values")
         grid.append((k, tuple(parse_value(k, x) for x in v)))
     rand = tuple(Uniform.parse(k, v) for k, v in doc.get("random", {}).items())
-    return SweepSpec(base, tuple(grid), rand, doc.get("n", 1), doc.get("seed", 0), **overrides)
+    fixed = {"n": doc.get("n", 1), "seed": doc.get("seed", 0), **overrides}
+    return SweepSpec(base, tuple(grid), rand, **fixed)
 
 
 def load_rows(path: Path, spec: SweepSpec) -> dict:
@@ -349,6 +416,7 @@ __all__ = [
     "SweepSpec",
     "Task",
     "Uniform",
+    "bundled_specs",
     "load_rows",
     "parse_value",
     "run_sweep",

@@ -29,6 +29,7 @@ Any problem is an :class:`~sptoc.errors.InputError` that names the key and the f
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 import tomllib
@@ -583,8 +584,20 @@ def _convert(coeffs: dict[str, float], conv: Conventions, xG: float) -> None:
 
 
 def bundled_vehicles() -> list[str]:
+    return list(_bundled())
+
+
+@functools.cache
+def _bundled() -> tuple[str, ...]:
+    """The bundled vehicle files' names (the package's files do not change while it runs)."""
     files = resources.files("sptoc.vehicles").iterdir()
-    return sorted(p.name[:-5] for p in files if p.name.endswith(".toml"))
+    return tuple(sorted(p.name[:-5] for p in files if p.name.endswith(".toml")))
+
+
+#: (name or path as given, path shown, file text) -> its parsed Vehicle: a process parses each
+#: file once (a sweep sets up thousands of runs on one vehicle; parsing costs ~7 ms a run), and a
+#: file whose text changed is parsed again. A Vehicle is frozen; callers never write to it.
+_LOADED: dict[tuple[str, str, str], Vehicle] = {}
 
 
 def load_vehicle(name_or_path: str | Path | Vehicle = "wl3") -> Vehicle:
@@ -593,7 +606,7 @@ def load_vehicle(name_or_path: str | Path | Vehicle = "wl3") -> Vehicle:
     if isinstance(name_or_path, Vehicle):
         return name_or_path
     text_name = str(name_or_path)
-    if text_name in bundled_vehicles():
+    if text_name in _bundled():
         res = resources.files("sptoc.vehicles") / f"{text_name}.toml"
         text, path = res.read_text(encoding="utf-8"), f"sptoc/vehicles/{text_name}.toml"
     else:
@@ -607,8 +620,12 @@ def load_vehicle(name_or_path: str | Path | Vehicle = "wl3") -> Vehicle:
             text, path = p.read_text(encoding="utf-8"), str(p)
         except (OSError, UnicodeDecodeError) as exc:
             raise InputError(f"vehicle file {p}: cannot be read ({exc})") from None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise InputError(f"vehicle file {path}: not valid TOML ({exc})") from None
-    return parse_vehicle(data, text_name, path)
+    key = (text_name, path, text)
+    hit = _LOADED.get(key)
+    if hit is None:
+        try:
+            data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise InputError(f"vehicle file {path}: not valid TOML ({exc})") from None
+        hit = _LOADED[key] = parse_vehicle(data, text_name, path)
+    return hit

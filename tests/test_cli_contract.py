@@ -18,6 +18,7 @@ import os
 import signal
 import subprocess
 import sys
+import time
 from importlib import resources
 from pathlib import Path
 
@@ -38,6 +39,7 @@ WORK = (
     "sptoc.derivations.build.sections",
     "sptoc.derivations.build.record",
     "sptoc.bench.bench",
+    "sptoc.sweep.run_sweep",
 )
 
 
@@ -215,6 +217,43 @@ NUMBERS = [
     (["bench", "--repeats", "0"], "--repeats: 0 runs is outside [1, 100] runs"),
 ]
 
+#: sweep: the fields, ranges, counts and seeds of the sweep machinery (sptoc.sweep)
+SWEEPS = [
+    (["sweep", "--out", "{dir}/o", "--grid", "stepp=1,2"], "unknown sweep field 'stepp'"),
+    (["sweep", "--out", "{dir}/o", "--random", "stepp=uniform:1:2"], "unknown sweep field"),
+    (["sweep", "--out", "{dir}/o", "--grid", "step_deg="], "--grid step_deg=: empty list"),
+    (["sweep", "--out", "{dir}/o", "--random", "b_scale=uniform:0.7:0.7"], "empty range"),
+    (["sweep", "--out", "{dir}/o", "--random", "b_scale=uniform:1.3:0.7"], "need LO < HI"),
+    (["sweep", "--out", "{dir}/o", "--random", "b_scale=normal:1:2"], "expected uniform:LO:HI"),
+    (["sweep", "--out", "{dir}/o", "--random", "controller=uniform:1:2"], "only number fields"),
+    (
+        ["sweep", "--out", "{dir}/o", "--random", "b_scale=uniform:0.7:1.3", "--n", "1000001"],
+        "more than 1,000,000: give --yes",
+    ),
+    (
+        ["sweep", "--out", "{dir}/o", "--grid", "step_deg=5,10", "--grid", "volt=1,2,3,4,5"]
+        + ["--random", "b_scale=uniform:0.7:1.3", "--n", "100001"],
+        "the sweep has 1,000,010 runs",
+    ),
+    (["sweep", "--out", "{dir}/o", "--seed", "1.5"], "'1.5' is not an integer seed"),
+    (["sweep", "--out", "{dir}/o", "--seed", "one"], "'one' is not an integer seed"),
+    (["sweep", "--out", "{dir}/o", "--seed", "-1"], "the seed must be >= 0"),
+    (["sweep", "--out", "{dir}/o", "--grid", "step_deg=5,0"], "must not be 0 deg"),
+    (["sweep", "--out", "{file}"], "--out {file}: is a file, not a folder"),
+    (["sweep", "--out", "{dir}/o", "--spec", "{dir}/none.toml"], "cannot read it as TOML"),
+]
+
+#: spec files of 'sptoc sweep --spec': (text, what the message must name)
+SPEC_FILES = {
+    "unknown key": ("scenario = 'sptoc-3v'\nruns = 3\n", "unknown key 'runs'"),
+    "unknown field": ("[grid]\nstepp = [1, 2]\n", "unknown sweep field 'stepp'"),
+    "empty grid": ("[grid]\nstep_deg = []\n", "--grid step_deg: empty list"),
+    "empty range": ("n = 2\n[random]\nT_scale = 'uniform:1.3:1.3'\n", "empty range"),
+    "seed": ("seed = 1.5\n[random]\nT_scale = 'uniform:0.7:1.3'\n", "seed must be"),
+    "too many": ("n = 2000000\n[random]\nT_scale = 'uniform:0.7:1.3'\n", "give --yes"),
+    "not TOML": ("n = = 2\n", "cannot read it as TOML"),
+}
+
 NAMES = [
     (["simulate", "--controller", "pid"], "unknown controller 'pid'"),
     (["simulate", "--plant", "tanker"], "unknown plant 'tanker'"),
@@ -276,7 +315,7 @@ def _fill(items, paths):
 
 @pytest.mark.parametrize(
     "argv,needle",
-    OUTPUT_PATHS + NUMBERS + NAMES,
+    OUTPUT_PATHS + NUMBERS + SWEEPS + NAMES,
     ids=lambda x: " ".join(x) if isinstance(x, list) else None,
 )
 def test_bad_input_exits_2_naming_it_before_the_work(capsys, alarm, paths, argv, needle):
@@ -284,11 +323,36 @@ def test_bad_input_exits_2_naming_it_before_the_work(capsys, alarm, paths, argv,
     assert_refused(code, out, err, needle.format(**paths))
 
 
+@pytest.mark.parametrize("case", sorted(SPEC_FILES))
+def test_bad_sweep_spec_file_exits_2_naming_it(capsys, alarm, tmp_path, case):
+    text, needle = SPEC_FILES[case]
+    spec = tmp_path / "spec.toml"
+    spec.write_text(text, encoding="utf-8")
+    code, out, err = run(capsys, ["sweep", "--spec", str(spec), "--out", str(tmp_path / "o")])
+    assert_refused(code, out, err, needle)
+    assert not (tmp_path / "o").exists()
+
+
+def test_an_unreachable_scheduler_is_refused_within_seconds(capsys, alarm, tmp_path):
+    """Nothing listens on port 9 (discard) of this machine: the connection is refused and the
+    executor gives up after its timeout (sptoc.executor.CONNECT_TIMEOUT_S), before any folder."""
+    pytest.importorskip("distributed", reason="the optional extra sptoc[cluster]")
+    from sptoc.executor import CONNECT_TIMEOUT_S
+
+    start = time.perf_counter()
+    argv = ["sweep", "--scheduler", "tcp://127.0.0.1:9", "--out", str(tmp_path / "o")]
+    code, out, err = run(capsys, argv)
+    assert_refused(code, out, err, "--scheduler tcp://127.0.0.1:9: no Dask scheduler answers")
+    assert time.perf_counter() - start < CONNECT_TIMEOUT_S + 5.0
+    assert not (tmp_path / "o").exists()
+
+
 def test_there_are_at_least_60_bad_inputs_over_every_command():
-    cases = OUTPUT_PATHS + NUMBERS + NAMES
+    cases = OUTPUT_PATHS + NUMBERS + SWEEPS + NAMES
     assert len(cases) + 3 * len(VEHICLE_FILES) >= 60
     commands = {argv[0] for argv, _ in cases}
     assert {"derive", "nomoto", "simulate", "optimum", "verify", "reproduce", "bench"} <= commands
+    assert "sweep" in commands
 
 
 def test_no_folder_is_created_for_a_bad_path(capsys, tmp_path):

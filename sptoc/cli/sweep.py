@@ -1,7 +1,9 @@
 """Run many closed-loop runs: a base run (--scenario NAME and any 'sptoc simulate' option; a
 multi-run scenario gives its first run) over a grid (--grid FIELD=V1,V2,...; repeatable; the
-product is run) and/or random draws (--random FIELD=uniform:LO:HI; repeatable; --n draws from
---seed; every grid point runs the same draws), or a TOML spec (--spec FILE).
+product is run) and/or random draws (--random FIELD=uniform:LO:HI, or FIELD=integers:LO:HI for
+whole numbers LO..HI; repeatable; --n draws from --seed; every grid point runs the same draws),
+or a TOML spec (--spec FILE, or --spec NAME of a spec shipped in sptoc/specs/: montecarlo; --n
+and --seed, when given, replace the spec's).
 
 FIELD is a field of a scenario (step_deg, volt, speed_m_s, b_scale, T_scale, disturbance,
 dist_t, dist_deg, rudder_rate_max_deg_s, servo_lag_s, heading_noise_deg, rate_noise_deg_s,
@@ -12,7 +14,8 @@ quantisation_deg, delay_samples, sensor_seed, controller, plant, duration, ...) 
 and its metrics, "undefined" naming why a metric is null) and DIR/runs.csv (the same rows),
 atomically after each batch; run again with the same spec and --out, a killed sweep goes on
 where it stopped. Runs on --jobs local processes, or on the Dask cluster at --scheduler ADDRESS
-(pip install 'sptoc[cluster]'). Progress and ETA on stderr."""
+(pip install 'sptoc[cluster]'). Progress and ETA on stderr; at the end, the peak resident
+memory of this process and of its largest worker."""
 
 from __future__ import annotations
 
@@ -46,17 +49,23 @@ def add_arguments(p):
         action="append",
         default=[],
         metavar="FIELD=uniform:LO:HI",
-        help="a field drawn at random (--n draws)",
+        help="a field drawn at random (--n draws); integers:LO:HI draws whole numbers",
     )
-    p.add_argument("--n", type=ranged("runs"), default=1, metavar="N", help="random draws")
+    p.add_argument(
+        "--n", type=ranged("runs"), metavar="N", help="random draws (default 1, or the spec's)"
+    )
     p.add_argument(
         "--seed",
         type=_seed,
-        default=0,
         metavar="S",
-        help="seed of the draws and of every run's sensor noise (grid sensor_seed for others)",
+        help="seed of the draws and of every run's sensor noise (grid sensor_seed for others; "
+        "default 0, or the spec's)",
     )
-    p.add_argument("--spec", metavar="FILE", help="the sweep as a TOML file (see the docs)")
+    p.add_argument(
+        "--spec",
+        metavar="FILE|NAME",
+        help="the sweep as a TOML file, or a bundled spec by name (montecarlo)",
+    )
     p.add_argument("--out", required=True, metavar="DIR", help="folder of runs.json, runs.csv")
     p.add_argument("--jobs", type=ranged("jobs"), default=1, metavar="N", help="processes")
     p.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (tcp://host:8786)")
@@ -81,7 +90,10 @@ def spec_from_args(args):
     if args.spec:
         if args.grid or args.random:
             raise InputError("--spec FILE holds the grid and the draws: give no --grid/--random")
-        return spec_from_toml(args.spec, path=args.path, keep_trajectories=args.keep_trajectories)
+        given = {k: v for k, v in (("n", args.n), ("seed", args.seed)) if v is not None}
+        return spec_from_toml(
+            args.spec, path=args.path, keep_trajectories=args.keep_trajectories, **given
+        )
     grid = []
     for name, text in _pairs(args.grid, "--grid"):
         values = [v for v in text.split(",") if v.strip()]
@@ -90,7 +102,8 @@ def spec_from_args(args):
         grid.append((name, tuple(parse_value(name, v) for v in values)))
     rand = tuple(Uniform.parse(k, v) for k, v in _pairs(args.random, "--random"))
     base = scenario_from_args(args).with_(sweep=())
-    return SweepSpec(base, tuple(grid), rand, args.n, args.seed, args.path, args.keep_trajectories)
+    n, seed = 1 if args.n is None else args.n, 0 if args.seed is None else args.seed
+    return SweepSpec(base, tuple(grid), rand, n, seed, args.path, args.keep_trajectories)
 
 
 def _progress(quiet: bool, start: float, skipped: int):
@@ -109,7 +122,7 @@ def _progress(quiet: bool, start: float, skipped: int):
 
 
 def run(args) -> int:
-    from sptoc.executor import open_executor
+    from sptoc.executor import open_executor, peak_rss_mb
     from sptoc.simulation import PATHS, build
     from sptoc.sweep import load_rows, run_sweep, tasks, to_csv
 
@@ -120,7 +133,6 @@ def run(args) -> int:
     todo = tasks(spec)  # every run's scenario checked before any work
     build(todo[0].scenario)  # and the plant-dependent checks of the first
     done = load_rows(out / "runs.json", spec)
-    out.mkdir(parents=True, exist_ok=True)
 
     def write(rows, n_done, n_total):
         doc = {"spec": spec.to_dict(), "runs": rows}
@@ -130,13 +142,15 @@ def run(args) -> int:
             tmp.write_text(to_csv(rows), encoding="utf-8")
         say(rows, n_done, n_total)
 
-    say = _progress(args.quiet, time.perf_counter(), len(done))
-    if done and not args.quiet:
-        print(f"sptoc sweep: resuming, {len(done)} of {len(todo)} runs done", file=sys.stderr)
+    # the executor first: an unreachable scheduler is refused before the folder is made
     with open_executor(args.jobs, args.scheduler) as ex:
+        out.mkdir(parents=True, exist_ok=True)
+        say = _progress(args.quiet, time.perf_counter(), len(done))
+        if done and not args.quiet:
+            print(f"sptoc sweep: resuming, {len(done)} of {len(todo)} runs done", file=sys.stderr)
         rows = run_sweep(spec, ex, done, write)
-    if len(done) == len(todo):
-        write(rows, len(rows), len(rows))
+        if len(done) == len(todo):
+            write(rows, len(rows), len(rows))
     undefined = sum(1 for r in rows if r["adjusting_time_s"] is None)
     if undefined:
         print(
@@ -145,5 +159,11 @@ def run(args) -> int:
             "lengthen --duration",
             file=sys.stderr,
         )
-    print(f"wrote {out / 'runs.json'} and {out / 'runs.csv'} ({len(rows)} runs)", file=sys.stderr)
+    rss = peak_rss_mb(args.jobs)
+    print(
+        f"wrote {out / 'runs.json'} and {out / 'runs.csv'} ({len(rows)} runs); peak resident "
+        f"memory {rss['parent']:,.0f} MB here, {rss['worker']:,.0f} MB the largest worker",
+        file=sys.stderr,
+    )
     return 0
+
