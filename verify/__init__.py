@@ -15,6 +15,8 @@ certificate, and the optimality gap of the paper's controllers.
 - :mod:`sptoc.verify.gap`: each controller's time over the optimum of the same metric;
   :mod:`sptoc.verify.suite`: what ``sptoc verify`` runs; :mod:`sptoc.verify.plots`: the optimum
   beside the controllers.
+- :mod:`sptoc.verify.montecarlo`: the Monte-Carlo robustness study, each run's time over the
+  certified optimum of its heading change (``sptoc sweep --spec montecarlo --report``).
 
 Imports ``sptoc`` (plants, laws, simulation); never imported by ``sptoc`` at module level.
 """

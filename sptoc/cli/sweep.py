@@ -72,6 +72,12 @@ def add_arguments(p):
     p.add_argument("--keep-trajectories", action="store_true", help="rows carry their signals")
     p.add_argument("--yes", action="store_true", help=f"allow more than {1_000_000:,} runs")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.add_argument(
+        "--report",
+        action="store_true",
+        help="also each run's adjusting time over the certified optimum of its heading change, "
+        "per controller (DIR/montecarlo.json and figures; the step on a lattice)",
+    )
 
 
 def _pairs(items: list[str], option: str) -> list[tuple[str, str]]:
@@ -132,6 +138,10 @@ def run(args) -> int:
     spec = spec_from_args(args).check(yes=args.yes)
     todo = tasks(spec)  # every run's scenario checked before any work
     build(todo[0].scenario)  # and the plant-dependent checks of the first
+    if args.report:
+        from sptoc.verify.montecarlo import check
+
+        check(spec)  # at most MAX_OPTIMA heading changes to solve
     done = load_rows(out / "runs.json", spec)
 
     def write(rows, n_done, n_total):
@@ -148,9 +158,12 @@ def run(args) -> int:
         say = _progress(args.quiet, time.perf_counter(), len(done))
         if done and not args.quiet:
             print(f"sptoc sweep: resuming, {len(done)} of {len(todo)} runs done", file=sys.stderr)
+        start = time.perf_counter()
         rows = run_sweep(spec, ex, done, write)
+        sweep_s = time.perf_counter() - start
         if len(done) == len(todo):
             write(rows, len(rows), len(rows))
+        code = report(spec, ex, rows, out, args.quiet, sweep_s) if args.report else 0
     undefined = sum(1 for r in rows if r["adjusting_time_s"] is None)
     if undefined:
         print(
@@ -165,5 +178,56 @@ def run(args) -> int:
         f"memory {rss['parent']:,.0f} MB here, {rss['worker']:,.0f} MB the largest worker",
         file=sys.stderr,
     )
-    return 0
+    return code
 
+
+def report(spec, ex, rows, out, quiet: bool, sweep_s: float) -> int:
+    """The --report of a finished sweep: the optima (those of an earlier report of the same
+    spec in DIR/montecarlo.json are kept), montecarlo.json, the figures, a table."""
+    from sptoc.reproduction.montecarlo import draw
+    from sptoc.verify.montecarlo import known_optima, montecarlo
+
+    def say(what: str) -> None:
+        if not quiet:
+            print(f"sptoc sweep: {what}", file=sys.stderr, flush=True)
+
+    known = known_optima(out / "montecarlo.json", spec)
+    mc = montecarlo(spec, ex, rows, say, known, sweep_s)
+    with outputs.atomic(out / "montecarlo.json") as tmp:
+        tmp.write_text(dumps(mc.as_json()), encoding="utf-8")
+    figures = draw(mc, out)
+    print(table(mc), file=sys.stderr)
+    for f in mc.failures:
+        print(f"sptoc sweep: FAILED: {f}", file=sys.stderr)
+    print(
+        f"wrote {out / 'montecarlo.json'} and {len(figures)} figure files; sweep "
+        f"{sweep_s:.0f} s, optima {mc.optima_s:.0f} s on {mc.workers} workers",
+        file=sys.stderr,
+    )
+    return 0 if mc.ok else 1
+
+
+def _num(x, fmt: str) -> str:
+    return "-" if x is None else format(x, fmt)
+
+
+def table(mc) -> str:
+    """Per controller: failure rate, the ratio to the optimum and the overshoot (median, p95,
+    worst)."""
+    lines = [
+        f"  {'controller':<10}{'runs':>6}{'fail %':>8}{'never':>7}{'over':>6}"
+        f"{'ratio med':>11}{'p95':>8}{'worst':>8}{'overshoot med':>15}{'p95':>8}{'worst':>8}"
+    ]
+    for s in mc.stats:
+        r, o = s.ratio, s.overshoot_deg
+        lines.append(
+            f"  {s.controller:<10}{s.runs:>6}{100 * s.failure_rate:>8.1f}{s.never_settles:>7}"
+            f"{s.overshoots:>6}{_num(r.median, '.3f'):>11}{_num(r.p95, '.3f'):>8}"
+            f"{_num(r.worst, '.3f'):>8}{_num(o.median, '.3f'):>15}{_num(o.p95, '.3f'):>8}"
+            f"{_num(o.worst, '.3f'):>8}"
+        )
+    lines.append(
+        "  ratio: 2 % adjusting time / certified optimum of the same step (runs that settle); "
+        "overshoot in deg; fail: never settles or overshoot beyond the 2 % band"
+    )
+    return "\n".join(lines)

@@ -4,6 +4,7 @@
 - :mod:`.variants`: the register's alternatives (readings, and vehicles built from the parsed
   vehicle);
 - :mod:`.optima`: the optimum of each Table 8 case and of Sec. IV-A (``sptoc.verify``);
+- :mod:`.montecarlo`: beyond the paper, the Monte-Carlo study and its figures;
 - :mod:`.claims`: the paper's claims, measured;
 - :mod:`.records`: the typed records and their serialisation (``results.json``);
 - :mod:`.collect`: the run's results into one :class:`~.records.Report`;

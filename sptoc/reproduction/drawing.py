@@ -492,3 +492,75 @@ def fig_real_rudder(rows, title):
         ax.set_xlabel("time after the step (s)")
     axes[0][1].legend(ncol=3, fontsize=7, loc="upper right")
     return fig
+
+
+def _color(controller: str):
+    return COLORS.get(controller)
+
+
+def fig_montecarlo_cdf(mc):
+    """The Monte-Carlo study (:class:`sptoc.verify.montecarlo.MonteCarlo`): the empirical CDF
+    of each controller's adjusting time over the optimum, on one axes (runs that settle; the
+    failure rate in the legend)."""
+    fig = Figure(figsize=(6.4, 3.6), layout="constrained")
+    ax = fig.subplots()
+    for st in mc.stats:
+        x = np.sort(
+            [r.ratio for r in mc.runs if r.controller == st.controller and r.ratio is not None]
+        )
+        y = np.arange(1, x.size + 1) / st.runs
+        ax.step(
+            x,
+            y,
+            where="post",
+            color=_color(st.controller),
+            label=f"{st.controller} ({100 * st.failure_rate:.1f} % fail)",
+        )
+    ax.axvline(1.0, color=COLORS["optimum"], lw=0.8, ls="--", label="optimum")
+    ax.set_xscale("log")
+    ax.set_xlabel("adjusting time / optimum of the same step (log)")
+    ax.set_ylabel("fraction of runs")
+    ax.set_ylim(0.0, 1.0)
+    ax.legend(loc="lower right")
+    fig.suptitle(
+        f"Monte-Carlo: {len(mc.runs) // max(len(mc.stats), 1):,} draws per controller "
+        "(b~, T~ +-30 %, step 5-90 deg)",
+        fontsize=10,
+    )
+    return fig
+
+
+def fig_montecarlo_model_error(mc):
+    """The ratio to the optimum against the controller's model error, one panel per scale
+    (b~ / b0 and T~ / T0), every controller; failed runs at the top as crosses."""
+    fig, (ax_b, ax_t) = _grid(2, "Monte-Carlo: adjusting time / optimum against the model error")
+    top = max((r.ratio for r in mc.runs if r.ratio is not None), default=1.0) * 1.2
+    for ax, name, text in ((ax_b, "b_scale", "b~ / b0"), (ax_t, "T_scale", "T~ / T0")):
+        for st in mc.stats:
+            runs = [r for r in mc.runs if r.controller == st.controller]
+            ok = [r for r in runs if r.ratio is not None]
+            bad = [r for r in runs if r.ratio is None]
+            ax.scatter(
+                [getattr(r, name) for r in ok],
+                [r.ratio for r in ok],
+                s=2,
+                color=_color(st.controller),
+                label=st.controller,
+                alpha=0.5,
+            )
+            if bad:
+                ax.scatter(
+                    [getattr(r, name) for r in bad],
+                    [top] * len(bad),
+                    s=8,
+                    marker="x",
+                    color=_color(st.controller),
+                )
+        ax.axhline(1.0, color=COLORS["optimum"], lw=0.8, ls="--")
+        ax.set_yscale("log")
+        ax.set_xlabel(f"{text} (controller's model over the nominal plant)")
+        ax.set_ylabel("adjusting time / optimum (log)")
+    _label(ax_b, 0, "against b~ / b0")
+    _label(ax_t, 1, "against T~ / T0 (crosses at the top: no ratio)")
+    ax_b.legend(loc="upper left", markerscale=4)
+    return fig
