@@ -16,7 +16,7 @@ from __future__ import annotations
 import pytest
 from sptoc.verify.adjusting import adjusting
 from sptoc.verify.gap import Case
-from sptoc.verify.gapmap import SETTINGS, gap_map, map_cell
+from sptoc.verify.gapmap import SETTINGS, gap_map, map_cell, solve_cell
 from sptoc.verify.optimum import model_from_scenario
 from sptoc.verify.phases import Settings
 
@@ -127,3 +127,11 @@ def test_reproduce_reads_only_a_wl3_map_folder(nomoto_map, tmp_path):
     (tmp_path / "map.json").write_text("{}")
     with pytest.raises(InputError, match="map.json is not a gap map"):
         read_map(tmp_path)
+
+
+def test_a_large_nomoto_step_has_its_closed_form():
+    # 150 deg at 2 V: the yaw rate reaches K delta_max to rounding before the reversal, the
+    # closed form's root sits at its bracket's end; the certificate's closed-form check holds
+    record, opt = solve_cell(Case("nomoto", 2.0, 150.0))
+    assert record.certified and "closed_form_tf" in opt.certificate
+    assert opt.certificate["closed_form_tf"].ok

@@ -56,13 +56,13 @@ def adjusting(model: HeadingModel) -> tuple[list[float], float]:
     )
     # (A): the rest-to-rest manoeuvre to target c reverses at psi_e = c + psi_s(s - c) = b
     c_lo = b - switching_curve(FLOAT, kd, K, T, dm)  # there the reversal is below b: r_s < K dm
-    c = brentq(
-        lambda c: c + toc_switch_state(FLOAT, s - c, 0.0, K, T, dm)[0] - b,
-        c_lo,
-        b,
-        xtol=1e-15,
-        rtol=1e-15,
-    )
+
+    def miss(c):
+        return c + toc_switch_state(FLOAT, s - c, 0.0, K, T, dm)[0] - b
+
+    # on a large step the yaw rate reaches K dm to rounding before the reversal (150 deg at 2 V):
+    # then miss(c_lo) is zero up to rounding, and c_lo is the root
+    c = c_lo if miss(c_lo) >= 0.0 else brentq(miss, c_lo, b, xtol=1e-15, rtol=1e-15)
     if toc_switch_state(FLOAT, s - c, 0.0, K, T, dm)[1] <= r_star:
         return [], float(toc_times(FLOAT, s - c, K, T, dm)[0])
     # (B)
