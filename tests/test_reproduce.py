@@ -59,7 +59,14 @@ def private_tmp(tmp_path_factory):
 def repro(tmp_path_factory, private_tmp):
     out = tmp_path_factory.mktemp("reproduction")
     rep = reproduce(
-        out, optimum=True, jobs=2, path="fast", quiet=True, sensitivity=False, real_rudder=False
+        out,
+        optimum=True,
+        jobs=2,
+        path="fast",
+        quiet=True,
+        sensitivity=False,
+        real_rudder=False,
+        beyond_paper=False,
     )
     return out, rep
 

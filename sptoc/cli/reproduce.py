@@ -60,6 +60,12 @@ def add_arguments(p):
         help="show the full gap map of DIR/map.json ('sptoc verify --map --out DIR') instead of "
         "the coarse one solved in the run",
     )
+    p.add_argument(
+        "--no-beyond",
+        action="store_true",
+        help="skip the section beyond the paper on the map (SYTOC beside SPTOC on the targets, "
+        "the model-error corners, the NMPC peer's cells: about a minute)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
 
 
@@ -90,6 +96,7 @@ def run(args) -> int:
             quiet=args.quiet,
             sensitivity=not args.no_sensitivity,
             gap_map=None if args.map is None else Path(args.map),
+            beyond_paper=not args.no_beyond,
         )
     if args.readme is not None:
         text = args.readme.path.read_text(encoding="utf-8")

@@ -14,6 +14,7 @@ from sptoc.paper import paper
 from sptoc.reproduction.records import (
     Alternative,
     Assumption,
+    BeyondPaper,
     DrawnFigure,
     Gains,
     GapMapSection,
@@ -216,6 +217,7 @@ def collect(
     figures: list[DrawnFigure],
     real_rudder: RealRudder | None = None,
     gap_map: GapMapSection | None = None,
+    beyond_paper: BeyondPaper | None = None,
 ) -> Report:
     """Every number of the report.
 
@@ -247,4 +249,5 @@ def collect(
         figure_panels={f.stem: f.description for f in figures},
         real_rudder=real_rudder,
         gap_map=gap_map,
+        beyond_paper=beyond_paper,
     )

@@ -8,13 +8,21 @@ cannot disagree.
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 from sptoc.reproduction.gapmap import markdown as gapmap_markdown
-from sptoc.reproduction.records import ParameterTables, RealRudder, Report, Table8Row, to_json
+from sptoc.reproduction.records import (
+    BeyondPaper,
+    ParameterTables,
+    RealRudder,
+    Report,
+    Table8Row,
+    to_json,
+)
 
 #: How the report names the controllers of Table 8.
-TITLES = {"mc-adrc": "MC-ADRC", "sptoc": "SPTOC"}
+TITLES = {"mc-adrc": "MC-ADRC", "sptoc": "SPTOC", "sytoc": "SYTOC", "nmpc": "NMPC"}
 
 
 def _first_sentence(text: str, limit: int = 240) -> str:
@@ -165,6 +173,86 @@ def real_rudder_markdown(rr: RealRudder) -> list[str]:
     return out
 
 
+def _cell(volt, step) -> str:
+    return "n/a" if volt is None else f"{step:g} deg, {volt:g} V"
+
+
+def beyond_markdown(bp: BeyondPaper, rr: RealRudder | None) -> list[str]:
+    """The section beyond the paper: the map's summary per controller, the model-error corners,
+    the NMPC's cells beside SYTOC, the rate-limit and noise rows of SPTOC and SYTOC."""
+    steps = ", ".join(f"{s:g}" for s in bp.steps_deg)
+    out = [
+        "## Beyond the paper: SYTOC beside SPTOC, and the NMPC peer",
+        "",
+        f"{bp.plant}; on {bp.map_source} (steps {steps} deg at "
+        f"{', '.join(f'{v:g}' for v in bp.volts)} V, the section above): the targets of SYTOC, "
+        "ratio = the 2 % adjusting time over the cell's certified minimum.",
+        "",
+        "| controller | ratio, every cell | ratio, 5-150 deg | worst cell (5-150 deg) | "
+        "largest overshoot (deg) | rudder reversals in the band (all cells) | cells without "
+        "a ratio |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for m in bp.maps:
+        out.append(
+            f"| {TITLES.get(m.controller, m.controller)} | {_f(m.ratio_min, 4)} - "
+            f"{_f(m.ratio_max, 4)} | {_f(m.target_ratio_min, 4)} - {_f(m.target_ratio_max, 4)} | "
+            f"{_cell(m.worst_volt, m.worst_step_deg)} | {_f(m.overshoot_max_deg, 3)} | "
+            f"{m.reversals_in_band} | {m.cells_without_ratio} |"
+        )
+    corners = list(dict.fromkeys((c.b_scale, c.T_scale) for c in bp.corners))
+    out += [
+        "",
+        "Model error: b~ = b_scale b0 and T~ = T_scale T0 in the controller (the four corners of "
+        "+-30 %), at the Table 8 cases; t_a / optimum, overshoot (deg).",
+        "",
+        "| controller | volt | "
+        + " | ".join(f"b x {b:g}, T x {t:g}" for b, t in corners)
+        + " | worst |",
+        "|---|---" + "|---" * (len(corners) + 1) + "|",
+    ]
+    rows = {(c.controller, c.volt, c.b_scale, c.T_scale): c for c in bp.corners}
+    for ctrl in dict.fromkeys(c.controller for c in bp.corners):
+        for volt in dict.fromkeys(c.volt for c in bp.corners):
+            cs = [rows[(ctrl, volt, b, t)] for b, t in corners]
+            ratios = [c.ratio for c in cs if c.ratio is not None]
+            worst = (
+                f"{_f(max(ratios), 4) if ratios else 'n/a'}, {max(c.overshoot_deg for c in cs):.3f}"
+            )
+            out.append(
+                f"| {TITLES.get(ctrl, ctrl)} | {volt:g} V | "
+                + " | ".join(f"{_f(c.ratio, 4)}, {c.overshoot_deg:.3f}" for c in cs)
+                + f" | {worst} |"
+            )
+    out += [
+        "",
+        "The NMPC peer (`--controller nmpc`, reference path): the minimum adjusting-time OCP on "
+        "(3) re-solved online, warm-started; wall seconds of IPOPT on this machine.",
+        "",
+        "| cell | NMPC / optimum | SYTOC / optimum | NMPC overshoot (deg) | solves | first solve "
+        "(s) | mean, max re-solve (s) | solving per control sample (ms; the sample is "
+        f"{bp.nmpc[0].sample_ms:g} ms) |"
+        if bp.nmpc
+        else "",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for n, sy in zip(bp.nmpc, bp.nmpc_sytoc_ratio, strict=True):
+        out.append(
+            f"| {_cell(n.volt, n.step_deg)} | {_f(n.ratio, 4)} | {_f(sy, 4)} | "
+            f"{n.overshoot_deg:.3f} | {n.solves} | {_f(n.first_solve_s, 2)} | "
+            f"{_f(n.mean_solve_s, 3)}, {_f(n.max_solve_s, 2)} | {n.solve_ms_per_sample:.2f} |"
+        )
+    if rr is not None:
+        pair = replace(rr, table=[r for r in rr.table if r.controller in ("sptoc", "sytoc")])
+        out += [
+            "",
+            "A real rudder (the section above), SPTOC beside SYTOC:",
+            "",
+            degradation_markdown(pair),
+        ]
+    return out + [""]
+
+
 def render(rep: Report) -> str:
     toc = rep.toc_nomoto
     p = toc.paper
@@ -267,6 +355,8 @@ def render(rep: Report) -> str:
         out += real_rudder_markdown(rep.real_rudder)
     if rep.gap_map is not None:
         out += gapmap_markdown(rep.gap_map)
+    if rep.beyond_paper is not None:
+        out += beyond_markdown(rep.beyond_paper, rep.real_rudder)
     out += ["## Figures", ""] + [f"- [{f}]({f})" for f in rep.figures if f.endswith(".png")]
     return "\n".join(out).rstrip() + "\n"
 

@@ -381,6 +381,76 @@ class GapMapSection:
     wall_s: float
 
 
+# --- beyond the paper: SYTOC beside SPTOC on the targets, the NMPC peer -------------------
+
+
+@dataclass(frozen=True)
+class ControllerMap:
+    """One controller on the gap map against the targets: its ratio range (every cell, and the
+    steps 5-150 deg), the worst cell of those, the largest overshoot, the rudder reversals
+    inside the band (summed over the cells), the cells without a ratio."""
+
+    controller: str
+    ratio_min: float | None
+    ratio_max: float | None
+    target_ratio_min: float | None
+    target_ratio_max: float | None
+    worst_volt: float | None
+    worst_step_deg: float | None
+    overshoot_max_deg: float
+    reversals_in_band: int
+    cells_without_ratio: int
+
+
+@dataclass(frozen=True)
+class CornerRow:
+    """A controller at a Table 8 case with the model error b~ = b_scale b0, T~ = T_scale T0."""
+
+    controller: str
+    volt: float
+    b_scale: float
+    T_scale: float
+    adjusting_time_s: float | None
+    optimal_s: float | None
+    ratio: float | None
+    overshoot_deg: float
+
+
+@dataclass(frozen=True)
+class NmpcRow:
+    """The NMPC peer on one cell: its ratio to the cell's certified optimum, its solves (wall
+    seconds: the first, at the setpoint change, then the warm re-solves) and the solving time
+    per control sample of the manoeuvre (from the step to its adjusting time)."""
+
+    volt: float
+    step_deg: float
+    adjusting_time_s: float | None
+    optimal_s: float | None
+    ratio: float | None
+    overshoot_deg: float
+    solves: int
+    first_solve_s: float | None
+    mean_solve_s: float | None
+    max_solve_s: float | None
+    solve_ms_per_sample: float
+    sample_ms: float
+
+
+@dataclass(frozen=True)
+class BeyondPaper:
+    """The section "beyond the paper": SPTOC's and SYTOC's summaries on the gap map (its
+    ``map_source``), the model-error corners, the NMPC's cells with SYTOC's ratio beside."""
+
+    plant: str
+    map_source: str
+    steps_deg: list[float]
+    volts: list[float]
+    maps: list[ControllerMap]
+    corners: list[CornerRow]
+    nmpc: list[NmpcRow]
+    nmpc_sytoc_ratio: list[float | None]
+
+
 @dataclass(frozen=True)
 class Report:
     """Every number of the reproduction (``results.json`` is :func:`to_json` of it).
@@ -406,3 +476,4 @@ class Report:
     real_rudder: RealRudder | None = field(default=None, metadata=OMIT_NONE)
     #: the certified gap map's section (:mod:`sptoc.reproduction.gapmap`), None without one
     gap_map: GapMapSection | None = field(default=None, metadata=OMIT_NONE)
+    beyond_paper: BeyondPaper | None = field(default=None, metadata=OMIT_NONE)

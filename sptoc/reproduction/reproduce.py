@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 from sptoc import readings as RD
-from sptoc.reproduction import figures, markdown, rudder
+from sptoc.reproduction import beyond, figures, markdown, rudder
 from sptoc.reproduction.claims import claims
 from sptoc.reproduction.collect import collect
 from sptoc.reproduction.records import Report
@@ -50,12 +50,15 @@ def reproduce(
     sensitivity: bool = True,
     real_rudder: bool = True,
     gap_map: Path | None = None,
+    beyond_paper: bool = True,
 ) -> Report:
     """Run everything and write the figures, report.md and results.json into ``out_dir``;
     ``optimum``: solve the optimal-control problems (``sptoc.verify``), ``sensitivity``: re-run
     Table 8 under every alternative of the register, ``real_rudder``: the section on a real
     rudder (:mod:`.rudder`); ``gap_map``: the folder of a full gap map (``sptoc verify --map``)
-    to show instead of the coarse one solved with the optima."""
+    to show instead of the coarse one solved with the optima; ``beyond_paper``: the section
+    beyond the paper on that map (:mod:`.beyond`: SYTOC beside SPTOC on the targets, the
+    model-error corners, the NMPC peer)."""
     from sptoc.derivations import build
     from sptoc.nomoto import nomoto_params
     from sptoc.vehicle import load_vehicle
@@ -70,7 +73,9 @@ def reproduce(
     n_sens = 6 * (len(alt_readings) + len(alt_vehicles))
     n_rudder = rudder.work(optimum) if real_rudder else 0
     with_map = optimum or gap_map is not None
-    prog = Progress(len(runs) + n_sens + n_optima + n_rudder + 2 + with_map, quiet=quiet)
+    beyond_paper = beyond_paper and with_map
+    n_beyond = beyond.work() if beyond_paper else 0
+    prog = Progress(len(runs) + n_sens + n_optima + n_rudder + 2 + with_map + n_beyond, quiet=quiet)
 
     results = run_many(runs, jobs, path, prog)
     opt = None
@@ -100,6 +105,7 @@ def reproduce(
             m, source = G.read_map(gap_map), "the full map given with --map"
         map_section = G.section(m, source, out_dir)
         prog("gap map")
+    past = beyond.beyond_paper(m, source, prog) if beyond_paper else None
     rep = collect(
         results=results,
         optima=opt,
@@ -112,6 +118,7 @@ def reproduce(
         figures=drawn,
         real_rudder=real,
         gap_map=map_section,
+        beyond_paper=past,
     )
     markdown.write(rep, out_dir)
     prog("report.md and results.json")
