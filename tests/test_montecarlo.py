@@ -148,3 +148,46 @@ def test_stats_are_those_of_the_rows_and_a_report_again_solves_nothing(reduced):
         assert st.ratio.worst == max(ratios)
         assert st.overshoot_deg.worst == max(r["overshoot_deg"] for r in mine)
         assert st.failures == sum(r["failure"] in (NEVER_SETTLES, OVERSHOOTS) for r in mine)
+
+
+def test_reproduce_shows_the_study_of_a_folder(reduced, tmp_path):
+    """reproduce --montecarlo DIR: the study read back is the one written (as_json round trip),
+    its summary and table are its statistics, its figures drawn again; nothing is solved."""
+    from sptoc.verify.montecarlo import MonteCarlo
+
+    from sptoc.reproduction.markdown import montecarlo_markdown
+    from sptoc.reproduction.montecarlo import read_study, summary
+
+    tmp, _ = reduced
+    doc = json.loads((tmp / "out" / "montecarlo.json").read_text())
+    assert json.loads(json.dumps(MonteCarlo.from_json(doc).as_json())) == doc
+    s = summary(tmp_path, tmp / "out")
+    assert s.draws == 10 and s.seed == 4 and s.optima == len(doc["optima"])
+    assert [st.controller for st in s.stats] == ["mc-adrc", "sptoc"]
+    assert s.stats == list(read_study(tmp / "out").stats) and s.failures == []
+    assert sorted(s.figures) == sorted(
+        f"{stem}.{ext}"
+        for stem in ("montecarlo_cdf", "montecarlo_model_error")
+        for ext in ("png", "svg")
+    )
+    text = "\n".join(montecarlo_markdown(s))
+    sptoc = next(st for st in s.stats if st.controller == "sptoc")
+    assert f"| SPTOC | 10 | {sptoc.failures} (" in text
+    assert f"{sptoc.ratio.median:.3f}, {sptoc.ratio.p95:.3f}, {sptoc.ratio.worst:.3f}" in text
+
+
+@pytest.mark.parametrize(
+    "make,message",
+    [
+        (lambda d: None, "no montecarlo.json there"),
+        (lambda d: (d / "montecarlo.json").write_text("{}"), "not a Monte-Carlo study"),
+    ],
+    ids=["missing", "not-a-study"],
+)
+def test_reproduce_refuses_a_bad_study_folder_before_the_run(tmp_path, make, message, capsys):
+    from sptoc.cli import main
+
+    make(tmp_path)
+    assert main(["reproduce", "--out", str(tmp_path / "o"), "--montecarlo", str(tmp_path)]) == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()

@@ -194,6 +194,22 @@ class MonteCarlo:
     def ok(self) -> bool:
         return not self.failures
 
+    @classmethod
+    def from_json(cls, doc: dict) -> MonteCarlo:
+        """The study :meth:`as_json` wrote (``DIR/montecarlo.json``)."""
+        summaries = ("ratio", "overshoot_deg", "disturbance_peak_deg")
+        return cls(
+            doc["spec"],
+            tuple(Run(**r) for r in doc["runs"]),
+            tuple(StepOptimum.from_json(o) for o in doc["optima"]),
+            tuple(Stats(**{**s, **{k: Summary(**s[k]) for k in summaries}}) for s in doc["stats"]),
+            tuple(doc["failures"]),
+            doc["ratio_tolerance"],
+            doc["sweep_s"],
+            doc["optima_s"],
+            doc["workers"],
+        )
+
     def as_json(self) -> dict:
         return {
             "spec": self.spec,

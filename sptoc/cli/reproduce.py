@@ -61,6 +61,12 @@ def add_arguments(p):
         "the coarse one solved in the run",
     )
     p.add_argument(
+        "--montecarlo",
+        metavar="DIR",
+        help="show the full Monte-Carlo study of DIR/montecarlo.json ('sptoc sweep --spec "
+        "montecarlo --report --out DIR') instead of the reduced one solved in the run",
+    )
+    p.add_argument(
         "--no-beyond",
         action="store_true",
         help="skip the section beyond the paper on the map (SYTOC beside SPTOC on the targets, "
@@ -86,6 +92,15 @@ def run(args) -> int:
         from sptoc.reproduction.gapmap import read_map
 
         read_map(args.map)
+    if args.montecarlo is not None:
+        from sptoc.reproduction.montecarlo import read_study
+
+        if args.no_beyond or (args.no_optimum and args.map is None):
+            raise InputError(
+                "--montecarlo with --no-beyond or --no-optimum: the study is shown in the "
+                "section beyond the paper, on the gap map; drop those (or --montecarlo)"
+            )
+        read_study(args.montecarlo)
     out = args.out
     with outputs.staged_dir(out) as staging:
         rep = reproduce(
@@ -97,6 +112,7 @@ def run(args) -> int:
             sensitivity=not args.no_sensitivity,
             gap_map=None if args.map is None else Path(args.map),
             beyond_paper=not args.no_beyond,
+            montecarlo=None if args.montecarlo is None else Path(args.montecarlo),
         )
     if args.readme is not None:
         text = args.readme.path.read_text(encoding="utf-8")
@@ -105,7 +121,12 @@ def run(args) -> int:
         with outputs.atomic(readme.figure_path(args.readme.path)) as tmp:
             shutil.copyfile(out / readme.FIGURE, tmp)
     bad = [c.claim for c in rep.claims if not c.holds]
-    n_figures = len(rep.figures) + (0 if rep.real_rudder is None else len(rep.real_rudder.figures))
+    n_figures = (
+        len(rep.figures)
+        + (0 if rep.real_rudder is None else len(rep.real_rudder.figures))
+        + (0 if rep.gap_map is None else len(rep.gap_map.figures))
+        + (0 if rep.beyond_paper is None else len(rep.beyond_paper.montecarlo.figures))
+    )
     print(
         f"sptoc reproduce: wrote {out}/report.md, {out}/results.json and {n_figures} figure files",
         file=sys.stderr,

@@ -14,6 +14,7 @@ from pathlib import Path
 from sptoc.reproduction.gapmap import markdown as gapmap_markdown
 from sptoc.reproduction.records import (
     BeyondPaper,
+    MonteCarloSummary,
     ParameterTables,
     RealRudder,
     Report,
@@ -242,6 +243,8 @@ def beyond_markdown(bp: BeyondPaper, rr: RealRudder | None) -> list[str]:
             f"{n.overshoot_deg:.3f} | {n.solves} | {_f(n.first_solve_s, 2)} | "
             f"{_f(n.mean_solve_s, 3)}, {_f(n.max_solve_s, 2)} | {n.solve_ms_per_sample:.2f} |"
         )
+    if bp.montecarlo is not None:
+        out += montecarlo_markdown(bp.montecarlo)
     if rr is not None:
         pair = replace(rr, table=[r for r in rr.table if r.controller in ("sptoc", "sytoc")])
         out += [
@@ -251,6 +254,33 @@ def beyond_markdown(bp: BeyondPaper, rr: RealRudder | None) -> list[str]:
             degradation_markdown(pair),
         ]
     return out + [""]
+
+
+def montecarlo_markdown(mc: MonteCarloSummary) -> list[str]:
+    """The Monte-Carlo study: per controller its failures and the median, 95th percentile and
+    worst of its ratio to the optimum and of its overshoot; its figures."""
+    out = [
+        "",
+        f"Robustness by Monte-Carlo ({mc.source}; seed {mc.seed}): b~ and T~ each uniform in "
+        "+-30 %, the step on whole degrees 5-90, a random disturbance onset after the settling; "
+        "the same draws for every controller. Ratio = the 2 % adjusting time over the certified "
+        f"optimum of the run's own step on the nominal plant ({mc.optima} optima). A run fails "
+        "when it never settles before the disturbance or overshoots beyond the 2 % band.",
+        "",
+        "| controller | runs | failures | ratio: median, p95, worst | overshoot (deg): median, "
+        "p95, worst |",
+        "|---|---|---|---|---|",
+    ]
+    for s in mc.stats:
+        r, o = s.ratio, s.overshoot_deg
+        out.append(
+            f"| {TITLES.get(s.controller, s.controller)} | {s.runs} | {s.failures} "
+            f"({100 * s.failure_rate:.1f} %) | {_f(r.median, 3)}, {_f(r.p95, 3)}, "
+            f"{_f(r.worst, 3)} | {_f(o.median, 3)}, {_f(o.p95, 3)}, {_f(o.worst, 3)} |"
+        )
+    out += [f"- FAILED check: {f}" for f in mc.failures]
+    out += [""] + [f"- [{f}]({f})" for f in mc.figures if f.endswith(".png")]
+    return out
 
 
 def render(rep: Report) -> str:

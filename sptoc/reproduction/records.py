@@ -437,6 +437,22 @@ class NmpcRow:
 
 
 @dataclass(frozen=True)
+class MonteCarloSummary:
+    """The Monte-Carlo robustness study (:mod:`sptoc.verify.montecarlo`): where it comes from,
+    its draws per controller and seed, each controller's statistics (the ratio to the certified
+    optimum of the run's own step, the overshoot, the failures), its failed checks, its
+    figures."""
+
+    source: str
+    draws: int
+    seed: int
+    optima: int
+    stats: list  # sptoc.verify.montecarlo.Stats, one per controller
+    failures: list[str]
+    figures: list[str]
+
+
+@dataclass(frozen=True)
 class BeyondPaper:
     """The section "beyond the paper": SPTOC's and SYTOC's summaries on the gap map (its
     ``map_source``), the model-error corners, the NMPC's cells with SYTOC's ratio beside."""
@@ -449,6 +465,7 @@ class BeyondPaper:
     corners: list[CornerRow]
     nmpc: list[NmpcRow]
     nmpc_sytoc_ratio: list[float | None]
+    montecarlo: MonteCarloSummary | None = None
 
 
 @dataclass(frozen=True)

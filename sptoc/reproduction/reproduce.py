@@ -3,8 +3,9 @@
 One call runs every simulation the paper's figures and tables need (:mod:`.runs`), the optimum
 of each Table 8 case (:mod:`.optima`, on ``sptoc.verify``), Table 8 under every alternative of
 the assumptions register (:mod:`.variants`), a real rudder beyond the paper (:mod:`.rudder`:
-the degradation table over rudder rate limits and sensor noise, the claims under noise), and
-writes the figures, ``report.md`` and ``results.json``. Every number in the report comes from
+the degradation table over rudder rate limits and sensor noise, the claims under noise), the
+gap map and the section beyond the paper (:mod:`.gapmap`, :mod:`.beyond`, :mod:`.montecarlo`),
+and writes the figures, ``report.md`` and ``results.json``. Every number in the report comes from
 this run: nothing is pasted. The paper's own numbers (``sptoc/paper.toml``) are shown beside,
 never used to tune.
 """
@@ -13,6 +14,7 @@ from __future__ import annotations
 
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 from sptoc import readings as RD
@@ -51,6 +53,7 @@ def reproduce(
     real_rudder: bool = True,
     gap_map: Path | None = None,
     beyond_paper: bool = True,
+    montecarlo: Path | None = None,
 ) -> Report:
     """Run everything and write the figures, report.md and results.json into ``out_dir``;
     ``optimum``: solve the optimal-control problems (``sptoc.verify``), ``sensitivity``: re-run
@@ -58,7 +61,8 @@ def reproduce(
     rudder (:mod:`.rudder`); ``gap_map``: the folder of a full gap map (``sptoc verify --map``)
     to show instead of the coarse one solved with the optima; ``beyond_paper``: the section
     beyond the paper on that map (:mod:`.beyond`: SYTOC beside SPTOC on the targets, the
-    model-error corners, the NMPC peer)."""
+    model-error corners, the NMPC peer) and the Monte-Carlo study (:mod:`.montecarlo`: the
+    full study in the folder ``montecarlo``, or a reduced one solved in the run)."""
     from sptoc.derivations import build
     from sptoc.nomoto import nomoto_params
     from sptoc.vehicle import load_vehicle
@@ -74,7 +78,7 @@ def reproduce(
     n_rudder = rudder.work(optimum) if real_rudder else 0
     with_map = optimum or gap_map is not None
     beyond_paper = beyond_paper and with_map
-    n_beyond = beyond.work() if beyond_paper else 0
+    n_beyond = beyond.work() + 1 if beyond_paper else 0
     prog = Progress(len(runs) + n_sens + n_optima + n_rudder + 2 + with_map + n_beyond, quiet=quiet)
 
     results = run_many(runs, jobs, path, prog)
@@ -105,7 +109,12 @@ def reproduce(
             m, source = G.read_map(gap_map), "the full map given with --map"
         map_section = G.section(m, source, out_dir)
         prog("gap map")
-    past = beyond.beyond_paper(m, source, prog) if beyond_paper else None
+    past = None
+    if beyond_paper:
+        from sptoc.reproduction import montecarlo as MC
+
+        study = MC.summary(out_dir, montecarlo, jobs, prog)
+        past = replace(beyond.beyond_paper(m, source, prog), montecarlo=study)
     rep = collect(
         results=results,
         optima=opt,
