@@ -170,6 +170,33 @@ def test_jit_agrees_with_the_reference():
     assert_agree(fast, ref)
 
 
+@pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
+def test_a_new_process_loads_the_compiled_program_from_the_disk_cache(tmp_path, monkeypatch):
+    """The first build compiles and keeps the library; a process without it in memory (the
+    process cache emptied) loads it without running the compiler, and runs the same bits;
+    ``fresh`` compiles again; an empty SPTOC_CACHE_DIR keeps nothing."""
+    import subprocess
+
+    monkeypatch.setenv("SPTOC_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(fastpath, "_CACHE", {})
+    su = build(short("sptoc-3v"))
+    tr = fastpath.trace(su)
+    first = fastpath.rollout(tr, fastpath.compiled(tr), su.n + 1)
+    (kept,) = tmp_path.glob("sptoc_roll_*.so")
+    calls = []
+    real_run = subprocess.run
+    monkeypatch.setattr(subprocess, "run", lambda *a, **k: calls.append(a) or real_run(*a, **k))
+    monkeypatch.setattr(fastpath, "_CACHE", {})
+    again = fastpath.compiled(tr)
+    assert again.jit and calls == []
+    assert np.array_equal(fastpath.rollout(tr, again, su.n + 1), first)
+    assert fastpath.compiled(tr, fresh=True).jit and len(calls) == 1
+    monkeypatch.setenv("SPTOC_CACHE_DIR", "")
+    monkeypatch.setattr(fastpath, "_CACHE", {})
+    kept.unlink()
+    assert fastpath.compiled(tr).jit and list(tmp_path.iterdir()) == []
+
+
 def test_bench_cli_reports_both_paths(capsys):
     assert (
         main(
