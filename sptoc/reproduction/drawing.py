@@ -498,6 +498,15 @@ def _color(controller: str):
     return COLORS.get(controller)
 
 
+def _log_ratio_axis(axis, set_scale) -> None:
+    """A log axis of ratios near 1, its ticks as plain numbers (1.1, not 1.1 x 10^0)."""
+    from matplotlib.ticker import FormatStrFormatter
+
+    set_scale("log")
+    axis.set_major_formatter(FormatStrFormatter("%g"))
+    axis.set_minor_formatter(FormatStrFormatter("%g"))
+
+
 def fig_montecarlo_cdf(mc):
     """The Monte-Carlo study (:class:`sptoc.verify.montecarlo.MonteCarlo`): the empirical CDF
     of each controller's adjusting time over the optimum, on one axes (runs that settle; the
@@ -517,7 +526,7 @@ def fig_montecarlo_cdf(mc):
             label=f"{st.controller} ({100 * st.failure_rate:.1f} % fail)",
         )
     ax.axvline(1.0, color=COLORS["optimum"], lw=0.8, ls="--", label="optimum")
-    ax.set_xscale("log")
+    _log_ratio_axis(ax.xaxis, ax.set_xscale)
     ax.set_xlabel("adjusting time / optimum of the same step (log)")
     ax.set_ylabel("fraction of runs")
     ax.set_ylim(0.0, 1.0)
@@ -557,7 +566,7 @@ def fig_montecarlo_model_error(mc):
                     color=_color(st.controller),
                 )
         ax.axhline(1.0, color=COLORS["optimum"], lw=0.8, ls="--")
-        ax.set_yscale("log")
+        _log_ratio_axis(ax.yaxis, ax.set_yscale)
         ax.set_xlabel(f"{text} (controller's model over the nominal plant)")
         ax.set_ylabel("adjusting time / optimum (log)")
     _label(ax_b, 0, "against b~ / b0")

@@ -96,7 +96,7 @@ def summary(out_dir: Path, study: Path | None, jobs: int = 1, progress=None):
                 out_dir, REDUCED_DRAWS, controllers=REDUCED_CONTROLLERS, executor=ex
             )
         mc, figures = sec.record, sec.figures
-        source = f"a reduced study solved in this run ({REDUCED_DRAWS} draws per controller)"
+        source = f"a reduced study solved in this run, {REDUCED_DRAWS} draws per controller"
     if progress is not None:
         progress("Monte-Carlo study")
     draws = max(s.runs for s in mc.stats)
