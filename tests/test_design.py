@@ -181,7 +181,7 @@ def test_a_slow_vehicle_is_run_for_ten_of_its_slowest_time_constants(monkeypatch
 
 
 class _FakeOptimum:
-    tf, switch_times, elapsed_s, certificate = 7.0, [6.9], 0.0, {}
+    tf, switch_times, elapsed_s, certificate, failed_checks = 7.0, [6.9], 0.0, {}, ()
     refined = type("T", (), {"status": "Solve_Succeeded"})
 
 

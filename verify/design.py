@@ -88,7 +88,7 @@ class VehicleDesign:
 
     def as_json(self) -> dict:
         opt = self.optimum
-        bad = [] if opt is None else [k for k, c in opt.certificate.items() if not c.ok]
+        bad = [] if opt is None else list(opt.failed_checks)
         return {
             "vehicle": self.vehicle,
             "speed_m_s": self.speed_m_s,
@@ -178,11 +178,7 @@ def design(
                 "optimum, so the OCP or the simulation is wrong"
             )
     if optimum is not None:
-        failures += [
-            f"the optimum's certificate check {k} failed"
-            for k, c in optimum.certificate.items()
-            if not c.ok
-        ]
+        failures += [f"the optimum's certificate check {k} failed" for k in optimum.failed_checks]
     return VehicleDesign(
         veh.name, u, veh.u0, step_deg, case, nomoto, scaling, tuple(out), optimum, tuple(failures)
     )

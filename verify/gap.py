@@ -202,7 +202,7 @@ def gap(cases, controllers=CONTROLLERS, n: int = 100, progress=None) -> dict:
         case_rows, case_optima = run_case(case, controllers, n, progress)
         rows += case_rows
         for metric, opt in case_optima.items():
-            bad = [k for k, c in opt.certificate.items() if not c.ok]
+            bad = list(opt.failed_checks)
             optima.append(
                 {
                     "plant": case.plant,

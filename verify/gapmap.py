@@ -136,7 +136,7 @@ def solve_cell(
             warm_started=warm is not None,
         )
         return failed, None
-    bad = tuple(k for k, c in opt.certificate.items() if not c.ok)
+    bad = opt.failed_checks
     solves = {"direct": opt.direct, "refined": opt.refined, "certified": opt.certified}
     record = CellOptimum(
         **where,

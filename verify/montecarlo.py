@@ -107,7 +107,7 @@ def solve_step(key: Scenario) -> StepOptimum:
     except SolverFailed as exc:
         s = time.perf_counter() - start
         return StepOptimum(key.step_deg, None, False, exc.status, (), s, str(exc), change)
-    bad = tuple(k for k, c in opt.certificate.items() if not c.ok)
+    bad = opt.failed_checks
     reason = f"certificate check(s) {', '.join(bad)} failed" if bad else ""
     return StepOptimum(
         key.step_deg,

@@ -95,8 +95,13 @@ class Optimum:
         return switches(self.arcs) if self.model.rudder_rate is None else corners(self.arcs)
 
     @property
+    def failed_checks(self) -> tuple[str, ...]:
+        """The names of the certificate's checks that do not hold (empty: certified)."""
+        return tuple(k for k, c in self.certificate.items() if not c.ok)
+
+    @property
     def ok(self) -> bool:
-        return all(c.ok for c in self.certificate.values())
+        return not self.failed_checks
 
     def method(self) -> str:
         signs = " ".join(arc_label(a) for a in self.arcs)

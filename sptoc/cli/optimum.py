@@ -99,7 +99,7 @@ def run(args) -> int:
 
         outputs.write_with(args.plot, lambda path: plot_optimum(opt, scenario, path))
     write_json(out, args.json)
-    failed = [k for k, c in opt.certificate.items() if not c.ok]
+    failed = opt.failed_checks
     print(
         f"sptoc optimum: {model.plant} {args.metric} {out['step_deg']:g} deg: "
         f"t = {opt.tf:.6f} s, {len(opt.switch_times)} switch(es), {opt.refined.status}, "
