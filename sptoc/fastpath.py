@@ -49,6 +49,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import shutil
 import subprocess
 import tempfile
@@ -71,8 +72,36 @@ from sptoc.vehicle import Vehicle
 #: Samples per call of the compiled rollout (the last chunk of a run is cut to length). 1000
 #: measured a little faster than 10 000 (the chunk's arrays stay in cache) and builds faster.
 CHUNK = 1000
-#: Flags of the JIT compilation.
-CFLAGS = ("-O2", "-fPIC", "-shared")
+#: Flags of the JIT compilation. ``-fno-semantic-interposition`` lets the compiler inline the
+#: generated helpers (casadi_fmin, casadi_sq, casadi_sign, ...) into the sample instead of
+#: calling each through the library's PLT, ``-fno-math-errno`` lets it inline sqrt; neither
+#: changes a bit of the result (IEEE operations stay as written; no -ffast-math, no FMA).
+CFLAGS = ("-O2", "-fno-semantic-interposition", "-fno-math-errno", "-fPIC", "-shared")
+
+#: CasADi's min/max helpers call the C library's fmin/fmax, which the compiler cannot inline
+#: (their NaN rule is not that of one SSE instruction). The JIT replaces their bodies with the
+#: same functions written as comparisons, bit for bit those of the C library (glibc, as its VM
+#: calls them): the other argument when one is NaN, the second when the two compare equal
+#: (fmin(+0, -0) = -0). A direct call compiled by GCC may swap the arguments (it treats fmin as
+#: commutative), so the comparison is also the one form that does not depend on the compiler.
+EXACT_MINMAX = {
+    "fmin": "return (x < y || y != y) ? x : y;",
+    "fmax": "return (x > y || y != y) ? x : y;",
+}
+_HELPER = r"(casadi_real casadi_{name}\(casadi_real x, casadi_real y\) \{{)\n.*?\n\}}"
+
+
+def inline_minmax(source: str) -> str:
+    """``source`` (CasADi's generated C) with the bodies of casadi_fmin and casadi_fmax
+    replaced by :data:`EXACT_MINMAX`. A helper the generator wrote in another form is an
+    error (a CasADi version this was not checked with), not a silent slowdown."""
+    for name, body in EXACT_MINMAX.items():
+        if f"casadi_real casadi_{name}(" not in source:
+            continue
+        source, n = re.subn(_HELPER.format(name=name), rf"\1 {body} }}", source, flags=re.S)
+        if n != 1:
+            raise RuntimeError(f"casadi_{name} in an unexpected form in CasADi's generated C")
+    return source
 
 
 @dataclass(frozen=True)
@@ -292,6 +321,7 @@ def _compile(fn, workdir: Path, disk: bool = True):
     cg = ca.CodeGenerator(src.name, {"with_header": False})
     cg.add(fn)
     cg.generate(f"{workdir}/")
+    src.write_text(inline_minmax(src.read_text()))
     key = hashlib.sha256("\0".join([src.read_text(), cc, *CFLAGS]).encode()).hexdigest()
     cache = cache_dir() if disk else None
     kept = None if cache is None else cache / f"sptoc_roll_{key[:32]}.so"

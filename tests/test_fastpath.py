@@ -171,6 +171,57 @@ def test_jit_agrees_with_the_reference():
 
 
 @pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
+def test_the_inlined_min_and_max_are_the_c_librarys_bit_for_bit(tmp_path):
+    """The JIT's casadi_fmin/fmax (:data:`fastpath.EXACT_MINMAX`) against the C library's
+    fmin/fmax called through ctypes (the functions CasADi's helpers call, and its VM): equal
+    bits on every pair of signed zeros, infinities, NaN and ordinary numbers."""
+    import ctypes
+    import ctypes.util
+
+    import casadi as ca
+
+    libm = ctypes.CDLL(ctypes.util.find_library("m"))
+    for name in ("fmin", "fmax"):
+        getattr(libm, name).restype = ctypes.c_double
+        getattr(libm, name).argtypes = [ctypes.c_double, ctypes.c_double]
+    x, y = ca.SX.sym("x"), ca.SX.sym("y")
+    fn = ca.Function("minmax", [x, y], [ca.fmin(x, y), ca.fmax(x, y)])
+    cg = ca.CodeGenerator("m.c", {"with_header": False})
+    cg.add(fn)
+    source = fastpath.inline_minmax(cg.dump())
+    assert all(body in source for body in fastpath.EXACT_MINMAX.values())
+    jit = fastpath._compile(fn, tmp_path, disk=False)
+    values = [0.0, -0.0, 1.5, -2.0, math.inf, -math.inf, math.nan, 5e-324]
+    for a in values:
+        for b in values:
+            got = [float(v) for v in jit(a, b)]
+            want = [libm.fmin(a, b), libm.fmax(a, b)]
+            assert [v.hex() for v in got] == [v.hex() for v in want], (a, b)
+
+
+@pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
+def test_the_jit_runs_the_vms_bits_with_servo_and_sensors():
+    """The compiled C and the CasADi VM run the same program: bit-equal logs, on a run whose
+    noise flips the controller's and the servo's branches and min/max every few samples."""
+    sc = short("sptoc-3v").with_(
+        rudder_rate_max_deg_s=30.0,
+        servo_lag_s=0.05,
+        heading_noise_deg=0.1,
+        rate_noise_deg_s=0.1,
+        quantisation_deg=0.01,
+        delay_samples=3,
+    )
+    su = build(sc)
+    tr = fastpath.trace(su)
+    jit, vm = fastpath.compiled(tr, jit=True), fastpath.compiled(tr, jit=False)
+    assert jit.jit
+    assert (
+        fastpath.rollout(tr, jit, su.n + 1).tobytes()
+        == fastpath.rollout(tr, vm, su.n + 1).tobytes()
+    )
+
+
+@pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
 def test_a_new_process_loads_the_compiled_program_from_the_disk_cache(tmp_path, monkeypatch):
     """The first build compiles and keeps the library; a process without it in memory (the
     process cache emptied) loads it without running the compiler, and runs the same bits;
