@@ -57,6 +57,7 @@ import time
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
+from string import Template
 
 import numpy as np
 
@@ -122,9 +123,11 @@ class Compiled:
 
     hoist: object  # casadi.Function p -> q, the parameter-only parts of the sample
     sample: object  # casadi.Function (z, q) -> (z_next, log), SX: the sample rolled out
-    roll: object  # casadi.Function (z0, q over CHUNK samples) -> (Z, LOG)
+    #: the JIT's :class:`Loop` (compiled C), or for the CasADi VM the sample's mapaccum,
+    #: (z0, q over CHUNK samples) -> (Z, LOG)
+    roll: object
     jit: bool  # compiled C (True) or the CasADi VM (False)
-    build_s: float  # time to build it (hoisting, mapaccum and the C compilation)
+    build_s: float  # time to build it (hoisting, the C compilation or mapaccum)
 
 
 _CACHE: dict[tuple[str, bool], Compiled] = {}
@@ -309,24 +312,19 @@ def cache_dir() -> Path | None:
     return Path(base) / "sptoc"
 
 
-def _compile(fn, workdir: Path, disk: bool = True):
-    """``fn`` generated as C, compiled with the system compiler and loaded (casadi.external);
-    with ``disk``, from the disk cache when an earlier process compiled the same source."""
-    import casadi as ca
-
+def _library(source: str, workdir: Path, disk: bool = True) -> Path:
+    """``source`` (C) compiled with the system compiler into a shared library; with ``disk``,
+    taken from the disk cache when an earlier process compiled the same source."""
     cc = compiler()
     if cc is None:
         raise RuntimeError("no C compiler (cc or gcc) on PATH")
     src, lib = workdir / "sptoc_roll.c", workdir / "sptoc_roll.so"
-    cg = ca.CodeGenerator(src.name, {"with_header": False})
-    cg.add(fn)
-    cg.generate(f"{workdir}/")
-    src.write_text(inline_minmax(src.read_text()))
-    key = hashlib.sha256("\0".join([src.read_text(), cc, *CFLAGS]).encode()).hexdigest()
+    src.write_text(source)
+    key = hashlib.sha256("\0".join([source, cc, *CFLAGS]).encode()).hexdigest()
     cache = cache_dir() if disk else None
     kept = None if cache is None else cache / f"sptoc_roll_{key[:32]}.so"
     if kept is not None and kept.is_file():
-        return ca.external(fn.name(), str(kept))
+        return kept
     proc = subprocess.run([cc, *CFLAGS, str(src), "-o", str(lib)], capture_output=True, text=True)
     if proc.returncode != 0:
         raise RuntimeError(f"{cc} failed: {proc.stderr.strip()[:400]}")
@@ -339,7 +337,106 @@ def _compile(fn, workdir: Path, disk: bool = True):
             lib = kept
         except OSError:  # a cache that cannot be written: the temporary build serves this run
             pass
-    return ca.external(fn.name(), str(lib))
+    return lib
+
+
+def _source(fn) -> str:
+    """CasADi's generated C of ``fn``, its min/max helpers inlined (:func:`inline_minmax`)."""
+    import casadi as ca
+
+    cg = ca.CodeGenerator("sptoc_roll.c", {"with_header": False})
+    cg.add(fn)
+    return inline_minmax(cg.dump())
+
+
+def _compile(fn, workdir: Path, disk: bool = True):
+    """``fn`` generated as C, compiled with the system compiler and loaded (casadi.external);
+    with ``disk``, from the disk cache when an earlier process compiled the same source."""
+    import casadi as ca
+
+    return ca.external(fn.name(), str(_library(_source(fn), workdir, disk)))
+
+
+#: The JIT's rollout: ``n`` samples of the generated sample function, called from C (no
+#: mapaccum). Its state alternates between two buffers, its parameters q are passed once (not
+#: repeated per sample), the noise and the log are read and written in place: the log row by
+#: row, ``stride`` apart (the (rows, n + 1) array of the run). ``z`` is the state at the first
+#: sample on entry and after the last on return; the samples done are returned (fewer than
+#: ``n`` only when the sample function failed, which an SX function does not).
+LOOP = Template("""
+CASADI_SYMBOL_EXPORT long long sptoc_rollout(const casadi_real* q, const casadi_real* w,
+    casadi_real* z, casadi_real* logs, long long stride, long long n) {
+  casadi_real buf[2][${nz}], out[${nlog}];
+  const casadi_real* arg[${sz_arg}];
+  casadi_real* res[${sz_res}];
+  casadi_int iw[${sz_iw} + 1];
+  casadi_real work[${sz_w} + 1];
+  long long k;
+  casadi_int i;
+  for (i = 0; i < ${nz}; ++i) buf[0][i] = z[i];
+  arg[1] = q;
+  res[1] = out;
+  for (k = 0; k < n; ++k) {
+    arg[0] = buf[k & 1];
+    ${noise}
+    res[0] = buf[(k + 1) & 1];
+    if (${name}(arg, res, iw, work, 0)) break;
+    for (i = 0; i < ${nlog}; ++i) logs[i * stride + k] = out[i];
+  }
+  for (i = 0; i < ${nz}; ++i) z[i] = buf[k & 1][i];
+  return k;
+}
+""")
+#: CasADi's sample reads each input through ``arg[i] ? arg[i][j] : 0`` and writes each output
+#: through ``if (res[i]!=0)``: tests for a null argument, which :data:`LOOP` never passes.
+_NULL_READ = re.compile(r"arg\[(\d+)\]\? arg\[\1\]\[(\d+)\] : 0")
+_NULL_WRITE = re.compile(r"if \(res\[(\d+)\]!=0\) res\[\1\]\[")
+
+
+def without_null_tests(source: str) -> tuple[str, int]:
+    """``source`` with the sample's tests for null inputs and outputs dropped (it is called by
+    :data:`LOOP` only, with every pointer set), and how many were dropped."""
+    source, reads = _NULL_READ.subn(r"arg[\1][\2]", source)
+    source, writes = _NULL_WRITE.subn(r"res[\1][", source)
+    return source, reads + writes
+
+
+def loop_source(sample) -> str:
+    """The C of the JIT: ``sample`` ((z, q[, w]) -> (z_next, log), SX) as CasADi generates
+    it, min/max inlined, null tests dropped, and :data:`LOOP` calling it."""
+    source, _ = without_null_tests(_source(sample))
+    noisy = sample.n_in() == 3
+    return source + LOOP.substitute(
+        name=sample.name(),
+        nz=sample.nnz_in(0),
+        nlog=sample.nnz_out(1),
+        sz_arg=sample.sz_arg(),
+        sz_res=sample.sz_res(),
+        sz_iw=sample.sz_iw(),
+        sz_w=sample.sz_w(),
+        noise=f"arg[2] = w + {sample.nnz_in(2)} * k;" if noisy else "",
+    )
+
+
+@dataclass(frozen=True)
+class Loop:
+    """The compiled :data:`LOOP` of one sample program, loaded with ctypes."""
+
+    lib: object  # ctypes.CDLL (kept: the library stays loaded while the function is used)
+    fn: object  # its sptoc_rollout
+    states: int  # z's size
+    rows: int  # the log's rows
+
+    @classmethod
+    def load(cls, path: Path, sample) -> Loop:
+        """The library at ``path``, compiled from :func:`loop_source` of ``sample``."""
+        import ctypes
+
+        lib = ctypes.CDLL(str(path))
+        fn = lib.sptoc_rollout
+        fn.restype = ctypes.c_longlong
+        fn.argtypes = [ctypes.c_void_p] * 4 + [ctypes.c_longlong] * 2
+        return cls(lib, fn, sample.nnz_in(0), sample.nnz_out(1))
 
 
 def compiled(tr: Traced, jit: bool = True, fresh: bool = False) -> Compiled:
@@ -362,26 +459,31 @@ def compiled(tr: Traced, jit: bool = True, fresh: bool = False) -> Compiled:
     q = ca.vertcat(*qs)
     hoist = ca.Function("sptoc_hoist", [p], [ca.vertcat(*q_of_p)])
     sample_q = ca.Function("sptoc_sample_q", [z, q, *w], [z1, log])
-    roll = sample_q.mapaccum("sptoc_roll", CHUNK, [0], [0])
-    used_jit = False
+    roll = None
     if jit:
         try:
             with tempfile.TemporaryDirectory(prefix="sptoc-jit-") as tmp:
-                roll = _compile(roll, Path(tmp), disk=not fresh)
-            used_jit = True
+                lib = _library(loop_source(sample_q), Path(tmp), disk=not fresh)
+                roll = Loop.load(lib, sample_q)
         except (OSError, RuntimeError) as exc:
             message = f"sptoc fast path: JIT compilation failed ({exc}); running the CasADi VM"
             if message not in _WARNED:  # one warning per process, not one per program
                 _WARNED.add(message)
                 warnings.warn(message, RuntimeWarning, stacklevel=2)
+    used_jit = roll is not None
+    if roll is None:
+        roll = sample_q.mapaccum("sptoc_roll", CHUNK, [0], [0])
     out = Compiled(hoist, sample_q, roll, used_jit, time.perf_counter() - start)
     _CACHE[(tr.key, jit)] = out
     return out
 
 
 def rollout(tr: Traced, fn: Compiled, n1: int, progress=None) -> np.ndarray:
-    """The log of samples 0..n1-1, shape (n1, rows): the chunk called until n1 are done."""
+    """The log of samples 0..n1-1, shape (n1, rows): the compiled loop or the VM's chunk
+    called CHUNK samples at a time (with ``progress``; the JIT without it: in one call)."""
     q = np.asarray(fn.hoist(tr.p), dtype=float).ravel()
+    if fn.jit:
+        return _roll_jit(tr, fn.roll, q, n1, progress)
     qb = np.ascontiguousarray(np.broadcast_to(q, (CHUNK, q.size)))
     zin = tr.z0.copy()
     Z = np.empty((CHUNK, zin.size))
@@ -404,6 +506,31 @@ def rollout(tr: Traced, fn: Compiled, n1: int, progress=None) -> np.ndarray:
         if progress is not None:
             progress(min(1.0, (c + 1) * CHUNK / n1))
     return logs[:n1]
+
+
+def _roll_jit(tr: Traced, loop: Loop, q: np.ndarray, n1: int, progress) -> np.ndarray:
+    """:func:`rollout` on the compiled :data:`LOOP`: the log written as (rows, n1), returned
+    as its transposed view."""
+    z = np.array(tr.z0, dtype=float)
+    if z.size != loop.states:  # the traced sample and the program disagree: a bug
+        raise RuntimeError(f"{z.size} states for a compiled sample of {loop.states}")
+    q = np.ascontiguousarray(q, dtype=float)
+    logs = np.empty((loop.rows, n1))
+    noise = None
+    if tr.noise is not None:
+        noise = np.ascontiguousarray(tr.noise[:n1], dtype=float)
+        if noise.shape[0] < n1:
+            raise RuntimeError(f"{noise.shape[0]} noise samples for a run of {n1}")
+    step = n1 if progress is None else CHUNK
+    for k in range(0, n1, step):
+        m = min(step, n1 - k)
+        w = 0 if noise is None else noise.ctypes.data + noise.strides[0] * k
+        done = loop.fn(q.ctypes.data, w, z.ctypes.data, logs.ctypes.data + 8 * k, n1, m)
+        if done != m:
+            raise RuntimeError(f"the compiled sample failed at sample {k + done}")
+        if progress is not None:
+            progress((k + m) / n1)
+    return logs.T
 
 
 def run_fast(su: Setup, progress=None, jit: bool = True) -> Result:

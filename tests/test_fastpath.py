@@ -222,6 +222,74 @@ def test_the_jit_runs_the_vms_bits_with_servo_and_sensors():
 
 
 @pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
+def test_the_compiled_loop_runs_the_vms_bits_in_chunks_and_through_nan():
+    """The JIT's C loop (:data:`fastpath.LOOP`) called once and CHUNK samples at a time (with a
+    progress callback) gives the VM's bits; so it does when NaN or infinity enters the run: a
+    NaN initial heading (the run diverged from its start), noise that turns NaN or infinite
+    at sample 1500 (the observer's estimates NaN from the sample that measures it, 1500 + the
+    delay + 1, on; the clipped rudder and so the plant stay finite, fmin/fmax's NaN rule)."""
+    import dataclasses
+
+    sc = short("sptoc-3v").with_(
+        rudder_rate_max_deg_s=30.0, heading_noise_deg=0.1, quantisation_deg=0.01, delay_samples=2
+    )
+    su = build(sc)
+    tr = fastpath.trace(su)
+    jit, vm = fastpath.compiled(tr, jit=True), fastpath.compiled(tr, jit=False)
+    assert jit.jit and isinstance(jit.roll, fastpath.Loop)
+    heading = su.plant.HEADING
+    late = np.arange(tr.noise.shape[0])[:, None] >= 1500
+    runs = [
+        tr,
+        dataclasses.replace(tr, z0=np.where(np.arange(tr.z0.size) == heading, np.nan, tr.z0)),
+        dataclasses.replace(tr, noise=np.where(late, np.nan, tr.noise)),
+        dataclasses.replace(tr, noise=np.where(late, np.inf, tr.noise)),
+    ]
+    n1 = su.n + 1
+    assert n1 > 2 * fastpath.CHUNK  # several chunks, the last one cut
+    for run in runs:
+        want = np.ascontiguousarray(fastpath.rollout(run, vm, n1)).tobytes()
+        seen = []
+        assert np.ascontiguousarray(fastpath.rollout(run, jit, n1)).tobytes() == want
+        chunked = fastpath.rollout(run, jit, n1, progress=seen.append)
+        assert np.ascontiguousarray(chunked).tobytes() == want
+        assert seen[-1] == 1.0 and len(seen) == -(-n1 // fastpath.CHUNK)
+    assert np.isnan(fastpath.rollout(runs[1], jit, n1)[:, 0]).all()
+    r_hat = len(ROWS) + su.controller.signal_names.index("r_hat")
+    for run in runs[2:]:
+        log = fastpath.rollout(run, jit, n1)
+        assert np.isnan(log[1503:, r_hat]).all() and not np.isnan(log[:1503]).any()
+        assert np.isfinite(log[:, : len(ROWS)]).all()
+
+
+@pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
+def test_the_loop_calls_the_sample_without_its_null_tests(tmp_path):
+    """:func:`fastpath.without_null_tests` drops every ``arg[i] ?`` and ``res[i]!=0`` test of
+    CasADi's generated sample, and the loop built on it rolls out a sample whose log is known
+    in closed form: z_k+1 = z_k q0 + w_k (z0 = 1, q0 = 2, w_k = k), logged as (z_k, w_k - z_k)."""
+    import casadi as ca
+
+    z, q, w = ca.SX.sym("z"), ca.SX.sym("q"), ca.SX.sym("w")
+    fn = ca.Function("tiny", [z, q, w], [z * q + w, ca.vertcat(z, w - z)])
+    cg = ca.CodeGenerator("tiny.c", {"with_header": False})
+    cg.add(fn)
+    source, dropped = fastpath.without_null_tests(cg.dump())
+    assert dropped == 3 + 3  # three inputs read, three outputs written
+    assert "]? arg[" not in source and "!=0) res[" not in source
+    loop = fastpath.Loop.load(fastpath._library(fastpath.loop_source(fn), tmp_path, False), fn)
+    n = 20
+    zs = [1.0]
+    for k in range(n - 1):
+        zs.append(zs[-1] * 2.0 + k)
+    noise = np.arange(n, dtype=float).reshape(n, 1)
+    tr = fastpath.Traced(fn, np.array([2.0]), np.array([1.0]), "tiny", noise)
+    compiled = fastpath.Compiled(ca.Function("h", [q], [q]), fn, loop, True, 0.0)
+    log = fastpath.rollout(tr, compiled, n)
+    assert log.shape == (n, 2)
+    assert log[:, 0].tolist() == zs and log[:, 1].tolist() == [k - zk for k, zk in enumerate(zs)]
+
+
+@pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
 def test_a_new_process_loads_the_compiled_program_from_the_disk_cache(tmp_path, monkeypatch):
     """The first build compiles and keeps the library; a process without it in memory (the
     process cache emptied) loads it without running the compiler, and runs the same bits;
