@@ -6,7 +6,9 @@ The paper's controllers measure the heading, the surge speed and the yaw rate ex
 1. white Gaussian noise on the heading (standard deviation ``heading_noise``, rad) and on the
    yaw rate (``rate_noise``, rad/s), drawn up front for the whole run from
    ``numpy.random.default_rng(seed)`` (:meth:`Sensors.noise`): both simulation paths take the
-   same array, the compiled one as an input sequence of its rollout;
+   same array, the compiled one as an input sequence of its rollout. The unit draws of the
+   last few (seed, samples) are kept (:func:`unit_noise`): the runs of a sweep share their
+   seed, and a 250 s run's draw costs about 6 ms (500 002 normal numbers);
 2. the heading rounded to the compass's resolution ``quantisation`` (rad; generated
    ``quantise``);
 3. a delay of ``delay`` samples: the controller at t_k sees the measurements taken at
@@ -19,8 +21,19 @@ quantisation and no delay is the ideal run exactly (:attr:`Sensors.ideal`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
+
+
+@lru_cache(maxsize=4)
+def unit_noise(seed: int, samples: int) -> np.ndarray:
+    """``samples`` x 2 standard normal numbers from ``numpy.random.default_rng(seed)``, in the
+    order it draws them (row by row), read-only: drawn once per (seed, samples) and kept."""
+    out = np.empty((samples, 2))
+    np.random.default_rng(seed).standard_normal(out=out)
+    out.flags.writeable = False
+    return out
 
 
 @dataclass(frozen=True)
@@ -40,11 +53,9 @@ class Sensors:
         return not self.noisy and self.quantisation == 0.0 and self.delay == 0
 
     def noise(self, samples: int) -> np.ndarray:
-        """The (heading, yaw rate) noise of ``samples`` samples, shape (samples, 2)."""
-        out = np.empty((samples, 2))
-        np.random.default_rng(self.seed).standard_normal(out=out)
-        out *= np.array([self.heading_noise, self.rate_noise])
-        return out
+        """The (heading, yaw rate) noise of ``samples`` samples, shape (samples, 2): the unit
+        draws of :func:`unit_noise` times the standard deviations (a new array)."""
+        return unit_noise(self.seed, samples) * np.array([self.heading_noise, self.rate_noise])
 
 
 IDEAL = Sensors()

@@ -113,6 +113,14 @@ def test_noise_is_seeded_and_has_its_standard_deviation():
     s = Sensors(math.radians(0.1), math.radians(0.2), seed=3)
     a, b = s.noise(200_000), s.noise(200_000)
     np.testing.assert_array_equal(a, b)
+    # the kept unit draw is the generator's own, drawn afresh here, to the bit; each call's
+    # array is its own (a caller writing into it changes no later run's noise)
+    fresh = np.random.default_rng(3).standard_normal((200_000, 2)) * np.array(
+        [s.heading_noise, s.rate_noise]
+    )
+    assert a.tobytes() == fresh.tobytes() and a is not b
+    b[:] = 0.0
+    assert s.noise(200_000).tobytes() == fresh.tobytes()
     assert not np.array_equal(a, Sensors(s.heading_noise, s.rate_noise, seed=4).noise(10))
     # sample standard deviation of 2e5 normal draws: within 1 % (its own sd is 0.16 %)
     assert np.std(a[:, 0]) == pytest.approx(s.heading_noise, rel=0.01)
