@@ -10,8 +10,9 @@ in Python on a signal value), so the two rates compare the same work.
 Each rate is the best of ``repeats`` runs, timed end to end as a user calls them
 (:func:`sptoc.simulation.run_reference`, :func:`sptoc.fastpath.run_fast`: tracing the sample,
 the rollout and the Result; the build is cached). ``build_s`` is the build of the compiled path
-(hoisting, mapaccum, C compilation) from scratch, timed apart. With the JIT the CasADi VM is
-measured too (``vm_steps_per_s``), and both paths are checked to agree on the short run.
+(hoisting and the C compilation, or the VM's mapaccum) from scratch, timed apart. With the JIT
+the CasADi VM is measured too (``vm_steps_per_s``), and both paths are checked to agree on the
+short run.
 
 The controller's step alone, per sample, in Python and as exported C (:mod:`sptoc.export`),
 side by side: the inputs the controller received in the short reference run are recorded, then
@@ -25,7 +26,9 @@ compiler the C step is not measured (``c_step_us`` null).
 The real rudder and sensors (:data:`REAL_RUDDER`: a rate-limited, lagging servo as a plant
 state, heading and yaw-rate noise, the heading quantised, a measurement delay) on the same run of
 the compiled path, timed in the same way right after the ideal one: ``real_rudder_steps_per_s``
-and its ratio to ``fast_steps_per_s`` (the target: at least :data:`REAL_RUDDER_TARGET`).
+and its ratio to ``fast_steps_per_s`` (the target: at least :data:`REAL_RUDDER_TARGET`). Its
+first run, outside the timing, builds its program and draws its noise, which the timed runs
+find kept (:func:`sptoc.sensors.unit_noise`, as a sweep's runs with one seed do).
 """
 
 from __future__ import annotations

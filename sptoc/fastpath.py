@@ -17,9 +17,10 @@ sample's noise w (heading, yaw rate) as a third input, drawn up front
 
 Build (:func:`compiled`): the parts of F that depend on p alone (1/T~, the scheduled gains, ...)
 are hoisted out (``casadi.extract_parametric``) into q = Q(p), evaluated once per run; the rest,
-``G(z, q)``, is rolled over CHUNK samples by ``mapaccum`` and the run calls that chunk until it
-has n + 1 samples, writing straight into NumPy arrays (``Function.buffer``): the sample count is
-not part of the compiled code, and progress is reported per chunk.
+``G(z, q[, w])``, is the sample that is rolled out: by the JIT's C loop (below), or on the
+CasADi VM by ``mapaccum`` over CHUNK samples, the chunk called until the run has n + 1 samples,
+writing straight into NumPy arrays (``Function.buffer``). The sample count is not part of the
+compiled code; with a progress callback it is reported per CHUNK samples.
 
 Parameters as inputs, not baked constants: one build serves every run of the same structure (a
 sweep of steps, voltages, perturbations, disturbance times). Measured on sptoc-3v on this
@@ -32,9 +33,51 @@ The cache key is the generated C source of F itself, so two runs share a build e
 their sample is the same program: a number that is not lifted (a table constant, a reading's
 choice) is part of the code and so of the key.
 
-JIT: the chunk is generated as C (``casadi.CodeGenerator``), compiled once with the system C
-compiler (``cc -O2``) and loaded with ``casadi.external``. Without a compiler, or if compiling
-fails, the CasADi virtual machine runs the same function (a warning says so).
+JIT: the sample G is generated as C (``casadi.CodeGenerator``), its min/max helpers written as
+comparisons (:func:`inline_minmax`) and its tests for null pointers dropped
+(:func:`without_null_tests`), and :data:`LOOP`, a plain C loop calling it once per sample, is
+appended (:func:`loop_source`); compiled once with the system C compiler (:data:`CFLAGS`) and
+called through ctypes (:class:`Loop`), once per run (CHUNK samples at a time with a progress
+callback). Without a compiler, or if compiling fails, the CasADi virtual machine runs the same
+sample (a warning says so). Every operation of the sample is the VM's, in its order: the logs
+of the two are equal to the bit (tests/test_fastpath.py, NaN and infinities included).
+
+Measured history of the JIT (sptoc-3v, 250 000 samples; "real": bench's REAL_RUDDER, a servo,
+noise, quantisation, a 5-sample delay; instructions per sample by callgrind on the rollout;
+rates in CPU seconds with the 2 cores shared, load average about 2: "rollout" the compiled
+code alone, called from a C driver, "run_fast" end to end from Python):
+
+- mapaccum compiled by ``cc -O2``: 2.0 M steps/s (ideal);
+- ``-fno-semantic-interposition -fno-math-errno`` and :func:`inline_minmax`: ideal 2 150
+  instructions/sample, rollout 3.3 M steps/s, run_fast 2.79 M; real 3 080, 2.23 M, 1.82 M
+  (ratio 0.65);
+- :data:`LOOP` instead of mapaccum (mapaccum nests 10 x 10 x 10 calls and copies the state out
+  at each level, ~330 instructions/sample for the ideal program and ~580 for the real one, and
+  reads q from an array repeated per sample: 568 KB per chunk for the real program, beyond the
+  512 KB L2), the null tests dropped, the log written as (rows, n + 1) (no transposed copy
+  in run_fast): ideal 1 820 instructions/sample, run_fast 3.77 M; real 2 560, 2.40 M;
+- the sensors' unit normal draws kept per (seed, samples) (:func:`sptoc.sensors.unit_noise`,
+  ~6 ms per 250 000-sample run): real run_fast 2.54 M;
+- quiet comparisons in the min/max (:data:`EXACT_MINMAX`): rollout ideal 4.05 M steps/s, real
+  2.76 M; run_fast 3.86 M and 2.72 M (ratio 0.70).
+
+Measured and not kept: min/max, ``c ? a : 0`` and sign branch-free (SSE masks, or blendvpd
+with -msse4.1) at every site or at the 53 sites whose outcome flips in more than 1 % of the
+real run's samples: real rollout 2.72 -> 2.29-2.51 M (the compare-and-select chains cost more
+than the mispredictions they save); quiet comparisons in the sample's own ``a < b``: 1-2 %
+slower; -O3, -funroll-loops, -fno-plt, profile-guided (-fprofile-use): within +-3 %;
+-mtune=native, -O1: 2-6 % slower; -fno-trapping-math: ideal +5 %, real +2 % on top of the
+above, bit-identical on these runs, but not kept: GCC 12 and 13 were reported to turn a zero's
+sign under it (a compiler bug, but one in exactly what this path must not change).
+
+Why the real rudder stays at ~0.7 of the ideal: heading noise alone costs it 0.76 with 2 more
+SX instructions in the sample (servo alone 0.89, delay 0.99, quantisation 1.0, yaw-rate noise
+1.0). The noisy heading's numerical derivative keeps the observer's |e| above sigma, so both
+fal terms call pow every sample (the ideal run stays in the linear branch, where GCC's code
+skips the pow), and the wraps' atan2 and sin take their longer paths on noisy arguments
+(measured with the libm calls replaced: pow ~35 ns, atan2 ~55 ns, sin/cos ~30 ns of the real
+sample's ~350 ns); the branches of the min/max and if_else flip 3.6 times a sample (0 in the
+ideal run). Those are the C library's results, to be kept to the bit.
 
 Disk cache (:func:`cache_dir`): the compiled library is kept under the sha256 of its C source,
 the compiler and its flags, so a new process (every ``sptoc simulate``) loads the program an

@@ -2,8 +2,9 @@
 
 The reference loop (:func:`sptoc.reference.run_reference`) calls these functions on floats
 (:data:`sptoc.ops.FLOAT`); the compiled path (:mod:`sptoc.fastpath`) calls the very same
-functions on CasADi SX symbols and rolls the result out with ``mapaccum``. Nothing here branches
-in Python on a signal value (``ops.if_else`` does), so both paths have one semantics.
+functions on CasADi SX symbols and rolls the result out (compiled C, or the VM's ``mapaccum``).
+Nothing here branches in Python on a signal value (``ops.if_else`` does), so both paths have one
+semantics.
 
 At sample k (t_k = k Ts):
 
