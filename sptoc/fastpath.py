@@ -471,6 +471,8 @@ class Loop:
     lib: object  # ctypes.CDLL (kept: the library stays loaded while the function is used)
     fn: object  # its sptoc_rollout
     states: int  # z's size
+    params: int  # q's size
+    noise: int  # the noise's numbers per sample (0: the sample takes none)
     rows: int  # the log's rows
 
     @classmethod
@@ -482,7 +484,8 @@ class Loop:
         fn = lib.sptoc_rollout
         fn.restype = ctypes.c_longlong
         fn.argtypes = [ctypes.c_void_p] * 4 + [ctypes.c_longlong] * 2
-        return cls(lib, fn, sample.nnz_in(0), sample.nnz_out(1))
+        noise = sample.nnz_in(2) if sample.n_in() == 3 else 0
+        return cls(lib, fn, sample.nnz_in(0), sample.nnz_in(1), noise, sample.nnz_out(1))
 
 
 def compiled(tr: Traced, jit: bool = True, fresh: bool = False) -> Compiled:
@@ -558,15 +561,15 @@ def _roll_jit(tr: Traced, loop: Loop, q: np.ndarray, n1: int, progress) -> np.nd
     """:func:`rollout` on the compiled :data:`LOOP`: the log written as (rows, n1), returned
     as its transposed view."""
     z = np.array(tr.z0, dtype=float)
-    if z.size != loop.states:  # the traced sample and the program disagree: a bug
-        raise RuntimeError(f"{z.size} states for a compiled sample of {loop.states}")
     q = np.ascontiguousarray(q, dtype=float)
+    noise = None if tr.noise is None else np.ascontiguousarray(tr.noise[:n1], dtype=float)
+    # the C reads and writes these arrays by the program's sizes: a mismatch is a bug, and is
+    # stopped here, not read past an array's end
+    sizes = (z.size, q.size, 0 if noise is None else noise.shape[1])
+    if sizes != (loop.states, loop.params, loop.noise) or (noise is not None and len(noise) < n1):
+        want = (loop.states, loop.params, loop.noise)
+        raise RuntimeError(f"a run of {n1} samples: (z, q, w) sizes {sizes}, compiled {want}")
     logs = np.empty((loop.rows, n1))
-    noise = None
-    if tr.noise is not None:
-        noise = np.ascontiguousarray(tr.noise[:n1], dtype=float)
-        if noise.shape[0] < n1:
-            raise RuntimeError(f"{noise.shape[0]} noise samples for a run of {n1}")
     step = n1 if progress is None else CHUNK
     for k in range(0, n1, step):
         m = min(step, n1 - k)

@@ -255,6 +255,15 @@ def test_the_compiled_loop_runs_the_vms_bits_in_chunks_and_through_nan():
         assert np.ascontiguousarray(chunked).tobytes() == want
         assert seen[-1] == 1.0 and len(seen) == -(-n1 // fastpath.CHUNK)
     assert np.isnan(fastpath.rollout(runs[1], jit, n1)[:, 0]).all()
+    # arrays the compiled program would read past the end of are refused before it runs
+    for bad in (
+        dataclasses.replace(tr, noise=None),
+        dataclasses.replace(tr, noise=tr.noise[:-1]),
+        dataclasses.replace(tr, z0=tr.z0[:-1]),
+        dataclasses.replace(tr, p=tr.p[:-1]),
+    ):
+        with pytest.raises((RuntimeError, ValueError)):
+            fastpath.rollout(bad, jit, n1)
     r_hat = len(ROWS) + su.controller.signal_names.index("r_hat")
     for run in runs[2:]:
         log = fastpath.rollout(run, jit, n1)
