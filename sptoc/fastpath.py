@@ -67,8 +67,9 @@ real run's samples: real rollout 2.72 -> 2.29-2.51 M (the compare-and-select cha
 than the mispredictions they save); quiet comparisons in the sample's own ``a < b``: 1-2 %
 slower; -O3, -funroll-loops, -fno-plt, profile-guided (-fprofile-use): within +-3 %;
 -mtune=native, -O1: 2-6 % slower; -fno-trapping-math: ideal +5 %, real +2 % on top of the
-above, bit-identical on these runs, but not kept: GCC 12 and 13 were reported to turn a zero's
-sign under it (a compiler bug, but one in exactly what this path must not change).
+above, bit-identical on these runs, but not kept: a GCC 12 build of SLEEF was reported to
+return +0 for tanf(-0) with it and -0 without (taken as a compiler bug, but one in exactly what
+this path must not change; this machine's compiler is GCC 12).
 
 Why the real rudder stays at ~0.7 of the ideal: heading noise alone costs it 0.76 with 2 more
 SX instructions in the sample (servo alone 0.89, delay 0.99, quantisation 1.0, yaw-rate noise
