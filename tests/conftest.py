@@ -1,9 +1,25 @@
-"""The test session's shared set-up."""
+"""The test session's shared set-up, and the expensive results several test modules use.
+
+Each shared result is computed once per session, by the same call the tests made on their own
+before, so every test still checks the numbers of that call:
+
+- :func:`derivation_sections`: ``sptoc.derivations.build.sections()``, the full SymPy build
+  (~12 s idle). ``tests/test_generated_laws.py`` needs it at collection (its parameters), so it
+  is a cached function, not only a fixture; the build marks the notes it reads
+  (``tests/test_derivations_notes.py`` checks that none is left unread after it).
+- :func:`optimum`: ``solve_optimum`` of a Table 8-style WL-3 case, keyed by every argument that
+  the call takes (the model is built from the case: the key decides it).
+- :func:`wl3_cell_map`: the one-cell WL-3 gap map (30 deg at 3 V, the Table 8 case) of the
+  reproduction's map controllers.
+"""
 
 import atexit
+import functools
 import os
 import shutil
 import tempfile
+
+import pytest
 
 # The compiled programs' disk cache (sptoc.fastpath.cache_dir) of this session in a temporary
 # folder, not the user's ~/.cache; the CLI's subprocesses inherit it.
@@ -11,3 +27,43 @@ if "SPTOC_CACHE_DIR" not in os.environ:
     _cache = tempfile.mkdtemp(prefix="sptoc-test-cache-")
     os.environ["SPTOC_CACHE_DIR"] = _cache
     atexit.register(shutil.rmtree, _cache, True)
+
+
+@functools.cache
+def derivation_sections() -> tuple:
+    """Every derivation module's Section, built once per session (read only by the tests)."""
+    from sptoc.derivations import build
+
+    return tuple(build.sections())
+
+
+@functools.cache
+def _optimum(plant, volt, step_deg, metric, n, bang_intervals):
+    from sptoc.verify.gap import Case
+    from sptoc.verify.optimum import model_from_scenario, solve_optimum
+
+    model = model_from_scenario(Case(plant, volt, step_deg).scenario())
+    return solve_optimum(model, metric, n=n, bang_intervals=bang_intervals)
+
+
+@pytest.fixture(scope="session")
+def sections():
+    return derivation_sections()
+
+
+@pytest.fixture(scope="session")
+def optimum():
+    """``optimum(plant, volt, step_deg, metric, n, bang_intervals)``: solve_optimum of
+    ``Case(plant, volt, step_deg)``, solved once per session for each set of arguments."""
+    return _optimum
+
+
+@pytest.fixture(scope="session")
+def wl3_cell_map():
+    """``gap_map`` of WL-3 at 30 deg, 3 V (the Table 8 case) for the reproduction's map
+    controllers (SPTOC, MC-ADRC, SYTOC; the section beyond the paper uses SPTOC and SYTOC)."""
+    from sptoc.verify.gapmap import gap_map
+
+    from sptoc.reproduction.gapmap import controllers
+
+    return gap_map("wl3", controllers(), (30.0,), (3.0,))

@@ -20,10 +20,9 @@ from sptoc.reproduction.records import to_json
 
 
 @pytest.fixture(scope="module")
-def section():
-    from sptoc.verify.gapmap import gap_map
-
-    m = gap_map("wl3", B.MAP_CONTROLLERS, (30.0,), (3.0,))
+def section(wl3_cell_map):
+    m = wl3_cell_map  # the session's one-cell map (tests/conftest.py): MAP_CONTROLLERS and MC-ADRC
+    assert set(B.MAP_CONTROLLERS) <= set(m.controllers)
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(nmpc, "INTERVALS", 20)
         bp = B.beyond_paper(m, "a one-cell map", nmpc_cells=((3.0, 30.0),))

@@ -49,9 +49,10 @@ REQUIRED = {
 }
 
 
-@pytest.fixture(scope="module")
-def cached_sections():
-    return build.sections()
+@pytest.fixture
+def cached_sections(sections):
+    """The session's build (tests/conftest.py), as the list build.sections() returns."""
+    return list(sections)
 
 
 @pytest.fixture

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 import pytest
-from sptoc.derivations import kinematics, nomoto, wl3_model
+from sptoc.derivations import kinematics, wl3_model
 
 from sptoc.laws import nomoto as NL
 from sptoc.laws import wl3_model as WL
@@ -26,8 +26,9 @@ COEFF_ARGS = list(inspect.signature(WL.wl3_rhs).parameters)[9:]  # after ops and
 
 
 @pytest.fixture(scope="module")
-def sections():
-    return {m.__name__.split(".")[-1]: m.build() for m in (kinematics, wl3_model, nomoto)}
+def sections(sections):
+    """kinematics', wl3_model's and nomoto's Sections, of the session's build (conftest.py)."""
+    return {s.module: s for s in sections if s.module in ("kinematics", "wl3_model", "nomoto")}
 
 
 def _verdicts(sec):

@@ -40,8 +40,9 @@ def test_missing_or_extra_values_and_unknown_sections_fail(notes):
         notes("c")
 
 
-def test_every_note_is_read_by_the_build():
-    build.sections()
+def test_every_note_is_read_by_the_build(sections):
+    # `sections`: the session's full build.sections() ran in this process (tests/conftest.py)
+    assert [s.module for s in sections] == list(build.MODULES)
     for name in build.MODULES:
         mod = importlib.import_module(f"sptoc.derivations.{name}")
         assert mod.NOTES.path == NOTES_DIR / f"{name}.md"

@@ -9,11 +9,11 @@ import importlib
 
 import numpy as np
 import pytest
-from sptoc.derivations import build
+from conftest import derivation_sections
 
 from sptoc import ops as O
 
-SECTIONS = build.sections()
+SECTIONS = derivation_sections()  # the session's build (tests/conftest.py)
 LAWS = [(s.module, law) for s in SECTIONS for law in s.laws]
 N = 1000
 

@@ -13,7 +13,7 @@ import sptoc.verify.nmpc as nmpc
 from sptoc.verify import phases
 from sptoc.verify.gap import RATIO_TOL, Case
 from sptoc.verify.ocp import band_phases, solve_direct
-from sptoc.verify.optimum import model_from_scenario, solve_optimum
+from sptoc.verify.optimum import model_from_scenario
 
 from sptoc import fastpath, registry
 from sptoc.errors import InputError
@@ -62,10 +62,12 @@ def test_fixed_scaling_reuses_one_nlp_and_gives_the_same_solution():
     assert b.cost == a.cost
 
 
-def test_gap_against_the_certified_optimum(monkeypatch):
+def test_gap_against_the_certified_optimum(monkeypatch, optimum):
     monkeypatch.setattr(nmpc, "INTERVALS", 20)
     case = Case("wl3", 3.0, 5.0)
-    opt = solve_optimum(model_from_scenario(case.scenario()), "adjusting", n=30, bang_intervals=30)
+    # solve_optimum(model_from_scenario(case.scenario()), "adjusting", n=30, bang_intervals=30),
+    # once per session (tests/conftest.py; SYTOC's test uses the same one)
+    opt = optimum("wl3", 3.0, 5.0, "adjusting", 30, 30)
     assert opt.ok
     sc = case.scenario("nmpc").with_(t_step=0.2)
     res = simulate(sc.with_(duration=sc.t_step + 2 * opt.tf + 2.0))

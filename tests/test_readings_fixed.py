@@ -67,6 +67,16 @@ def test_surge_drag_reading_decides_model_3():
     assert wl3_model.check_surge_drag().verdict == "ambiguous"
 
 
+#: field -> a point where its readings' laws differ: simplify() of the whole Piecewise of (39)
+#: takes ~25 s, at the point it is immediate. A nonzero difference at one point shows the laws
+#: differ (a stronger statement than simplify() not reaching 0). Stop box: a negative error at
+#: rest, outside the tolerances (only the absolute box then turns the rudder).
+TOL = sp.Rational(1, 1000)
+WITNESS = {
+    "stop_box": {toc.psi_e: -0.5, toc.r: 0, toc.psi_tol: TOL, toc.r_tol: TOL},
+}
+
+
 @pytest.mark.parametrize("name", sorted(DERIVED))
 def test_the_derivation_reads_the_register(name):
     reader, derived = DERIVED[name]
@@ -76,7 +86,8 @@ def test_the_derivation_reads_the_register(name):
     assert param.default == default
     # and another reading derives another law
     for alternative in RD.FIXED_CHOICES[name][1:]:
-        assert sp.simplify(derived(alternative) - derived(default)) != 0
+        difference = (derived(alternative) - derived(default)).subs(WITNESS.get(name, {}))
+        assert sp.simplify(difference) != 0
 
 
 def test_b0_reading_reaches_self_tuning():

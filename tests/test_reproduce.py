@@ -6,6 +6,10 @@ One reproduction (full resolution, compiled path, with the optimum; the sensitiv
 skipped here: tests/test_readings_sensitivity.py runs them; so is the section on a real
 rudder: tests/test_real_rudder_section.py runs it at reduced size) is shared by the tests of this
 module. It runs with a private temporary folder, to see that it leaves nothing behind there.
+Its gap map is the session's one-cell WL-3 map (tests/conftest.py), given as a map folder the
+way ``sptoc reproduce --map DIR`` reads one, instead of the 15-cell coarse map a reproduction
+solves (tests/test_gapmap.py tests the map and its section); its derivation record is the
+session's build (the same build.sections(), run once).
 """
 
 import json
@@ -56,18 +60,25 @@ def private_tmp(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def repro(tmp_path_factory, private_tmp):
+def repro(tmp_path_factory, private_tmp, sections, wl3_cell_map):
+    from sptoc.derivations import build
+
     out = tmp_path_factory.mktemp("reproduction")
-    rep = reproduce(
-        out,
-        optimum=True,
-        jobs=2,
-        path="fast",
-        quiet=True,
-        sensitivity=False,
-        real_rudder=False,
-        beyond_paper=False,
-    )
+    folder = tmp_path_factory.mktemp("map")
+    (folder / "map.json").write_text(json.dumps(wl3_cell_map.as_json()))
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(build, "sections", lambda: list(sections))
+        rep = reproduce(
+            out,
+            optimum=True,
+            jobs=2,
+            path="fast",
+            quiet=True,
+            sensitivity=False,
+            real_rudder=False,
+            gap_map=folder,
+            beyond_paper=False,
+        )
     return out, rep
 
 

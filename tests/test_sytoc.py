@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 from sptoc.verify.gap import RATIO_TOL, Case
-from sptoc.verify.optimum import model_from_scenario, solve_optimum
 
 from sptoc import metrics as M
 from sptoc import ops as O
@@ -48,9 +47,11 @@ def entry_reversals(res) -> int:
     [(3.0, 5.0, 1.02), (1.0, 30.0, 1.01)],
     ids=["3V-5deg", "1V-30deg-table8"],
 )
-def test_ratio_overshoot_and_reversals_against_the_certified_optimum(volt, step, bound):
+def test_ratio_overshoot_and_reversals_against_the_certified_optimum(volt, step, bound, optimum):
     case = Case("wl3", volt, step)
-    opt = solve_optimum(model_from_scenario(case.scenario()), "adjusting", n=30, bang_intervals=30)
+    # solve_optimum(model_from_scenario(case.scenario()), "adjusting", n=30, bang_intervals=30),
+    # once per session (tests/conftest.py; the NMPC's test uses the 3 V, 5 deg one)
+    opt = optimum("wl3", volt, step, "adjusting", 30, 30)
     assert opt.ok, [k for k, c in opt.certificate.items() if not c.ok]
     sc = case.scenario("sytoc").with_(t_step=0.5)
     res = simulate(sc.with_(duration=sc.t_step + 2 * opt.tf + 5.0), path="fast")
