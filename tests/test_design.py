@@ -15,6 +15,7 @@ import json
 import re
 from pathlib import Path
 
+import numpy as np
 import pytest
 from sptoc.verify import design as design_mod
 from sptoc.verify.design import design, scaled
@@ -207,8 +208,51 @@ def test_a_course_unstable_vehicle_gets_a_certified_optimum():
     certificate must hold all the same (its integration check measures the transcription over
     the counted phases, not the vehicle's open-loop divergence over the 50 s hold), so the design
     reports no failure; TOC within 1 % of the optimum, as on WL-3 (it is time-optimal on (38))."""
-    d = design("remus100")  # n = 100, the CLI's (at n = 30 IPOPT stops in an evaluation error)
+    d = design("remus100")  # n = 100, the CLI's (n = 30: the next test)
     bad = [k for k, c in d.optimum.certificate.items() if not c.ok]
     assert bad == [] and d.failures == ()
     toc = next(r for r in d.rows if r.controller == "toc")
     assert 1.0 - RATIO_TOL <= toc.ratio <= 1.01
+
+
+def test_a_course_unstable_vehicle_at_n_30():
+    """At N = 30 phase 2's coarse part is 18 T = 50 s on 15 intervals of 3.3 s: the guess with
+    the rudder amidships drifts into a turn, and 4 RK4 steps per interval (0.83 s) diverge on it
+    (the NaN guess gave NaN bounds, an IPOPT error). The guess is then integrated again with
+    steps of at most T/5 (the refinement's rule, verify/ocp.py): finite, and the optimum is
+    certified."""
+    from sptoc.verify.model import bang_bang
+    from sptoc.verify.ocp import _band_entry, band_phases
+    from sptoc.verify.optimum import model_from_scenario, solve_optimum
+
+    case = Case("wl3", 3.0, 30.0, vehicle="remus100", speed_m_s=load_vehicle("remus100").u0)
+    model = model_from_scenario(case.scenario())
+    bb = bang_bang(model)
+    _, _, nodes = band_phases(model, N, "adjusting", _band_entry(model, bb))
+    with np.errstate(over="ignore", invalid="ignore"):
+        old = model.simulate(bb.control(nodes), np.diff(nodes), substeps=4)
+    assert not np.all(np.isfinite(old))  # the cause: the guess as it was integrated
+    opt = solve_optimum(model, "adjusting", n=N)
+    assert np.all(np.isfinite(opt.direct.x)) and opt.direct.status == "Solve_Succeeded"
+    assert opt.ok, opt.failed_checks
+
+
+def test_a_guess_that_diverges_is_a_reported_failure(monkeypatch, capsys):
+    """Still not finite (here forced): SolverFailed with its status and the hint, exit 2, one
+    line and no traceback, before IPOPT is called."""
+    from sptoc.verify import phases
+    from sptoc.verify.model import HeadingModel
+
+    def nan_guess(self, control, h, substeps=4):
+        return np.full((self.nx, len(control) + 1), np.nan)
+
+    def no_ipopt(*args, **kwargs):
+        raise AssertionError("IPOPT called on a NaN guess")
+
+    monkeypatch.setattr(HeadingModel, "simulate", nan_guess)
+    monkeypatch.setattr(phases, "solve", no_ipopt)
+    monkeypatch.setattr("sptoc.verify.ocp.solve", no_ipopt)
+    assert main(["optimum", "--plant", "nomoto", "--step", "30", "--n", "30"]) == 2
+    err = capsys.readouterr().err
+    assert "status: Invalid_Guess" in err and "give a larger N" in err and "N = 30" in err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err

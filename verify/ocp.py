@@ -32,7 +32,16 @@ part of phase 2 is longer by the time the rudder takes to sweep from one bound t
 
 Initial guess: the one-switch bang-bang manoeuvre of the plant
 (:func:`sptoc.verify.model.bang_bang`; with a rate-limited rudder its trapezoid,
-:func:`sptoc.verify.model.ramped_bang_bang`), then the rudder amidships for phase 2.
+:func:`sptoc.verify.model.ramped_bang_bang`), then the rudder amidships for phase 2, integrated
+on the grid with :data:`GUESS_SUBSTEPS` RK4 steps per interval; if that diverges, again with
+steps of at most T/5 (T the plant's Nomoto time constant; the refinement's rule,
+:func:`sptoc.verify.multiphase.refine`). A straight-line unstable vehicle drifts into a turn
+over phase 2 with the rudder amidships, and RK4 steps too long for that turn's dynamics diverge:
+the REMUS 100 at N = 30 (phase 2's coarse part of 18 T = 50 s on 15 intervals, 3.3 s each, so
+0.83 s steps; its sway-yaw poles are +1.0 and -2.3 1/s) gave a NaN guess, so NaN state scales
+and bounds, and IPOPT stopped on them. A guess that is still not finite raises
+SolverFailed("Invalid_Guess") with the hint to raise N. (A guess that is finite with 4 steps is
+the same as before: the fallback changes no solve that worked.)
 
 IPOPT runs to tol 1e-6 here: a uniform grid on a bang-bang optimum has a control-degenerate
 KKT system near the switch (the rudder at its bound with a vanishing multiplier) on which
@@ -43,14 +52,18 @@ rudder intervals remain (:data:`verify.phases.TOL_FIXED`, :data:`verify.phases.T
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from sptoc.verify.model import HeadingModel, bang_bang, ramped_bang_bang
 from sptoc.verify.phases import DEFAULT, Guess, Phase, Settings, Trajectory, solve
 
-from sptoc.errors import InputError
+from sptoc.errors import InputError, SolverFailed
 
 METRICS = ("rest", "adjusting", "settle")
 DIRECT_TOL = 1e-6
+#: the fewest RK4 steps per interval of the guess's integration
+GUESS_SUBSTEPS = 4
 
 
 def solve_direct(
@@ -88,7 +101,22 @@ def solve_direct(
         if tuple(p.intervals for p in prev.phases) != tuple(p.intervals for p in phases):
             raise InputError("a warm start needs a direct solution of the same metric and N")
         control = prev.u
-    guess = Guess(np.array(durations), model.simulate(control, np.diff(nodes)), control)
+    h = np.diff(nodes)
+    sub = GUESS_SUBSTEPS
+    with np.errstate(over="ignore", invalid="ignore"):
+        x = model.simulate(control, h, substeps=sub)
+        fine = math.ceil(float(np.max(h)) / (model.nomoto_KT[1] / 5.0))
+        if not np.all(np.isfinite(x)) and fine > sub:
+            sub = fine
+            x = model.simulate(control, h, substeps=sub)
+    if not np.all(np.isfinite(x)):
+        raise SolverFailed(
+            "Invalid_Guess",
+            f"the initial guess is not finite (status: Invalid_Guess): the bang-bang manoeuvre "
+            f"integrated on the grid of N = {n} intervals ({sub} RK4 steps per interval, the "
+            f"longest {np.max(h):.3g} s) diverged; give a larger N",
+        )
+    guess = Guess(np.array(durations), x, control)
     return solve(
         model, phases, guess, hit_target=metric == "rest", tol=DIRECT_TOL, settings=settings
     )
