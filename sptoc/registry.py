@@ -27,6 +27,12 @@ class Entry:
     cls: type
     description: str
 
+    @property
+    def title(self) -> str:
+        """How the reports name it: the class's ``title`` if it has one, else the name in
+        capitals (the paper's acronyms: TOC, RTOC, MC-ADRC, SPTOC; SYTOC, NMPC beyond it)."""
+        return getattr(self.cls, "title", self.name.upper())
+
 
 def _entries(*pairs: tuple[type, str]) -> dict[str, Entry]:
     return {cls.name: Entry(cls.name, cls, text) for cls, text in pairs}
@@ -62,6 +68,13 @@ def controller_entry(name: str) -> Entry:
     if name in PEERS and name not in CONTROLLERS:
         return PEERS[name]
     return lookup({**CONTROLLERS, **PEERS}, "controller", name)
+
+
+def title(name: str) -> str:
+    """The display name of the controller ``name`` (:attr:`Entry.title`); a name that is not
+    registered (a peer whose module is not loaded) in capitals as well."""
+    entry = {**CONTROLLERS, **PEERS}.get(name)
+    return name.upper() if entry is None else entry.title
 
 
 def lookup(registry: dict[str, Entry], kind: str, name: str) -> Entry:

@@ -9,6 +9,7 @@ the seed, as the sweep draws them), each ratio is that run's adjusting time over
 its step and no controller beats the optimum (ratio >= 1 - RATIO_TOL, the gap table's bound).
 """
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -174,6 +175,13 @@ def test_reproduce_shows_the_study_of_a_folder(reduced, tmp_path):
     sptoc = next(st for st in s.stats if st.controller == "sptoc")
     assert f"| SPTOC | 10 | {sptoc.failures} (" in text
     assert f"{sptoc.ratio.median:.3f}, {sptoc.ratio.p95:.3f}, {sptoc.ratio.worst:.3f}" in text
+    # the full study runs every registered controller: each row under its display name (the
+    # paper's acronyms, sptoc.registry), none under its raw name
+    every = dataclasses.replace(
+        s, stats=[dataclasses.replace(sptoc, controller=c) for c in registry.CONTROLLERS]
+    )
+    rows = [line.split(" | ")[0] for line in montecarlo_markdown(every) if line.startswith("| ")]
+    assert rows[1:] == ["| TOC", "| RTOC", "| MC-ADRC", "| SPTOC", "| SYTOC"]
 
 
 @pytest.mark.parametrize(

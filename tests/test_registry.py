@@ -4,7 +4,7 @@ import pytest
 from sptoc.verify import gap
 
 from sptoc.errors import InputError
-from sptoc.registry import CONTROLLERS, PLANTS, lookup
+from sptoc.registry import CONTROLLERS, PLANTS, lookup, title
 from sptoc.scenarios import SCENARIOS, Scenario
 
 
@@ -26,3 +26,10 @@ def test_an_unknown_name_lists_the_known_ones():
         lookup(CONTROLLERS, "controller", "pid")
     with pytest.raises(InputError, match="unknown plant 'tanker'; choose one of: nomoto, wl3"):
         Scenario(plant="tanker").check()
+
+
+def test_the_reports_name_the_controllers_by_the_papers_acronyms():
+    import sptoc.verify.nmpc  # noqa: F401  (registers the NMPC peer)
+
+    assert [title(c) for c in CONTROLLERS] == ["TOC", "RTOC", "MC-ADRC", "SPTOC", "SYTOC"]
+    assert title("nmpc") == "NMPC"

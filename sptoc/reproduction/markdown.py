@@ -11,6 +11,7 @@ import json
 from dataclasses import replace
 from pathlib import Path
 
+from sptoc import registry
 from sptoc.reproduction.gapmap import markdown as gapmap_markdown
 from sptoc.reproduction.records import (
     BeyondPaper,
@@ -21,9 +22,6 @@ from sptoc.reproduction.records import (
     Table8Row,
     to_json,
 )
-
-#: How the report names the controllers of Table 8.
-TITLES = {"mc-adrc": "MC-ADRC", "sptoc": "SPTOC", "sytoc": "SYTOC", "nmpc": "NMPC"}
 
 
 def _first_sentence(text: str, limit: int = 240) -> str:
@@ -62,7 +60,7 @@ def table8_markdown(table8: list[Table8Row]) -> str:
 
     for c in dict.fromkeys(r.controller for r in table8):
         rows = {r.volt: r for r in table8 if r.controller == c}
-        name = TITLES.get(c, c)
+        name = registry.title(c)
         row(f"{name}, paper", [_f(rows[v].paper_s, 2) for v in vs])
         row(
             f"{name}, reproduced",
@@ -133,7 +131,7 @@ def degradation_markdown(rr: RealRudder) -> str:
                     f"{ratio}, {_f(r.overshoot_deg, 2)}, {_f(r.reversals_per_s, 2)}, "
                     f"{_f(r.rudder_rate_rms_deg_s, 1)}"
                 )
-            lines.append(f"| {TITLES.get(c, c)} | {_rate(rate)} | " + " | ".join(row) + " |")
+            lines.append(f"| {registry.title(c)} | {_rate(rate)} | " + " | ".join(row) + " |")
     return "\n".join(lines)
 
 
@@ -196,7 +194,7 @@ def beyond_markdown(bp: BeyondPaper, rr: RealRudder | None) -> list[str]:
     ]
     for m in bp.maps:
         out.append(
-            f"| {TITLES.get(m.controller, m.controller)} | {_f(m.ratio_min, 4)} - "
+            f"| {registry.title(m.controller)} | {_f(m.ratio_min, 4)} - "
             f"{_f(m.ratio_max, 4)} | {_f(m.target_ratio_min, 4)} - {_f(m.target_ratio_max, 4)} | "
             f"{_cell(m.worst_volt, m.worst_step_deg)} | {_f(m.overshoot_max_deg, 3)} | "
             f"{m.reversals_in_band} | {m.cells_without_ratio} |"
@@ -221,7 +219,7 @@ def beyond_markdown(bp: BeyondPaper, rr: RealRudder | None) -> list[str]:
                 f"{_f(max(ratios), 4) if ratios else 'n/a'}, {max(c.overshoot_deg for c in cs):.3f}"
             )
             out.append(
-                f"| {TITLES.get(ctrl, ctrl)} | {volt:g} V | "
+                f"| {registry.title(ctrl)} | {volt:g} V | "
                 + " | ".join(f"{_f(c.ratio, 4)}, {c.overshoot_deg:.3f}" for c in cs)
                 + f" | {worst} |"
             )
@@ -274,7 +272,7 @@ def montecarlo_markdown(mc: MonteCarloSummary) -> list[str]:
     for s in mc.stats:
         r, o = s.ratio, s.overshoot_deg
         out.append(
-            f"| {TITLES.get(s.controller, s.controller)} | {s.runs} | {s.failures} "
+            f"| {registry.title(s.controller)} | {s.runs} | {s.failures} "
             f"({100 * s.failure_rate:.1f} %) | {_f(r.median, 3)}, {_f(r.p95, 3)}, "
             f"{_f(r.worst, 3)} | {_f(o.median, 3)}, {_f(o.p95, 3)}, {_f(o.worst, 3)} |"
         )
