@@ -108,7 +108,8 @@ def test_cli_writes_json_and_csv_and_resumes(tmp_path):
         (["--random", "b_scale=uniform:0.7:1.3", "--n", "2000000"], "--yes"),
         (["--seed", "1.5"], "not an integer seed"),
         (["--grid", "controller=nope"], "unknown controller"),
-        (["--scheduler", "tcp://127.0.0.1:9"], "scheduler"),
+        # an unreachable --scheduler: tests/test_cli_contract.py (the message, exit 2, no folder,
+        # within the connect timeout; here it waited the same 5 s timeout a second time)
     ],
 )
 def test_cli_bad_input_exit_2(tmp_path, extra, says):
