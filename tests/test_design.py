@@ -207,34 +207,26 @@ def test_a_course_unstable_vehicle_gets_a_certified_optimum():
     """The REMUS 100 is straight-line unstable at u0 (sway-yaw pole +1.0 1/s): the optimum's
     certificate must hold all the same (its integration check measures the transcription over
     the counted phases, not the vehicle's open-loop divergence over the 50 s hold), so the design
-    reports no failure; TOC within 1 % of the optimum, as on WL-3 (it is time-optimal on (38))."""
-    d = design("remus100")  # n = 100, the CLI's (n = 30: the next test)
-    bad = [k for k, c in d.optimum.certificate.items() if not c.ok]
-    assert bad == [] and d.failures == ()
-    toc = next(r for r in d.rows if r.controller == "toc")
-    assert 1.0 - RATIO_TOL <= toc.ratio <= 1.01
+    reports no failure; TOC within 1 % of the optimum, as on WL-3 (it is time-optimal on (38)).
 
-
-def test_a_course_unstable_vehicle_at_n_30():
-    """At N = 30 phase 2's coarse part is 18 T = 50 s on 15 intervals of 3.3 s: the guess with
-    the rudder amidships drifts into a turn, and 4 RK4 steps per interval (0.83 s) diverge on it
-    (the NaN guess gave NaN bounds, an IPOPT error). The guess is then integrated again with
-    steps of at most T/5 (the refinement's rule, verify/ocp.py): finite, and the optimum is
-    certified."""
+    At N = 30 phase 2's coarse part is 18 T = 50 s on 15 intervals of 3.3 s: the guess with the
+    rudder amidships drifts into a turn, and 4 RK4 steps per interval (0.83 s) diverge on it (the
+    NaN guess gave NaN bounds, an IPOPT error; the test ran at N = 100 then). The guess is now
+    integrated again with steps of at most T/5 (the refinement's rule, verify/ocp.py)."""
     from sptoc.verify.model import bang_bang
     from sptoc.verify.ocp import _band_entry, band_phases
-    from sptoc.verify.optimum import model_from_scenario, solve_optimum
 
-    case = Case("wl3", 3.0, 30.0, vehicle="remus100", speed_m_s=load_vehicle("remus100").u0)
-    model = model_from_scenario(case.scenario())
+    d = design("remus100", n=N)
+    model = d.optimum.model
     bb = bang_bang(model)
     _, _, nodes = band_phases(model, N, "adjusting", _band_entry(model, bb))
     with np.errstate(over="ignore", invalid="ignore"):
         old = model.simulate(bb.control(nodes), np.diff(nodes), substeps=4)
     assert not np.all(np.isfinite(old))  # the cause: the guess as it was integrated
-    opt = solve_optimum(model, "adjusting", n=N)
-    assert np.all(np.isfinite(opt.direct.x)) and opt.direct.status == "Solve_Succeeded"
-    assert opt.ok, opt.failed_checks
+    assert np.all(np.isfinite(d.optimum.direct.x)) and d.optimum.n == N
+    assert d.optimum.failed_checks == () and d.failures == ()
+    toc = next(r for r in d.rows if r.controller == "toc")
+    assert 1.0 - RATIO_TOL <= toc.ratio <= 1.01
 
 
 def test_a_guess_that_diverges_is_a_reported_failure(monkeypatch, capsys):
