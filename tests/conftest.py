@@ -11,6 +11,9 @@ before, so every test still checks the numbers of that call:
   the call takes (the model is built from the case: the key decides it).
 - :func:`wl3_cell_map`: the one-cell WL-3 gap map (30 deg at 3 V, the Table 8 case) of the
   reproduction's map controllers.
+
+And the compiled programs of the fast path are kept from one session to the next
+(:func:`pytest_sessionstart`).
 """
 
 import atexit
@@ -21,12 +24,23 @@ import tempfile
 
 import pytest
 
-# The compiled programs' disk cache (sptoc.fastpath.cache_dir) of this session in a temporary
-# folder, not the user's ~/.cache; the CLI's subprocesses inherit it.
-if "SPTOC_CACHE_DIR" not in os.environ:
-    _cache = tempfile.mkdtemp(prefix="sptoc-test-cache-")
-    os.environ["SPTOC_CACHE_DIR"] = _cache
-    atexit.register(shutil.rmtree, _cache, True)
+
+def pytest_sessionstart(session):
+    """The compiled programs' disk cache (sptoc.fastpath.cache_dir) of the tests, not the user's
+    ~/.cache; the CLI's subprocesses inherit it. Kept in pytest's cache folder
+    (.pytest_cache/d/sptoc-programs, emptied by ``pytest --cache-clear``), so the next session
+    loads the programs this one compiled (each under the sha256 of its C source, compiler and
+    flags: a changed program is compiled again); without pytest's cache plugin, a temporary
+    folder of this session. A given SPTOC_CACHE_DIR is used as it is."""
+    if "SPTOC_CACHE_DIR" in os.environ:
+        return
+    cache = getattr(session.config, "cache", None)
+    if cache is not None:
+        folder = str(cache.mkdir("sptoc-programs"))
+    else:
+        folder = tempfile.mkdtemp(prefix="sptoc-test-cache-")
+        atexit.register(shutil.rmtree, folder, True)
+    os.environ["SPTOC_CACHE_DIR"] = folder
 
 
 @functools.cache
