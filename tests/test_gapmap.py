@@ -57,12 +57,15 @@ def test_nomoto_map_has_every_controller_and_says_why_a_number_is_missing(nomoto
     assert doc["ok"] and doc["wall_s"] > 0.0
 
 
-def test_a_wl3_cell_is_certified_and_equals_the_default_build():
-    record, cells, opt = map_cell(Case("wl3", 3.0, 30.0), controllers=("sptoc",))
+def test_a_wl3_cell_is_certified_and_equals_the_default_build(wl3_cell_map):
+    # the session's one-cell map (tests/conftest.py: gap_map's defaults, N = 100 and SETTINGS):
+    # its one chain is map_cell(Case("wl3", 3.0, 30.0), ...), the SPTOC row among its rows
+    (record,) = wl3_cell_map.optima
+    assert (record.volt, record.step_deg, record.warm_started) == (3.0, 30.0, False)
     assert SETTINGS.expand is False
     assert record.certified and record.failed_checks == ()
     assert record.optimal_s == pytest.approx(7.402876653615506, rel=1e-12)
-    (cell,) = cells
+    (cell,) = [c for c in wl3_cell_map.cells if c.controller == "sptoc"]
     assert cell.certified and cell.ratio == cell.controller_s / record.optimal_s
     assert cell.ratio > 1.0
 
