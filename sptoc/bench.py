@@ -28,7 +28,11 @@ state, heading and yaw-rate noise, the heading quantised, a measurement delay) o
 the compiled path, timed in the same way right after the ideal one: ``real_rudder_steps_per_s``
 and its ratio to ``fast_steps_per_s`` (the target: at least :data:`REAL_RUDDER_TARGET`). Its
 first run, outside the timing, builds its program and draws its noise, which the timed runs
-find kept (:func:`sptoc.sensors.unit_noise`, as a sweep's runs with one seed do).
+find kept (:func:`sptoc.sensors.unit_noise`, as a sweep's runs with one seed do). Each part of
+it on its own (:data:`REAL_RUDDER_PARTS`) is timed the same way, ``real_rudder_parts``: where
+the cost is. Measured: the heading noise is most of it, and not as simulation work: the noisy
+heading keeps the observer's error above its fal threshold, so the controller calls pow every
+sample where the ideal run takes the linear branch.
 """
 
 from __future__ import annotations
@@ -108,6 +112,14 @@ REAL_RUDDER = {
     "quantisation_deg": 0.01,
     "delay_samples": 5,
 }
+#: The parts of :data:`REAL_RUDDER`, each timed on its own beside the ideal rudder.
+REAL_RUDDER_PARTS = {
+    "servo": ("rudder_rate_max_deg_s", "servo_lag_s"),
+    "heading noise": ("heading_noise_deg",),
+    "yaw-rate noise": ("rate_noise_deg_s",),
+    "quantisation": ("quantisation_deg",),
+    "delay": ("delay_samples",),
+}
 #: The real rudder's compiled rate at least this fraction of the ideal rudder's.
 REAL_RUDDER_TARGET = 0.8
 
@@ -173,6 +185,14 @@ def step_times(su, repeats: int) -> dict:
     return out
 
 
+def _fast_rate(su, settings: dict, jit: bool, repeats: int) -> float:
+    """The compiled rate of ``su``'s run with the real-rudder ``settings``; its first run (the
+    build, the noise's draw) outside the timing."""
+    real = build(su.scenario.with_(**settings))
+    fastpath.run_fast(real, jit=jit)
+    return _best_rate(lambda: fastpath.run_fast(real, jit=jit), real.n + 1, repeats)
+
+
 def bench(
     scenario: str = "sptoc-3v",
     steps: int = 250_000,
@@ -195,9 +215,11 @@ def bench(
     trace_s = time.perf_counter() - start
     built = fastpath.compiled(tr, jit, fresh=True)
     fast_rate = _best_rate(lambda: fastpath.run_fast(su_fast, jit=jit), n_fast, repeats)
-    su_real = build(su_fast.scenario.with_(**REAL_RUDDER))
-    fastpath.run_fast(su_real, jit=jit)  # its build (cached) outside the timing
-    real_rate = _best_rate(lambda: fastpath.run_fast(su_real, jit=jit), n_fast, repeats)
+    real_rate = _fast_rate(su_fast, REAL_RUDDER, jit, repeats)
+    parts = {
+        part: _fast_rate(su_fast, {k: REAL_RUDDER[k] for k in keys}, jit, repeats)
+        for part, keys in REAL_RUDDER_PARTS.items()
+    }
     out = {
         "scenario": scenario,
         "reference_steps_per_s": reference_rate,
@@ -208,6 +230,9 @@ def bench(
         "real_rudder_ratio": real_rate / fast_rate,
         "real_rudder_target": REAL_RUDDER_TARGET,
         "real_rudder_target_met": bool(real_rate / fast_rate >= REAL_RUDDER_TARGET),
+        "real_rudder_parts": {
+            part: {"steps_per_s": rate, "ratio": rate / fast_rate} for part, rate in parts.items()
+        },
         "load_average_1min": os.getloadavg()[0],
         "build_s": built.build_s,
         "jit": built.jit,
@@ -257,6 +282,10 @@ def table(res: dict) -> str:
     if "vm_steps_per_s" in res:
         rows.append(("fast (CasADi VM)", f"{res['steps']:,}", res["vm_steps_per_s"]))
     rows.append(("fast, servo and sensors", f"{res['steps']:,}", res["real_rudder_steps_per_s"]))
+    rows += [
+        (f"  {part} alone", f"{res['steps']:,}", m["steps_per_s"])
+        for part, m in res.get("real_rudder_parts", {}).items()
+    ]
     lines = [
         f"sptoc bench: {res['scenario']}, best of {res['repeats']}, {res['nproc']} CPUs, "
         f"load average {res['load_average_1min']:.1f}",
@@ -278,6 +307,12 @@ def table(res: dict) -> str:
         f"(target >= {res['real_rudder_target']:g}: "
         f"{'met' if res['real_rudder_target_met'] else 'NOT met'})"
     )
+    parts = res.get("real_rudder_parts", {})
+    if parts:
+        lines.append(
+            "  each part alone / ideal rudder "
+            + ", ".join(f"{part} {m['ratio']:.2f}" for part, m in parts.items())
+        )
     lines.append(f"  controller step alone   {'us/sample':>14}")
     lines.append(f"  {'Python (floats)':<28}{res['python_step_us']:>14.3f}")
     if res["c_step_us"] is None:

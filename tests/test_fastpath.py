@@ -360,6 +360,14 @@ def test_bench_cli_reports_both_paths(capsys):
     real = res["real_rudder_steps_per_s"] / res["fast_steps_per_s"]
     assert res["real_rudder_ratio"] == pytest.approx(real)
     assert res["real_rudder"]["delay_samples"] > 0 and "servo and sensors" in out.err
+    # every part of the real rudder timed alone, the parts together being the whole of it
+    from sptoc.bench import REAL_RUDDER, REAL_RUDDER_PARTS
+
+    assert sorted(k for keys in REAL_RUDDER_PARTS.values() for k in keys) == sorted(REAL_RUDDER)
+    assert list(res["real_rudder_parts"]) == list(REAL_RUDDER_PARTS)
+    for part in res["real_rudder_parts"].values():
+        assert part["ratio"] == pytest.approx(part["steps_per_s"] / res["fast_steps_per_s"])
+    assert "heading noise alone" in out.err
     assert res["paths_max_heading_diff_rad"] <= RTOL * math.radians(30.0)
     assert "steps/s" in out.err
 

@@ -8,7 +8,12 @@ is the best of --repeats runs. The build of the compiled path is timed apart (bu
 A table goes to stderr. JSON keys: reference_steps_per_s, fast_steps_per_s, ratio, build_s,
 jit, steps, reference_steps, nproc, machine, vm_steps_per_s (with the JIT), trace_s,
 n_instructions (per sample), paths_max_heading_diff_rad (the paths' agreement on the short
-run), target and target_met (the issue's >= 500 000 steps/s and >= 20x).
+run), target and target_met (>= 500 000 steps/s and >= 20x); the real rudder and sensors
+(a rate-limited, lagging servo, heading and yaw-rate noise, quantisation, a delay) on the same
+run: real_rudder (its settings), real_rudder_steps_per_s, real_rudder_ratio (to
+fast_steps_per_s), real_rudder_target(_met) (>= 0.8), real_rudder_parts (each part alone:
+steps_per_s, ratio); the controller's step alone: python_step_us, c_step_us, c_step_ratio,
+c_step_max_rudder_diff_rad.
 
 --controllers NAME,...: instead, the compiled rate of the scenario's closed loop with each named
 controller beside SPTOC's, in the same process (JSON: scenario, steps, jit, cost_target, rows:
