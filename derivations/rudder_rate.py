@@ -37,7 +37,7 @@ rate = sp.Symbol("rate", positive=True)
 delta_c, y = sp.symbols("delta_c y", real=True)
 T_s, q, Ts = sp.symbols("T_s q T_sample", positive=True)
 
-_NAMES = {dmax: r"\delta_{\max}", psi_e0: r"\psi_{e0}", r0: "r_0", delta0: r"\delta_0"}
+_NAMES = {dmax: r"\delta_{\max}", psi_e0: r"\psi_{e0}", r0: "r_0", delta0: r"\delta_0", rate: "R"}
 
 
 def _tex(e) -> str:
@@ -134,6 +134,118 @@ def servo() -> tuple[sp.Expr, sp.Expr]:
     return lag_rate, limited
 
 
+def command_interval() -> tuple[sp.Expr, sp.Expr]:
+    """(lo, hi): the commands of the linear lag that reach the same rudder rates as the
+    saturated servo, [max(-delta_max, delta - R T_s), min(delta_max, delta + R T_s)]. The
+    saturated rate Min(R, Max((delta_c - delta) / T_s, -R)) is non-decreasing in delta_c, so the
+    rates of |delta_c| <= delta_max are the interval between its values at -+delta_max; checked:
+    those equal (lo - delta) / T_s and (hi - delta) / T_s on a grid of states and servos on both
+    sides of every kink, and the lag is not saturated on [lo, hi]."""
+    lo = sp.Max(-dmax, delta - rate * T_s)
+    hi = sp.Min(dmax, delta + rate * T_s)
+    _, limited = servo()
+    one = sp.Rational(1)
+    for d_val in (-one, -one / 2, 0, one / 3, one * 9 / 10, one):
+        for r_val, ts_val in ((one, one / 10), (one * 5, one / 10), (one / 2, one), (30, one / 20)):
+            at = {delta: d_val, rate: r_val, T_s: ts_val, dmax: one}
+            for end, bound in ((lo, -one), (hi, one)):
+                assert limited.subs({**at, delta_c: bound}) == ((end - delta) / T_s).subs(at)
+                assert abs(((end - delta) / T_s).subs(at)) <= r_val
+    return lo, hi
+
+
+def lag_solution() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """(psi_e, r, delta) at time t of (8) with the servo T_s delta_dot = delta_c - delta under
+    a held command delta_c, from (psi_e0, r0, delta0) (T_s != T): the rudder delta_c + (delta0 -
+    delta_c) e^(-t/T_s), r = K delta_c + A e^(-t/T) + B e^(-t/T_s) with B = K (delta0 -
+    delta_c) T_s / (T_s - T), psi_e = psi_e0 - integral of r. Checked: the three state equations
+    (the lag by the generated ``servo_lag``'s expression) and the initial state hold
+    identically."""
+    lag_rate, _ = servo()
+    E, Es = sp.exp(-t / T), sp.exp(-t / T_s)
+    B = K * (delta0 - delta_c) * T_s / (T_s - T)
+    A = r0 - K * delta_c - B
+    r_t = K * delta_c + A * E + B * Es
+    d_t = delta_c + (delta0 - delta_c) * Es
+    psi_t = psi_e0 - (K * delta_c * t + A * T * (1 - E) + B * T_s * (1 - Es))
+    assert is_zero(d_t.diff(t) - lag_rate.subs(delta, d_t))
+    assert is_zero(r_t.diff(t) - (K * d_t - r_t) / T)
+    assert is_zero(psi_t.diff(t) + r_t)
+    assert is_zero(psi_t.subs(t, 0) - psi_e0) and is_zero(r_t.subs(t, 0) - r0)
+    assert is_zero(d_t.subs(t, 0) - delta0)
+    return psi_t, r_t, d_t
+
+
+def lag_arc(solution, state, command, duration, settled: bool = False) -> list[sp.Expr]:
+    """The state after an arc of the held command ``command`` lasting ``duration``; ``settled``:
+    with the rudder's transient e^(-duration/T_s) dropped (an arc of fixed length as T_s -> 0:
+    the term vanishes beyond all orders in T_s)."""
+    sub = {psi_e0: state[0], r0: state[1], delta0: state[2], delta_c: command}
+    if settled:
+        sub[sp.exp(-t / T_s)] = 0
+    return [e.subs(sub, simultaneous=True).subs(t, duration) for e in solution]
+
+
+def lag_constants(solution) -> tuple[sp.Expr, sp.Expr]:
+    """(d t_f / d T_s, d t_a / d T_s) at T_s = 0 on the ideal rudder (no rate limit).
+
+    Rest-to-rest the command is bang-bang +, -, + (three arcs, Feldbaum's bound with the rudder
+    a state): +delta_max for h1, -delta_max for h2 (their transients settled), then
+    +delta_max for theta T_s until the rudder, at -delta_max, reaches zero: e^(-theta) = 1/2,
+    theta = ln 2 (derived). psi_e = r = 0 at the end fix h1(T_s), h2(T_s) by the implicit
+    function theorem at the bang-bang optimum (as :func:`rest_constant`): d t_f / d T_s = ln 2 +
+    h1' + h2' = 2 ln 2. Why first order: a lagged jump of the rudder equals, to first order,
+    the jump delayed by T_s (the difference has zero area and O(T_s) width), the final arc
+    included (its equivalent jump at T_s (1 - ln 2) after the last switch, its duration
+    T_s ln 2). The adjusting time entered under full command (case (A)): the first jump
+    delayed by T_s, d t_a / d T_s = 1."""
+    h1s, h2s, th, bnd = sp.symbols("h1 h2 theta b", positive=True)
+    st = lag_arc(solution, (psi_e0, 0, 0), dmax, h1s, settled=True)
+    st = lag_arc(solution, st, -dmax, h2s, settled=True)
+    assert is_zero(st[2] + dmax)
+    st = lag_arc(solution, st, dmax, T_s * th)
+    (theta,) = sp.solve(sp.Eq(st[2], 0), th)
+    assert is_zero(theta - sp.log(2))
+    first = [sp.series(e.subs(th, theta), T_s, 0, 2).removeO() for e in st[:2]]
+    F0 = sp.Matrix([e.subs(T_s, 0) for e in first])
+    F1 = sp.Matrix([e.coeff(T_s, 1) for e in first])
+    dh = -F0.jacobian([h1s, h2s]).LUsolve(F1)
+    X, Y = sp.symbols("X Y", positive=True)
+    as_xy = {h1s: -T * sp.log(X), h2s: -T * sp.log(Y)}
+    (y_of_x,) = sp.solve(sp.simplify(F0[1].subs(as_xy)), Y)
+    assert is_zero(y_of_x - 1 / (2 - X))
+    c_rest = sp.simplify((theta + dh[0] + dh[1]).subs(as_xy).subs(Y, y_of_x))
+    assert is_zero(c_rest - 2 * sp.log(2))
+    G = sp.series(lag_arc(solution, (psi_e0, 0, 0), dmax, h1s, True)[0] - bnd, T_s, 0, 2)
+    G = G.removeO()
+    c_adj = sp.simplify(-G.coeff(T_s, 1) / sp.diff(G.subs(T_s, 0), h1s))
+    assert c_adj == 1
+    return 2 * sp.log(2), c_adj
+
+
+def lag_rate_order(ramp, solution) -> int:
+    """The order in T_s at which the lag costs with a rate limit R (R T_s < delta_max): 2.
+
+    With the lag the rudder ramps at R whenever the command's bound is farther than R T_s (the
+    feasible interval's end delta +- R T_s), so it ramps as the rate-limited rudder does, from
+    each reversal on (the command jumps to delta -+ R T_s: the rate is at once -+R). It
+    differs only where it meets the bound: the ramp ends at delta_max - R T_s and the rudder
+    approaches delta_max exponentially. Checked: from any state, the ramp from delta0 to
+    delta_max - R T_s followed by the approach (settled) agrees with the ramp to delta_max and
+    the hold for the same total time to O(T_s^2) in (psi_e, r) (no first-order term), and so do
+    the end conditions: the switch times and t_f move by O(T_s^2)."""
+    hold = sp.Symbol("H", positive=True)
+    start = (psi_e0, r0, delta0)
+    up = (dmax - rate * T_s - delta0) / rate
+    lagged = lag_arc(solution, arc(ramp, start, rate, up), dmax, hold + T_s, settled=True)
+    full = arc(ramp, arc(ramp, start, rate, (dmax - delta0) / rate), 0, hold)
+    for a, b in zip(lagged[:2], full[:2], strict=True):
+        diff = sp.series(a - b, T_s, 0, 2).removeO()
+        assert is_zero(diff)
+    assert is_zero(sp.simplify(lagged[2] - dmax))
+    return 2
+
+
 def quantiser() -> sp.Expr:
     """A sensor of resolution q: y rounded to the nearest multiple of q (halves up). Checked:
     the error is within q/2 at sample points and a multiple of q reads as itself."""
@@ -165,12 +277,54 @@ def notes(solution, first, c_rest, c_adj) -> str:
 # --- laws handed to the code generator -------------------------------------------------------
 
 
-def laws(solution, c_rest, c_adj, servo_rates, quantised) -> list[Law]:
+def laws(solution, c_rest, c_adj, servo_rates, quantised, lagged=None) -> list[Law]:
     """nomoto_rate_arc (the arc of (8) under a constant rudder rate), rate_limit_cost (the
     first-order cost of the rate limit), servo_lag and servo_rate (the simulator's rudder
-    servo), quantise (a sensor's resolution)."""
+    servo), quantise (a sensor's resolution); with ``lagged`` = (lag solution, its constants,
+    the command interval): nomoto_lag_arc, lag_cost, servo_command_bounds (the OCP with the
+    servo lag)."""
     lag_rate, limited = servo_rates
-    return [
+    extra = []
+    if lagged is not None:
+        lag_sol, (l_rest, l_adj), (lo, hi) = lagged
+        extra = [
+            Law(
+                "nomoto_lag_arc",
+                (psi_e0, r0, delta0, delta_c, t, K, T, T_s),
+                lag_sol,
+                "(8) with T_s d delta/dt = delta_c - delta",
+                "State (psi_e, r, delta) of (8) after t seconds of the held command delta_c "
+                "from (psi_e0, r0, delta0), the rudder following it with the lag T_s (T_s != "
+                "T): an arc of the lagged rudder on the command bound.",
+                domain=(
+                    ("t", 0.0, 5.0),
+                    ("K", 0.05, 1.0),
+                    ("T", 0.3, 2.0),
+                    ("T_s", 0.01, 0.2),
+                ),
+            ),
+            Law(
+                "lag_cost",
+                (T_s,),
+                (l_rest * T_s, l_adj * T_s),
+                "(8) with T_s d delta/dt = delta_c - delta, |delta_c| <= delta_max",
+                "First-order cost of the servo lag T_s on (8) with the ideal rudder: (t_f(T_s) "
+                "- t_f(0), t_a(T_s) - t_a(0)) = (2 ln 2 T_s, T_s), rest-to-rest and for the 2 % "
+                "adjusting time entered under full command; O(T_s^2) beyond. With a rate limit "
+                "R (R T_s < delta_max) the lag costs O(T_s^2) only.",
+                domain=(("T_s", 0.0, 0.5),),
+            ),
+            Law(
+                "servo_command_bounds",
+                (delta, T_s, dmax, rate),
+                (lo, hi),
+                "|delta_c| <= delta_max, |delta_c - delta| <= R T_s",
+                "The feasible command interval (lo, hi) of the lagged, rate-limited rudder: the "
+                "linear lag on it reaches exactly the rudder rates of the saturated servo.",
+                domain=(("T_s", 0.001, 1.0), ("delta_max", 0.1, 0.6), ("rate", 0.05, 20.0)),
+            ),
+        ]
+    return extra + [
         Law(
             "nomoto_rate_arc",
             (psi_e0, r0, delta0, u, t, K, T),
@@ -223,11 +377,25 @@ def build() -> Section:
     solution = ramp_solution()
     first = ramp_first_order(solution)
     c_rest, c_adj = rest_constant(solution, first), adjusting_constant(solution, first)
+    lag_sol = lag_solution()
+    lag_c = lag_constants(lag_sol)
+    order = lag_rate_order(solution, lag_sol)
+    bounds = command_interval()
     return Section(
         module="rudder_rate",
         title="A rate-limited rudder on the Nomoto model (beyond the paper)",
         intro=NOTES("intro"),
         equations=[],
-        laws=laws(solution, c_rest, c_adj, servo(), quantiser()),
-        extra_md=notes(solution, first, c_rest, c_adj),
+        laws=laws(solution, c_rest, c_adj, servo(), quantiser(), (lag_sol, lag_c, bounds)),
+        extra_md=notes(solution, first, c_rest, c_adj)
+        + "\n\n"
+        + NOTES(
+            "lag",
+            lo=_tex(bounds[0]),
+            hi=_tex(bounds[1]),
+            delta=_tex(lag_sol[2]),
+            c_rest=_tex(lag_c[0]),
+            c_adj=_tex(lag_c[1]),
+            order=str(order),
+        ),
     )
