@@ -99,14 +99,20 @@ def rate_limited_rest(model: HeadingModel) -> tuple[list[float], float, tuple[in
     where each hold starts, solved by least squares with the durations >= 0 (scipy). Its holds
     start from the ideal bang-bang's arcs (``toc_times``) less 1.5 tau (the ramps centred half a
     ramp after the jumps). The answer is the fastest sequence that solves its equations with the
-    rudder within +-delta_max. Independent of the OCP (no transcription, no IPOPT)."""
+    rudder within +-delta_max. Independent of the OCP (no transcription, no IPOPT).
+
+    With a servo lag (a lagged, rate-limited model) each hold is a command arc: the command held
+    at the bound, the rudder approaching it (the generated ``nomoto_lag_arc``), starting where
+    the ramp meets the command bound, |delta| = delta_max - R T_s."""
     from scipy.optimize import least_squares
 
-    from sptoc.laws.rudder_rate import nomoto_rate_arc
+    from sptoc.laws.rudder_rate import nomoto_lag_arc, nomoto_rate_arc
     from sptoc.laws.toc import toc_times
 
     K, T = _nomoto(model)
     dm, R, step = model.delta_max, model.rudder_rate, abs(model.step)
+    lag = model.servo_lag
+    entry = dm if lag is None else model.command_entry  # |delta| where a hold begins
     tau = dm / R
     unit = min(tau, (step / (2.0 * K * R)) ** (1.0 / 3.0))
     t_s, t_f = (float(v) for v in toc_times(FLOAT, step, K, T, dm))
@@ -115,19 +121,29 @@ def rate_limited_rest(model: HeadingModel) -> tuple[list[float], float, tuple[in
     for seq, ramps in TRAPEZOIDS:
         held = [seq[k - 1] if rate == 0 else 0 for k, rate in enumerate(seq)]  # bound of a hold
 
-        def miss(d, seq=seq, held=held):
-            x, at_bound = (step, 0.0, 0.0), []
+        def arcs_from(d, seq=seq, held=held):
+            """The states at the arc junctions and the rudder at each hold's start."""
+            x, at_bound, xs = (step, 0.0, 0.0), [], []
             for rate, bound, dur in zip(seq, held, d, strict=True):
                 if bound:
-                    at_bound.append(x[2] / dm - bound)
-                x = nomoto_rate_arc(FLOAT, *x, rate * R, dur, K, T)
-            return np.array([x[0] / step, x[1] * T / step, x[2] / dm, *at_bound])
+                    at_bound.append(x[2] - bound * entry)
+                if bound and lag is not None:  # the command held at the bound, the rudder lags
+                    x = nomoto_lag_arc(FLOAT, *x, bound * dm, dur, K, T, lag)
+                else:
+                    x = nomoto_rate_arc(FLOAT, *x, rate * R, dur, K, T)
+                xs.append(x)
+            return xs, at_bound
+
+        def miss(d):
+            xs, at_bound = arcs_from(d)
+            x = xs[-1]
+            return np.array([x[0] / step, x[1] * T / step, x[2] / dm, *np.array(at_bound) / dm])
 
         shares = iter(ramps)
         start = [holds[b] if b else next(shares) * unit for b in held]
         sol = least_squares(miss, start, bounds=(0.0, np.inf), xtol=1e-15, ftol=1e-15, gtol=1e-15)
         corners = np.cumsum(sol.x)
-        rudder = np.cumsum([rate * R * d for rate, d in zip(seq, sol.x, strict=True)])
+        rudder = np.array([x[2] for x in arcs_from(sol.x)[0]])
         if np.max(np.abs(sol.fun)) > 1e-10 or np.max(np.abs(rudder)) > dm * (1 + 1e-9):
             continue
         if best is None or corners[-1] < best[1]:
@@ -135,6 +151,38 @@ def rate_limited_rest(model: HeadingModel) -> tuple[list[float], float, tuple[in
     if best is None:
         raise SolverFailed("Shooting_Failed", "no trapezoid solves the rest-to-rest conditions")
     return best
+
+
+def lagged_rest(model: HeadingModel) -> tuple[list[float], float, tuple[int, ...]]:
+    """(switch times, t_f, command signs) of the rest-to-rest optimum of the Nomoto plant with a
+    servo lag and no rate limit, by closed-form shooting: the command is bang-bang, +delta_max,
+    -delta_max, +delta_max (the rudder a state: Feldbaum's two switches), each arc the generated
+    ``nomoto_lag_arc``; the unknowns are the three durations, the equations psi_e = r = delta =
+    0 at the end, solved by least squares with the durations >= 0 (scipy), from the ideal
+    rudder's ``toc_times`` with the first-order shifts (the third arc T_s ln 2, see
+    ``derivations/rudder_rate.py``). Independent of the OCP (no transcription, no IPOPT)."""
+    from scipy.optimize import least_squares
+
+    from sptoc.laws.rudder_rate import nomoto_lag_arc
+    from sptoc.laws.toc import toc_times
+
+    K, T = _nomoto(model)
+    dm, lag, step = model.delta_max, model.servo_lag, abs(model.step)
+    t_s, t_f = (float(v) for v in toc_times(FLOAT, step, K, T, dm))
+    seq = (1, -1, 1)
+
+    def miss(d):
+        x = (step, 0.0, 0.0)
+        for sign, dur in zip(seq, d, strict=True):
+            x = nomoto_lag_arc(FLOAT, *x, sign * dm, dur, K, T, lag)
+        return np.array([x[0] / step, x[1] * T / step, x[2] / dm])
+
+    start = [t_s, t_f - t_s + lag * np.log(2.0), lag * np.log(2.0)]
+    sol = least_squares(miss, start, bounds=(0.0, np.inf), xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    if np.max(np.abs(sol.fun)) > 1e-10:
+        raise SolverFailed("Shooting_Failed", "no bang-bang command solves the rest conditions")
+    corners = np.cumsum(sol.x)
+    return [float(c) for c in corners[:-1]], float(corners[-1]), seq
 
 
 def rate_limited_entry(model: HeadingModel) -> float:

@@ -55,6 +55,26 @@ nu, is the constraint's multiplier lumped over the arc, s nu = integral of eta d
   multiplier of the state constraint to the density computed from the costates. An arc that
   ends the counted phase of the adjusting time has no exit junction (the band takes over, the
   costate of delta need not vanish there): only its sign is checked.
+On a lagged model (:func:`sptoc.verify.model.lagged`: the control the command delta_c, the
+rudder following it, T_s delta_dot = delta_c - delta) sigma = lambda . df/du is the switching
+function lambda_delta / T_s (the control's offset from the rudder, on a rate-limited lag, has
+the same derivative). The minimum of H over the feasible interval [max(-delta_max, delta -
+R T_s), min(delta_max, delta + R T_s)] is its end of side -sign(sigma); where the command sits
+at an end, the multiplier of the active bound (the command bound on a command arc, the mixed
+constraint |delta_c - delta| <= R T_s on a ramp) is -side sigma, which must be positive; sigma
+vanishes where the command changes sides (``switching_function_at_switches``), not at a ramp's
+junction with the command arc of its side. The state-constraint checks above do not apply (the
+rudder reaches delta_max only asymptotically):
+
+- ``command_side``: fraction of the arcs' intervals away from the switches with -side sigma > 0.
+  Must be 1.
+- ``command_at_bound``: max over the arcs' nodes of |delta_c - the end of the feasible interval
+  of its side| / delta_max (generated ``servo_command_bounds``): the command is where the arc
+  says (a ramp's command delta +- R T_s never beyond +-delta_max, a command arc within R T_s of
+  the rudder). Tolerance 1e-7 (IPOPT relaxes bounds by 1e-8 relative).
+- ``mixed_constraint_sign`` (with a rate limit): the same sign on the ramps, where the mixed
+  constraint is the active one. Must be 1.
+
 - ``integration``: max over states of |x(RK4 at 10x the substeps) - x| / scale at the end of
   the counted phases: the transcription's integration error on the solution's own rudder over
   the time that is the cost (:func:`integration_error`). Tolerance 1e-6.
@@ -106,13 +126,20 @@ class Evaluated:
         self.H_of = ca.Function("H", [x, d, lam], [ca.dot(lam, f)])
         df_dd = ca.substitute(ca.jacobian(f, d), d, 0)
         sigma = ca.Function("sigma", [x, lam], [ca.dot(lam, df_dd)])
-        if model.rudder is not None:
+        if model.rudder_rate is not None and model.servo_lag is None:
             df_dr = ca.jacobian(f, x)[:, model.rudder]
             s = ca.sign(x[model.rudder])
             self.eta_of = ca.Function("eta", [x, d, lam], [-s * ca.dot(lam, df_dr)])
         counted = np.array([traj.phases[p].counted for p in traj.phase_of], dtype=float)
         right = traj.x[:, 1:]
         self.lam_f = np.asarray(self.H_of.map(n)(right, traj.u, traj.lam)).ravel()
+        self.commanded = model.commanded(traj.phases, traj.phase_of)
+        if self.commanded.any():  # the command arcs of a lagged, rate-limited model
+            k = np.flatnonzero(self.commanded)
+            H_cmd = ca.Function("H", [x, d, lam], [ca.dot(lam, model.f_command(x, d))])
+            self.lam_f[k] = np.asarray(
+                H_cmd.map(k.size)(right[:, k], traj.u[k], traj.lam[:, k])
+            ).ravel()
         self.H = counted + self.lam_f
         self.sigma = np.asarray(sigma.map(n)(right, traj.lam)).ravel()
         self.counted = counted.astype(bool)
@@ -132,6 +159,8 @@ class Evaluated:
         """Right-node indices (interval index) of the sharp switches: between intervals of
         different fixed controls (bang to opposite bang; bang to bound arc and back)."""
         u = self.traj.u
+        if self.model.servo_lag is not None:  # a lag: where the command changes sides
+            u = np.sign(u)
         return [
             i for i in range(len(u) - 1) if self.fixed[i] and self.fixed[i + 1] and u[i] != u[i + 1]
         ]
@@ -209,8 +238,10 @@ def certify(model: HeadingModel, traj: Trajectory) -> dict[str, Check]:
             1e-2,
             "max |u - argmin H| / u_max on the interior arcs (interval midpoints)",
         )
-    if ev.hold.any():
+    if ev.hold.any() and model.servo_lag is None:
         checks.update(state_constraint(ev))
+    if model.servo_lag is not None:
+        checks.update(command_side(ev))
     order = len(model.rest) + 1
     n_sw = n_switches(traj, model.u_max)
     checks["n_switches"] = Check(
@@ -245,7 +276,8 @@ def integration_error(model: HeadingModel, traj: Trajectory) -> float:
     counted = np.array([traj.phases[p].counted for p in traj.phase_of])
     end = int(np.flatnonzero(counted)[-1]) + 1  # replayed: every interval up to the last counted
     sub = 10 * max(traj.phases[p].substeps for p in set(traj.phase_of[:end]))
-    fine = model.simulate(traj.u[:end], traj.h[:end], substeps=sub)[:, -1]
+    command = model.commanded(traj.phases, traj.phase_of)[:end]
+    fine = model.simulate(traj.u[:end], traj.h[:end], substeps=sub, command=command)[:, -1]
     xs = np.maximum(np.max(np.abs(traj.x), axis=1), 1e-3)
     return float(np.max(np.abs(fine - traj.x[:, end]) / xs))
 
@@ -290,6 +322,58 @@ def state_constraint(ev: Evaluated) -> dict[str, Check]:
             "multiplier of the pin delta = s delta_max, s nu > 0 required)",
         ),
     }
+
+
+def command_side(ev: Evaluated) -> dict[str, Check]:
+    """The checks of a lagged model's arcs (module docstring): ``command_side``,
+    ``command_at_bound`` and, with a rate limit, ``mixed_constraint_sign``."""
+    from sptoc.laws.rudder_rate import servo_command_bounds
+
+    traj, model = ev.traj, ev.model
+    rate = np.inf if model.rudder_rate is None else model.rudder_rate
+    fixed = ev.counted & ev.fixed
+    side = np.sign(traj.u)  # the end of the feasible interval the arc's command sits at
+    mu = -side * ev.sigma  # the multiplier (density) of the bound the command sits at
+    sel = fixed & ev.away
+    frac = float(np.mean(mu[sel] > 0.0)) if sel.any() else 1.0
+    out = {
+        "command_side": Check(
+            frac,
+            0.0,
+            frac >= 1.0,
+            "fraction of the arcs' intervals (away from the switches) on which the command sits "
+            "at the end of its feasible interval that minimises H: side = -sign(lambda_delta / "
+            "T_s), the multiplier of the active bound -side lambda_delta / T_s > 0",
+        )
+    }
+    worst = 0.0
+    k = np.flatnonzero(fixed)
+    for nodes in (k, k + 1):  # both ends of each interval
+        d = traj.x[model.rudder, nodes]
+        lo, hi = servo_command_bounds(NUMPY, d, model.servo_lag, model.delta_max, rate)
+        if model.rudder_rate is None:
+            command = traj.u[k]
+        else:
+            command = np.where(ev.commanded[k], traj.u[k], d + traj.u[k])
+        end = np.where(side[k] > 0, hi, lo)
+        worst = max(worst, float(np.max(np.abs(command - end), initial=0.0)) / model.delta_max)
+    out["command_at_bound"] = _at_most(
+        worst,
+        1e-7,
+        "max |delta_c - end of [max(-delta_max, delta - R T_s), min(delta_max, delta + R T_s)]| "
+        "/ delta_max at the nodes of the arcs (IPOPT's bound relaxation 1e-8 relative)",
+    )
+    if model.rudder_rate is not None:
+        ramp = sel & ~ev.hold
+        frac = float(np.mean(mu[ramp] > 0.0)) if ramp.any() else 1.0
+        out["mixed_constraint_sign"] = Check(
+            frac,
+            0.0,
+            frac >= 1.0,
+            "fraction of the ramps' intervals (the rate bound |delta_c - delta| <= R T_s "
+            "active) with its multiplier -side lambda_delta / T_s > 0",
+        )
+    return out
 
 
 def n_switches(traj: Trajectory, u_max: float) -> int:

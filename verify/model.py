@@ -14,9 +14,15 @@ bound.
 - :func:`rate_limited`: either of them with a rate-limited rudder: the rudder angle delta becomes
   the last state, the control is its rate delta_dot, |delta_dot| <= rate, |delta| <= delta_max,
   and delta = 0 at the start and at the end.
+- :func:`lagged`: either of them with the simulator's servo lag (and optionally its rate limit):
+  the rudder is the last state, following the command delta_c, T_s delta_dot = delta_c - delta
+  (generated ``servo_lag``), |delta_c| <= delta_max, and with a rate limit the mixed constraint
+  |delta_c - delta| <= R T_s (exact: ``derivations/rudder_rate.py``, ``command_interval``).
 
-The *control* of a model is the rudder delta (bound ``delta_max``) or, on a rate-limited model,
-the rudder rate delta_dot (bound ``rudder_rate``): :attr:`HeadingModel.u_max` is its bound.
+The *control* of a model is the rudder delta (bound ``delta_max``), on a rate-limited model the
+rudder rate delta_dot (bound ``rudder_rate``), on a lagged model the command delta_c (bound
+``delta_max``), held by the transcription as its offset from the rudder, delta_c - delta (bound
+R T_s), when the lag is rate-limited: :attr:`HeadingModel.u_max` is its bound.
 """
 
 from __future__ import annotations
@@ -72,6 +78,12 @@ class HeadingModel:
     #: how far past the target the band phase may go (rad; default: the band): a planner that
     #: limits its overshoot (sptoc.verify.nmpc) sets it below the band
     overshoot: float | None = None
+    #: the servo lag T_s (s) of a lagged model (see :func:`lagged`), or None
+    servo_lag: float | None = None
+    #: on a lagged, rate-limited model: the dynamics under the command itself, f_command(x,
+    #: delta_c), for the arcs on which the command is held at +-delta_max (``f`` takes the
+    #: command's offset from the rudder); None otherwise
+    f_command: ca.Function | None = None
 
     @property
     def nx(self) -> int:
@@ -79,14 +91,51 @@ class HeadingModel:
 
     @property
     def u_max(self) -> float:
-        """Bound of the control: the rudder rate limit, or delta_max when the control is the
-        rudder."""
+        """Bound of the control: the rudder rate limit, delta_max when the control is the
+        rudder or the command of a lag, R T_s when it is the command's offset from the rudder
+        (a lag with a rate limit)."""
+        if self.servo_lag is not None:
+            return self.delta_max if self.rudder_rate is None else self.rudder_rate * self.servo_lag
         return self.delta_max if self.rudder_rate is None else self.rudder_rate
 
     @property
     def rudder(self) -> int | None:
-        """Index of the rudder state (the last one) of a rate-limited model, else None."""
-        return None if self.rudder_rate is None else self.nx - 1
+        """Index of the rudder state (the last one) of a rate-limited or lagged model, else
+        None."""
+        return None if self.rudder_rate is None and self.servo_lag is None else self.nx - 1
+
+    @property
+    def ramp_time(self) -> float:
+        """The time the rate-limited rudder takes from amidships to delta_max, delta_max / R."""
+        return self.delta_max / self.rudder_rate
+
+    @property
+    def command_entry(self) -> float:
+        """On a lagged, rate-limited model: the rudder |delta| = delta_max - R T_s at which a
+        ramp meets the command bound (where the feasible interval's end delta + R T_s, generated
+        ``servo_command_bounds``, reaches delta_max) and the command arc begins."""
+        return self.delta_max - self.rudder_rate * self.servo_lag
+
+    @property
+    def max_step(self) -> float:
+        """The largest RK4 step of the refinement: T/5 (T the Nomoto time constant)."""
+        return self.nomoto_KT[1] / 5.0
+
+    @property
+    def lag_step(self) -> float:
+        """The largest RK4 step where the rudder follows a held command (the lag's pole -1/T_s
+        resolved): T_s / :data:`LAG_STEPS`, at most :attr:`max_step`; :attr:`max_step` on a
+        model without a lag."""
+        if self.servo_lag is None:
+            return self.max_step
+        return min(self.max_step, self.servo_lag / LAG_STEPS)
+
+    def commanded(self, phases, phase_of) -> np.ndarray:
+        """Per interval: whether it integrates ``f_command`` (a command arc of a lagged,
+        rate-limited model)."""
+        if self.f_command is None:
+            return np.zeros(len(phase_of), dtype=bool)
+        return np.array([phases[p].hold is not None for p in phase_of], dtype=bool)
 
     def rudder_at_nodes(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
         """The rudder angle at the nodes of a trajectory (states x at the nodes, control u on
@@ -145,28 +194,39 @@ class HeadingModel:
                 return False
         return True
 
-    def rk4(self, substeps: int = 1) -> ca.Function:
+    def rk4(self, substeps: int = 1, command: bool = False) -> ca.Function:
         """``F(x, u, h)``: ``substeps`` classical RK4 steps of length h/substeps, the control u
-        held."""
+        held (``command``: ``f_command``'s, the command itself)."""
+        f = self.f_command if command else self.f
         x = ca.SX.sym("x", self.nx)
         d = ca.SX.sym("delta")
         h = ca.SX.sym("h")
         dt = h / substeps
         y = x
         for _ in range(substeps):
-            k1 = self.f(y, d)
-            k2 = self.f(y + dt / 2 * k1, d)
-            k3 = self.f(y + dt / 2 * k2, d)
-            k4 = self.f(y + dt * k3, d)
+            k1 = f(y, d)
+            k2 = f(y + dt / 2 * k1, d)
+            k3 = f(y + dt / 2 * k2, d)
+            k4 = f(y + dt * k3, d)
             y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         return ca.Function("F", [x, d, h], [y])
 
-    def simulate(self, control: np.ndarray, h: np.ndarray, substeps: int = 4) -> np.ndarray:
-        """States at the nodes of a piecewise-constant control, shape (nx, len(control) + 1)."""
-        step = self.rk4(substeps)
+    def simulate(
+        self,
+        control: np.ndarray,
+        h: np.ndarray,
+        substeps: int = 4,
+        command: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """States at the nodes of a piecewise-constant control, shape (nx, len(control) + 1);
+        ``command``: per interval, whether the control is the command itself (``f_command``)."""
+        steps = [self.rk4(substeps)]
+        if command is not None and np.any(command):
+            steps.append(self.rk4(substeps, command=True))
+        flags = np.zeros(len(control), dtype=int) if command is None else np.asarray(command, int)
         xs = [self.x0]
-        for d, hk in zip(control, h, strict=True):
-            xs.append(np.asarray(step(xs[-1], d, hk)).ravel())
+        for d, hk, k in zip(control, h, flags, strict=True):
+            xs.append(np.asarray(steps[k](xs[-1], d, hk)).ravel())
         return np.array(xs).T
 
 
@@ -336,6 +396,79 @@ def rate_limited(model: HeadingModel, rate: float) -> HeadingModel:
     )
 
 
+#: RK4 steps per servo lag T_s where the rudder follows a held command (see
+#: :attr:`HeadingModel.lag_step`): the amplification of RK4 at h / T_s = 1/8 matches e^(-1/8)
+#: to 1e-7.
+LAG_STEPS = 8
+
+
+def lagged(model: HeadingModel, lag: float, rate: float | None = None) -> HeadingModel:
+    """``model`` (the ideal rudder) with the simulator's servo: state (x, delta), the rudder
+    following the command delta_c, T_s delta_dot = delta_c - delta (generated ``servo_lag``),
+    |delta_c| <= delta_max; delta = 0 at the start and at the end (a rest state).
+
+    Without a rate limit the control is the command. With the rate limit ``rate`` (rad/s) the
+    command is also bound by |delta_c - delta| <= R T_s (the saturated servo's rates exactly,
+    ``derivations/rudder_rate.py``), and the transcription holds the command as its offset from
+    the rudder, w = delta_c - delta, |w| <= R T_s (the rudder then ramps at w / T_s; a ramp at
+    the rate limit is w = +-R T_s), with |delta + w| <= delta_max the mixed constraint; on an arc
+    where the command sits at +-delta_max it holds the command itself (``f_command``). The
+    smoothed twin, when ``model`` has one, is the lagged twin of its twin. The plant is
+    evaluated without its rudder clip, as in :func:`rate_limited` (the rudder stays within
+    +-delta_max by itself)."""
+    _check(
+        isinstance(lag, (int, float)) and math.isfinite(lag) and lag > 0,
+        f"the servo lag must be a positive, finite number (got {lag!r} s)",
+    )
+    _check(model.rudder is None, "the model's rudder is rate-limited or lagged already")
+    if rate is not None:
+        _check(
+            isinstance(rate, (int, float)) and math.isfinite(rate) and rate > 0,
+            f"the rudder rate limit must be a positive, finite number (got {rate!r} rad/s)",
+        )
+        _check(
+            model.delta_max / rate <= SLOWEST_RUDDER * model.nomoto_KT[1],
+            f"the rudder rate limit {math.degrees(rate):g} deg/s is too slow for the OCP",
+        )
+    from sptoc.laws.rudder_rate import servo_lag
+
+    n = model.nx
+    ops = casadi_ops()
+    x, u = ca.SX.sym("x", n + 1), ca.SX.sym("u")
+    plant_f = model.f if model.f_of is None else model.f_of(unclipped_ops(model.delta_max))
+
+    def rhs(command):
+        return ca.vertcat(plant_f(x[:n], x[n]), servo_lag(ops, command, x[n], float(lag)))
+
+    if rate is None:
+        f, f_command = ca.Function("f", [x, u], [rhs(u)]), None
+    else:
+        f = ca.Function("f", [x, u], [rhs(x[n] + u)])
+        f_command = ca.Function("f_command", [x, u], [rhs(u)])
+    smoothed = None
+    if model.smoothed is not None:
+
+        def smoothed(widths: np.ndarray) -> HeadingModel:
+            return lagged(model.smoothed(np.asarray(widths)[:n]), lag, rate)
+
+    extra = {"servo_lag_s": float(lag)}
+    if rate is not None:
+        extra["rudder_rate_max_deg_s"] = math.degrees(rate)
+    return replace(
+        model,
+        state_names=(*model.state_names, "delta"),
+        f=f,
+        x0=np.append(model.x0, 0.0),
+        rest=(*model.rest, n),
+        params={**model.params, **extra},
+        smoothed=smoothed,
+        rudder_rate=None if rate is None else float(rate),
+        servo_lag=float(lag),
+        f_command=f_command,
+        f_of=None,
+    )
+
+
 def unclipped_ops(delta_max: float, base: SimpleNamespace | None = None) -> SimpleNamespace:
     """CasADi ops (``base``, default :func:`sptoc.ops.casadi_ops`) without the rudder clip:
     fmin(delta_max, y) and fmax(y, -delta_max) (the two halves of ``scaling.sat``, a constant
@@ -454,7 +587,7 @@ def bang_bang(model: HeadingModel) -> BangBang:
     t_s0, t_f0 = toc_times(FLOAT, abs(model.step), K, T, model.delta_max)
     steps = 2000
     dt = 4.0 * t_f0 / steps
-    roll = model.rk4(1).mapaccum(steps)
+    roll = model.rk4(math.ceil(dt / model.lag_step)).mapaccum(steps)
     grid = dt * np.arange(steps + 1)
 
     def stop(t_s):
@@ -493,6 +626,9 @@ class RampedBangBang:
     t_c: float
     delta_max: float
     rate: float
+    #: the model's control per unit rudder rate: 1 (the control is the rate), T_s on a lagged
+    #: model (the command's offset from the rudder)
+    per_rate: float = 1.0
 
     @property
     def corners(self) -> tuple[np.ndarray, np.ndarray]:
@@ -518,9 +654,9 @@ class RampedBangBang:
 
     def control(self, t: np.ndarray) -> np.ndarray:
         """The OCP's control on each interval of the nodes t: the mean rudder rate (so that the
-        rudder is exact at the nodes)."""
+        rudder is exact at the nodes), times :attr:`per_rate`."""
         t = np.asarray(t, dtype=float)
-        return np.diff(self.rudder_at(t)) / np.diff(t)
+        return self.per_rate * np.diff(self.rudder_at(t)) / np.diff(t)
 
 
 def ramped_bang_bang(model: HeadingModel) -> RampedBangBang:
@@ -530,7 +666,8 @@ def ramped_bang_bang(model: HeadingModel) -> RampedBangBang:
     optimum). Starts from the ideal rudder's closed form ``toc_times``, the reversal delayed by
     half the time the rudder takes to reach delta_max (the first-order effect of the first ramp).
     It is only a guess: the best fit is taken as it is. Other rest states (sway) are left as they
-    fall."""
+    fall. On a lagged model the control is the command's offset T_s times the rate (the
+    trapezoid may leave the command bound near +-delta_max: the NLP corrects that)."""
     from scipy.optimize import least_squares
 
     from sptoc.laws.toc import toc_times
@@ -542,8 +679,10 @@ def ramped_bang_bang(model: HeadingModel) -> RampedBangBang:
     roll = model.rk4(1).mapaccum(steps)
     scale = np.array([abs(model.step), abs(model.step) / T])
 
+    per_rate = 1.0 if model.servo_lag is None else model.servo_lag
+
     def guess(p):  # p = (t_s, t_c - t_s)
-        return RampedBangBang(s, float(p[0]), float(p[0] + p[1]), dm, R)
+        return RampedBangBang(s, float(p[0]), float(p[0] + p[1]), dm, R, per_rate)
 
     def miss(p):
         g = guess(p)

@@ -13,6 +13,12 @@ in the arc step. On the Nomoto plant this reproduces the closed form ``toc_times
 relative), and with a rate-limited rudder the closed-form-in-arcs trapezoid
 (:func:`sptoc.verify.adjusting.rate_limited_rest`).
 
+On a lagged model (:func:`sptoc.verify.model.lagged`) without a rate limit the control is the
+command and the arcs are bang arcs of the command (+-delta_max); with a rate limit the bang arcs
+are the ramps (the command's offset from the rudder +-R T_s) and the bound arcs are command arcs,
+read where the direct solution's command delta + w sits at +-delta_max, refined with the command
+held there (see :mod:`sptoc.verify.phases`).
+
 For the adjusting-time (and settle) problem only phase 1 (the counted one) is split into arcs;
 phase 2, which keeps the heading in the band, stays a free-rudder phase as in the direct
 solution.
@@ -70,10 +76,16 @@ def arcs(traj: Trajectory, model: HeadingModel, phase: int = 0) -> list[Arc]:
     u, t = traj.u[idx] / model.u_max, traj.t[idx[0] : idx[-1] + 2]
     h = np.diff(t)
     kinds = [(float(np.sign(v)), False) if abs(v) >= SATURATED else None for v in u]
-    if model.rudder is not None:
+    if model.rudder_rate is not None:
         d = traj.x[model.rudder, idx[0] : idx[-1] + 2] / model.delta_max
         for k in range(len(u)):
-            if kinds[k] is None and min(d[k] * d[k + 1], abs(d[k]), abs(d[k + 1])) >= SATURATED:
+            if kinds[k] is not None:
+                continue
+            if model.servo_lag is not None:  # the command delta + w at +-delta_max
+                c = d[k + 1] + u[k] * model.u_max / model.delta_max
+                if abs(c) >= SATURATED:
+                    kinds[k] = (float(np.sign(c)), True)
+            elif min(d[k] * d[k + 1], abs(d[k]), abs(d[k + 1])) >= SATURATED:
                 kinds[k] = (float(np.sign(d[k])), True)
     runs = []  # [(sign, bound), first interval, last interval] of saturated runs
     for k, kind in enumerate(kinds):
@@ -96,7 +108,7 @@ def arcs(traj: Trajectory, model: HeadingModel, phase: int = 0) -> list[Arc]:
 
     out = []
     lead = runs[0][1]
-    if model.rudder is not None and runs[0][0][1] and 0 < lead < interior_min:
+    if model.rudder_rate is not None and runs[0][0][1] and 0 < lead < interior_min:
         # the ramp from amidships to the first bound, within the first interval(s)
         s0 = runs[0][0][0]
         out.append(Arc(s0, float(t[0]), float(switch_time((s0, False), runs[0][0], 0, lead))))
@@ -121,7 +133,7 @@ def arcs(traj: Trajectory, model: HeadingModel, phase: int = 0) -> list[Arc]:
             # centred on the gap's rudder-rate centroid
             k = np.arange(last + 1, last + 1 + gap)
             mid = float(np.dot(h[k] * u[k], (t[k] + t[k + 1]) / 2) / np.dot(h[k], u[k]))
-            d = min(2.0 * model.delta_max / model.u_max, g1 - g0)
+            d = min(2.0 * model.ramp_time, g1 - g0)
             mid = min(max(mid, g0 + d / 2), g1 - d / 2)
             out += [Arc(s, start, mid - d / 2, True), Arc(-s, mid - d / 2, mid + d / 2)]
         else:  # a smooth reversal, a singular arc, or a run not read as a switch: interior
@@ -157,12 +169,12 @@ def completed_sweep(model: HeadingModel, found: list[Arc]) -> list[Arc] | None:
     bound until the end. When the end of the counted phase falls within a grid interval of the
     rudder reaching that bound, the direct solution cannot tell the two apart. None when the
     arcs do not end so."""
-    if model.rudder is None or len(found) < 2:
+    if model.rudder_rate is None or len(found) < 2:
         return None
     held, last = found[-2], found[-1]
     if not (held.bound and not last.bound and last.sign == -held.sign):
         return None
-    sweep = 2.0 * model.delta_max / model.u_max
+    sweep = 2.0 * model.ramp_time
     end = last.start + sweep
     return [
         *found[:-1],
@@ -189,18 +201,22 @@ def refine(
     is at most T/5 (T the plant's Nomoto time constant), so long arcs stay accurate.
     """
     found = arcs(direct, model, phase=0) if found is None else found
-    h_max = model.nomoto_KT[1] / 5.0
+    # the rudder follows a held command (the lag's pole to resolve): a lag's command arcs, and
+    # every arc of a lag without a rate limit (its control is the command)
+    absolute = model.servo_lag is not None and model.rudder_rate is None
 
-    def sub(duration, intervals):
+    def sub(duration, intervals, follows=False):
+        h_max = model.lag_step if follows or absolute else model.max_step
         return max(1, math.ceil(duration / intervals / h_max))
 
     def arc_phase(a: Arc) -> Phase:
         if a.bound:
+            lag = model.servo_lag is not None
             return Phase(
                 bang_intervals,
-                control=0.0,
+                control=a.sign * model.delta_max if lag else 0.0,
                 hold=a.sign * model.delta_max,
-                substeps=sub(a.duration, bang_intervals),
+                substeps=sub(a.duration, bang_intervals, follows=lag),
             )
         if a.sign:
             return Phase(

@@ -30,11 +30,21 @@ t_a, and the band holds for ever after, as above); ``settle`` adds the rate band
 part of phase 2 is longer by the time the rudder takes to sweep from one bound to the other,
 2 delta_max / rate (:func:`settle_lengths`): a slow rudder needs it to brake inside the band.
 
+With the servo lag (:func:`sptoc.verify.model.lagged`: the rudder a state following the command
+delta_c, the control) the metrics read as with a rate-limited rudder: rest includes delta = 0
+(the command then holds it). Without a rate limit the control is the command, and each interval
+takes enough RK4 substeps to resolve the lag (:attr:`HeadingModel.lag_step`); with a rate limit
+it is the command's offset from the rudder, |w| <= R T_s, the rudder ramping at w / T_s within
+the interval, and |delta + w| <= delta_max at its right node (the mixed constraint; exact: the
+rudder moves towards w's side). A ramp is exact on the grid then; the exponential approach to
+the command bound is the implicit Euler step of the lag.
+
 Initial guess: the one-switch bang-bang manoeuvre of the plant
 (:func:`sptoc.verify.model.bang_bang`; with a rate-limited rudder its trapezoid,
-:func:`sptoc.verify.model.ramped_bang_bang`), then the rudder amidships for phase 2, integrated
-on the grid with :data:`GUESS_SUBSTEPS` RK4 steps per interval; if that diverges, again with
-steps of at most T/5 (T the plant's Nomoto time constant; the refinement's rule,
+:func:`sptoc.verify.model.ramped_bang_bang`), then the rudder amidships for phase 2 (with a lag
+the same command, the lag without a rate limit, or the trapezoid's rudder rates as offsets),
+integrated on the grid with :data:`GUESS_SUBSTEPS` RK4 steps per interval (at least, with a lag:
+enough to resolve it); if that diverges, again with steps of at most T/5 (T the plant's Nomoto time constant; the refinement's rule,
 :func:`sptoc.verify.multiphase.refine`). A straight-line unstable vehicle drifts into a turn
 over phase 2 with the rudder amidships, and RK4 steps too long for that turn's dynamics diverge:
 the REMUS 100 at N = 30 (phase 2's coarse part of 18 T = 50 s on 15 intervals, 3.3 s each, so
@@ -91,7 +101,7 @@ def solve_direct(
         t_1 = scale * float(prev.durations[0])
     if metric == "rest":
         nodes = np.linspace(0.0, t_1, n + 1)
-        phases = (Phase(n),)
+        phases = (Phase(n, substeps=lag_substeps(model, t_1, n)),)
         durations = [t_1]
     else:
         phases, durations, nodes = band_phases(model, n, metric, t_1)
@@ -102,7 +112,7 @@ def solve_direct(
             raise InputError("a warm start needs a direct solution of the same metric and N")
         control = prev.u
     h = np.diff(nodes)
-    sub = GUESS_SUBSTEPS
+    sub = max(GUESS_SUBSTEPS, lag_substeps(model, t_1, n))
     with np.errstate(over="ignore", invalid="ignore"):
         x = model.simulate(control, h, substeps=sub)
         fine = math.ceil(float(np.max(h)) / (model.nomoto_KT[1] / 5.0))
@@ -128,11 +138,19 @@ def band_phases(
     """(phases, durations, nodes) of the ``adjusting`` or ``settle`` problem with phase 1 of
     duration ``t_a`` (N intervals) and the band phase of :data:`SETTLE`."""
     rate_band = model.rate_band if metric == "settle" else None
-    phases, durations, nodes = [Phase(n)], [t_a], [np.linspace(0.0, t_a, n + 1)]
+    phases = [Phase(n, substeps=lag_substeps(model, t_a, n))]
+    durations, nodes = [t_a], [np.linspace(0.0, t_a, n + 1)]
     for length, (_, share) in zip(settle_lengths(model), SETTLE, strict=True):
         m = max(int(share * n), 10)
         phases.append(
-            Phase(m, band=model.band, rate_band=rate_band, counted=False, duration=length)
+            Phase(
+                m,
+                band=model.band,
+                rate_band=rate_band,
+                counted=False,
+                duration=length,
+                substeps=lag_substeps(model, length, m),
+            )
         )
         durations.append(length)
         t0 = nodes[-1][-1]
@@ -157,6 +175,14 @@ def settle_lengths(model: HeadingModel) -> list[float]:
     T = model.nomoto_KT[1]
     sweep = 0.0 if model.rudder_rate is None else 2.0 * model.delta_max / model.rudder_rate
     return [length_T * T + (sweep if k == 0 else 0.0) for k, (length_T, _) in enumerate(SETTLE)]
+
+
+def lag_substeps(model: HeadingModel, duration: float, intervals: int) -> int:
+    """RK4 substeps of a free phase of the direct method: 1, or on a lagged model whose control
+    is the command (no rate limit) enough to resolve the lag (:attr:`HeadingModel.lag_step`)."""
+    if model.servo_lag is None or model.rudder_rate is not None:
+        return 1
+    return max(1, math.ceil(duration / intervals / model.lag_step))
 
 
 def _band_entry(model: HeadingModel, bb) -> float:

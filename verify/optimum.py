@@ -34,18 +34,38 @@ With a rate-limited rudder (:func:`sptoc.verify.model.rate_limited`, from a scen
 ``rudder_rate_max_deg_s``) the same steps run on the augmented state; :func:`rate_convergence`
 shows the optimum approaching the ideal rudder's as the rate grows.
 
+With the servo lag (:func:`sptoc.verify.model.lagged`, from a scenario's ``servo_lag_s``, with
+or without its rate limit: the simulator's ServoPlant, the same rudder) the control is the
+command delta_c, bang-bang in the switching function lambda_delta / T_s at the end of its
+feasible interval [max(-delta_max, delta - R T_s), min(delta_max, delta + R T_s)]: arcs on the
+command bound (the command held at +-delta_max, the rudder approaching it) and, with a rate
+limit, arcs on the rate bound (ramps at +-R), refined as the rate-limited rudder's arcs are (a
+command arc in place of a hold; the junction pinned at |delta| = delta_max - R T_s). The
+certificate adds the command's side and the mixed constraint's multiplier; ``closed_form_tf``
+on the Nomoto plant (``rest``) is the closed-form-in-arcs shooting
+(:func:`sptoc.verify.adjusting.lagged_rest` without a rate limit,
+:func:`sptoc.verify.adjusting.rate_limited_rest` with one); ``direct_vs_refined`` adds
+max(0, h - T_s ln 2) without a rate limit (the last arc, T_s ln 2 from -delta_max to rest,
+spread over one interval) and, with one, R T_s h / (2 delta_max) per command arc (the direct
+method's approach to the command bound is the implicit Euler step of the lag, short of the
+exponential by a rudder area up to R T_s h / 2, |sigma| delta_max <= 1). :func:`lag_convergence`
+shows the optimum approaching the lagless one as T_s -> 0 (first order without a rate limit,
+second with one); :func:`simulator_replay` drives the simulator's plant open loop with the
+optimum's command.
+
 Every IPOPT status is kept; a solve that did not converge raises SolverFailed(status).
 """
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
 import numpy as np
 from sptoc.verify import adjusting as closed
 from sptoc.verify.certificate import Check, certify
-from sptoc.verify.model import HeadingModel, nomoto_model, plant_model, rate_limited
+from sptoc.verify.model import HeadingModel, lagged, nomoto_model, plant_model, rate_limited
 from sptoc.verify.multiphase import (
     Arc,
     arcs,
@@ -90,8 +110,9 @@ class Optimum:
 
     @property
     def switch_times(self) -> list[float]:
-        """The rudder reversals; with a rate-limited rudder every corner of its trapezoid
-        (:func:`sptoc.verify.multiphase.corners`)."""
+        """The rudder reversals (with a lag: the command's); with a rate-limited rudder every
+        corner of its trapezoid (:func:`sptoc.verify.multiphase.corners`; with a lag too: every
+        junction of a ramp and a command arc)."""
         return switches(self.arcs) if self.model.rudder_rate is None else corners(self.arcs)
 
     @property
@@ -106,7 +127,21 @@ class Optimum:
     def method(self) -> str:
         signs = " ".join(arc_label(a) for a in self.arcs)
         bang = next((ph.intervals for ph in self.refined.phases if ph.control is not None), 0)
-        if self.model.rudder_rate is None:
+        if self.model.servo_lag is not None:
+            lag = (
+                f"servo lag T_s = {self.model.servo_lag:g} s, the rudder a state, control the "
+                "command"
+            )
+            if self.model.rudder_rate is None:
+                compact = signs.replace(" ", "") or "-"
+                arcs = f"{lag}; arcs {compact} (+/- full command, i interior)"
+            else:
+                arcs = (
+                    f"{lag} within +-R T_s of the rudder; arcs {signs or '-'} (+R/-R ramps, the "
+                    "command delta +- R T_s; =+/=- the command held at +/-delta_max, the rudder "
+                    "approaching it; i interior)"
+                )
+        elif self.model.rudder_rate is None:
             signs = signs.replace(" ", "")
             arcs = f"arcs {signs or '-'} (+/- full rudder, i interior)"
         else:
@@ -133,6 +168,8 @@ class Optimum:
         type (``delta_dot=+rate``, ``delta_dot=-rate``, ``delta=+delta_max``,
         ``delta=-delta_max`` or ``interior``) and its rudder rate (deg/s) instead."""
         times = {"start_s": a.start, "end_s": a.end}
+        if self.model.servo_lag is not None:
+            return self._lag_arc_json(a) | times
         if self.model.rudder_rate is None:
             return {
                 "rudder_deg": None if a.sign == 0 else deg(a.sign * self.model.delta_max)
@@ -145,6 +182,24 @@ class Optimum:
         else:
             kind, rate, rudder = "interior", None, None
         return {"type": kind, "delta_dot_deg_s": rate, "rudder_deg": rudder} | times
+
+    def _lag_arc_json(self, a: Arc) -> dict:
+        """A lagged model's arc: ``delta_c=+delta_max`` / ``delta_c=-delta_max`` (the command
+        held at its bound), ``delta_dot=+rate`` / ``delta_dot=-rate`` (a ramp, the command
+        delta +- R T_s) or ``interior``; its command (deg, None where it moves with the rudder)
+        and its rudder rate (deg/s, None where the rudder approaches the command)."""
+        sign = "+" if a.sign > 0 else "-"
+        if not a.sign:
+            return {"type": "interior", "command_deg": None, "delta_dot_deg_s": None}
+        if a.bound or self.model.rudder_rate is None:
+            command = deg(a.sign * self.model.delta_max)
+            return {
+                "type": f"delta_c={sign}delta_max",
+                "command_deg": command,
+                "delta_dot_deg_s": None,
+            }
+        rate = deg(a.sign * self.model.rudder_rate)
+        return {"type": f"delta_dot={sign}rate", "command_deg": None, "delta_dot_deg_s": rate}
 
     def as_json(self) -> dict:
         solves = {"direct": self.direct, "refined": self.refined}
@@ -196,6 +251,15 @@ def closed_form(model: HeadingModel, metric: str) -> tuple[list[float], float] |
     adjusting; with a rate-limited rudder rest, its corners by closed-form shooting)."""
     if model.plant != "nomoto" or metric == "settle":
         return None
+    if model.servo_lag is not None:
+        if metric != "rest":
+            return None
+        try:
+            if model.rudder_rate is None:
+                return closed.lagged_rest(model)[:2]
+            return closed.rate_limited_rest(model)[:2]
+        except SolverFailed:  # a shooting that finds no solution is no check, not a failure
+            return None
     if model.rudder_rate is not None:
         if metric != "rest":
             return None
@@ -244,14 +308,22 @@ def solve_optimum(
     h = float(np.sum(direct.durations[:1])) / n
     if model.rudder_rate is None:
         bound = (1 + len(switches(found))) * h * h / T
+        extra = ""
+        if model.servo_lag is not None:
+            bound += max(0.0, h - model.servo_lag * math.log(2.0))
+            extra = " + max(0, h - T_s ln 2)"
     else:
-        bound = (1 + len(corners(found))) * h * h / T + max(0.0, h - model.delta_max / model.u_max)
+        bound = (1 + len(corners(found))) * h * h / T + max(0.0, h - model.ramp_time)
+        extra = " + max(0, h - delta_max / rate)"
+        if model.servo_lag is not None:
+            held = sum(1 for a in found if a.bound)
+            bound += held * model.rudder_rate * model.servo_lag * h / (2.0 * model.delta_max)
+            extra += " + (command arcs) R T_s h / (2 delta_max)"
     checks["direct_vs_refined"] = Check(
         excess,
         bound,
         bool(-1e-6 * tf <= excess <= bound),
-        "t_f(direct) - t_f(refined), s: >= 0 and <= (1 + switches) h^2 / T"
-        + ("" if model.rudder_rate is None else " + max(0, h - delta_max / rate)"),
+        "t_f(direct) - t_f(refined), s: >= 0 and <= (1 + switches) h^2 / T" + extra,
     )
     if certified is not refined:
         shift = abs(float(certified.cost) - tf) / tf
@@ -337,25 +409,131 @@ def rate_convergence(model: HeadingModel, rates=RATES, metric: str = "rest", n: 
     return {"metric": metric, "ideal_tf_s": ideal.tf, "rows": rows}
 
 
+#: The servo lags (s) of the lag's convergence study (:func:`lag_convergence`).
+LAGS = (0.1, 0.05, 0.025, 0.0125)
+
+
+def lag_convergence(
+    model: HeadingModel,
+    lags=LAGS,
+    rate: float | None = None,
+    metric: str = "rest",
+    n: int = 100,
+) -> dict:
+    """The optimum of ``metric`` with the servo lag T_s at each of ``lags`` (s) against the
+    lagless one's (``model``, the ideal rudder, or with ``rate`` (deg/s) rate-limited): t_f,
+    the excess over the lagless t_f, that excess over T_s and over T_s^2. Without a rate limit
+    the excess is first order, c T_s with the constant derived on the Nomoto plant (generated
+    ``lag_cost``: 2 ln 2 rest-to-rest, 1 for the adjusting time entered under full command;
+    ``first_order_s``); with a rate limit the lag only changes how the rudder meets the bound
+    and the excess is O(T_s^2) (``derivations/rudder_rate.py``, ``lag_rate_order``)."""
+    from sptoc.laws.rudder_rate import lag_cost
+    from sptoc.ops import FLOAT
+
+    R = None if rate is None else rad(rate)
+    base = model if R is None else rate_limited(model, R)
+    lagless = solve_optimum(base, metric, n)
+    rows = []
+    for lag in lags:
+        opt = solve_optimum(lagged(model, lag, R), metric, n)
+        excess = opt.tf - lagless.tf
+        row = {
+            "lag_s": float(lag),
+            "tf_s": opt.tf,
+            "excess_s": excess,
+            "excess_over_lag": excess / lag,
+            "excess_over_lag2": excess / lag**2,
+            "arcs": " ".join(arc_label(a) for a in opt.arcs),
+            "certificate_ok": opt.ok,
+            "solve_s": opt.elapsed_s,
+        }
+        if R is None:
+            row["first_order_s"] = float(lag_cost(FLOAT, lag)[0 if metric == "rest" else 1])
+        rows.append(row)
+    return {
+        "metric": metric,
+        "rudder_rate_max_deg_s": rate,
+        "lagless_tf_s": lagless.tf,
+        "order": 1 if R is None else 2,
+        "rows": rows,
+    }
+
+
+def simulator_replay(opt: Optimum, scenario) -> float:
+    """The largest deviation of the simulator's plant (``sptoc.runsetup.build``'s ServoPlant,
+    its generated ``servo_rate``/``servo_lag`` and its RK4, ``sptoc.sampling.rk4``) driven open
+    loop with the optimum's command from the optimum's states at its nodes, over the counted
+    phases, each state over its largest magnitude (the heading as psi_e).
+
+    The command is held over each interval of the optimum's grid, as the simulator holds it
+    over a sample: the command itself where the optimum holds it (a lag without a rate limit;
+    a command arc), and on a ramp the bound +-delta_max of its side: the simulator saturates
+    the servo's rate inside RK4, so a command farther than R T_s is approached at exactly R,
+    which is the ramp (it ends where the command arc begins, |delta| = delta_max - R T_s, at a
+    node). Each interval takes enough RK4 steps to resolve the lag
+    (:attr:`HeadingModel.lag_step`)."""
+    from sptoc.ops import FLOAT
+    from sptoc.runsetup import build
+    from sptoc.sampling import rk4
+
+    model, traj = opt.model, opt.refined
+    if model.servo_lag is None:
+        raise InputError("the simulator replay is for an optimum with a servo lag")
+    su = build(scenario.with_(sweep=()))
+    plant = su.plant
+    counted = np.array([traj.phases[p].counted for p in traj.phase_of])
+    end = int(np.flatnonzero(counted)[-1]) + 1
+    commanded = model.commanded(traj.phases, traj.phase_of)
+    x = list(plant.initial_state(su.psi0, su.r0))
+    names = plant.state_names
+    worst = 0.0
+    scale = np.maximum(np.max(np.abs(traj.x), axis=1), 1e-9)
+    for k in range(end):
+        u = float(traj.u[k])
+        if model.rudder_rate is None or commanded[k]:
+            command = u
+        else:
+            command = math.copysign(model.delta_max, u)
+        held = plant.hold_at(FLOAT, x, command, 0.0)
+        steps = max(1, math.ceil(traj.h[k] / model.lag_step))
+        for _ in range(steps):
+            x = list(rk4(FLOAT, plant.f, x, held, traj.h[k] / steps))
+        for i, name in enumerate(model.state_names):
+            if i == model.heading:
+                got = model.psi_e(traj.x[:, k + 1])
+                sim = (su.psi0 + su.step) - x[plant.HEADING]
+            else:
+                got, sim = traj.x[i, k + 1], x[names.index(name)]
+            worst = max(worst, abs(sim - got) / scale[i])
+    return worst
+
+
 def model_from_scenario(scenario) -> HeadingModel:
     """The OCP of a scenario's heading change, on the very plant its simulation builds; with
     the scenario's rudder rate limit (``rudder_rate_max_deg_s``) the rudder is a state
-    (:func:`sptoc.verify.model.rate_limited`)."""
+    (:func:`sptoc.verify.model.rate_limited`), with its servo lag (``servo_lag_s``) the rudder
+    follows the command (:func:`sptoc.verify.model.lagged`, rate-limited or not). The servo is
+    checked as the simulator checks it (``sptoc.actuator.check_servo``: InputError on a lag
+    beyond 10 T or shorter than the integration step)."""
     sc = scenario.check()
-    if sc.servo_lag_s > 0.0:
-        raise InputError(
-            f"servo_lag_s = {sc.servo_lag_s:g} s: the minimum-time OCP has the rate-limited "
-            "rudder but no servo lag; give a servo lag of 0 for the optimum"
-        )
     rate = sc.rudder_rate_max_deg_s
+    lag = sc.servo_lag_s
     model = _ideal_rudder_model(scenario)
+    if lag > 0.0:
+        return lagged(model, lag, None if rate is None else rad(rate))
     return model if rate is None else rate_limited(model, rad(rate))
 
 
 def _ideal_rudder_model(scenario) -> HeadingModel:
+    from sptoc.actuator import check_servo
     from sptoc.runsetup import build
 
-    su = build(scenario.with_(sweep=(), rudder_rate_max_deg_s=None))
+    su = build(scenario.with_(sweep=(), rudder_rate_max_deg_s=None, servo_lag_s=0.0))
+    sc = scenario.check()
+    rate = sc.rudder_rate_max_deg_s
+    # the servo the simulator would accept (InputError otherwise: a lag beyond 10 T, or
+    # shorter than the integration step)
+    check_servo(su.plant, None if rate is None else rad(rate), sc.servo_lag_s, sc.ts / sc.substeps)
     plant = su.plant
     common = {
         "volt": float(scenario.volt),

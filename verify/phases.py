@@ -14,13 +14,22 @@ model |delta| <= delta_max at every node, except on a bound arc past its first n
 pin implies it, and a second active bound on the same value would make the multipliers
 non-unique).
 
+On a lagged model (:func:`sptoc.verify.model.lagged`) the control is the command delta_c; with a
+rate limit it is held as its offset from the rudder, w = delta_c - delta in [-R T_s, R T_s] (a
+ramp: w = +-R T_s), with one more row per free interval, the mixed constraint |delta + w| <=
+delta_max at its right node, and a *command* arc (``hold``) holds the command itself at
++-delta_max (integrated with the model's ``f_command``), s delta >= delta_max - R T_s at its
+first node, pinned to it after a ramp of its side (whose nodes keep s delta <= delta_max - R
+T_s). The rudder bound |delta| <= delta_max is implied there (the rudder follows a bounded
+command) and not imposed.
+
 Build: the NLP is an MX graph around the map of one RK4 interval (an SX function), its constant
 matrices sparse. With the ideal rudder it is expanded to SX (IPOPT's callbacks are fastest
 there, and the numbers of the paper's optima stay those they have always been); a rate-limited
-model's NLP (three to seven arcs, several hundred intervals) stays MX, whose derivatives are
-those of the one interval, generated once: measured on WL-3 (30 deg, 3 V, 10 deg/s,
-adjusting, on a shared machine), building its three NLPs takes under 1 s instead of about 20 s,
-and the optimum is the same to 1e-15.
+model's NLP (three to seven arcs, several hundred intervals), and a lagged one's, stays MX,
+whose derivatives are those of the one interval, generated once: measured on WL-3 (30 deg,
+3 V, 10 deg/s, adjusting, on a shared machine), building its three NLPs takes under 1 s
+instead of about 20 s, and the optimum is the same to 1e-15.
 
 Scaling: each duration is tau_p = tau_ref_p * s_p with s_p of order one, the states are divided
 by their largest magnitude on the initial guess, the control by u_max; the cost stays in
@@ -39,7 +48,7 @@ bound, < 0 on an active lower one).
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
@@ -83,7 +92,9 @@ class Phase:
     #: the fixed control of the arc (the rudder in rad, or the rudder rate in rad/s), or None for
     #: a free control in [-u_max, u_max]
     control: float | None = None
-    #: on a bound arc of a rate-limited model: the rudder +-delta_max it is held at (control 0)
+    #: on a bound arc of a rate-limited model: the rudder +-delta_max it is held at (control 0);
+    #: on a command arc of a lagged, rate-limited model: the command +-delta_max it is held at
+    #: (control the same, integrated with the model's ``f_command``)
     hold: float | None = None
     #: |psi_e| <= band at every node of the phase (rad), or None
     band: float | None = None
@@ -122,6 +133,9 @@ class Trajectory:
     iterations: int
     build_s: float
     solve_s: float
+    #: multipliers of the mixed constraint |delta + w| <= delta_max of a lagged, rate-limited
+    #: model on its free intervals (one per free interval, > 0 at +delta_max), else empty
+    mu: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def h(self) -> np.ndarray:
@@ -188,7 +202,10 @@ def solve(
 
     lbz = np.full((nx, n_int + 1), -np.inf)
     ubz = np.full((nx, n_int + 1), np.inf)
-    if model.rudder is not None:
+    if model.servo_lag is not None:
+        if model.rudder_rate is not None:
+            _command_bounds(model, phases, first, lbz, ubz, scale)
+    elif model.rudder is not None:
         i = model.rudder
         lbz[i], ubz[i] = -model.delta_max / scale[i], model.delta_max / scale[i]
         for p, ph in enumerate(phases):
@@ -217,6 +234,9 @@ def solve(
     for p, ph in enumerate(phases):
         if ph.duration is not None:
             lbs[p] = ubs[p] = ph.duration / t_ref[p]
+    n_mixed = _n_mixed(model, phases)
+    lbg = np.concatenate([np.zeros(nx * n_int), -np.ones(n_mixed)])
+    ubg = np.concatenate([np.zeros(nx * n_int), np.ones(n_mixed)])
     lbx = np.concatenate([lbs, lbz.ravel(order="F"), -np.ones(n_free)])
     ubx = np.concatenate([ubs, ubz.ravel(order="F"), np.ones(n_free)])
     w0 = np.concatenate(
@@ -231,7 +251,7 @@ def solve(
 
     t_solve = time.perf_counter()
     try:
-        sol = solver(x0=w0, lbx=lbx, ubx=ubx, lbg=0.0, ubg=0.0)
+        sol = solver(x0=w0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
     except RuntimeError as exc:  # CasADi raises on evaluation errors inside IPOPT callbacks
         raise SolverFailed("Error_In_Evaluation", f"IPOPT stopped with an error: {exc}") from None
     solve_s = time.perf_counter() - t_solve
@@ -251,7 +271,8 @@ def solve(
     u = fixed.copy()
     u[free] = wopt[n_ph + nx * (n_int + 1) :] * dm
     h = durations[phase_of] / sizes[phase_of]
-    lam = np.asarray(sol["lam_g"]).ravel().reshape(n_int, nx).T / scale[:, None]
+    lam_g = np.asarray(sol["lam_g"]).ravel()
+    lam = lam_g[: nx * n_int].reshape(n_int, nx).T / scale[:, None]
     lam_x = np.asarray(sol["lam_x"]).ravel()[n_ph : n_ph + nx * (n_int + 1)]
     nu = lam_x.reshape(n_int + 1, nx).T / scale[:, None]
     return Trajectory(
@@ -269,7 +290,50 @@ def solve(
         iterations=int(stats.get("iter_count", -1)),
         build_s=build_s,
         solve_s=solve_s,
+        mu=lam_g[nx * n_int :] / model.delta_max,
     )
+
+
+def _n_mixed(model: HeadingModel, phases) -> int:
+    """The number of mixed-constraint rows: one per free interval of a lagged, rate-limited
+    model."""
+    if model.servo_lag is None or model.rudder_rate is None:
+        return 0
+    return sum(p.intervals for p in phases if p.control is None)
+
+
+def _command_bounds(model, phases, first, lbz, ubz, scale) -> None:
+    """The node bounds of a lagged, rate-limited model's arcs (``lbz``, ``ubz`` in place).
+
+    A ramp (control +-R T_s, the command delta +- R T_s) keeps its command within +-delta_max:
+    s delta <= delta_max - R T_s (:attr:`HeadingModel.command_entry`) at its nodes past the
+    first (binding at the last: the rudder moves towards the bound). A command arc (the command
+    s delta_max held) keeps |s delta_max - delta| <= R T_s: s delta >= delta_max - R T_s at its
+    first node (the gap only shrinks along it); after a ramp of the same side both hold at the
+    junction, so the rudder is pinned there to s (delta_max - R T_s) (one bound, not two on the
+    same value: unique multipliers)."""
+    i, entry = model.rudder, model.command_entry / scale[model.rudder]
+    for p, ph in enumerate(phases):
+        if ph.control is None or ph.hold is not None:
+            continue
+        nodes = slice(first[p] + 1, first[p + 1] + 1)
+        if ph.control > 0:
+            ubz[i, nodes] = np.minimum(ubz[i, nodes], entry)
+        else:
+            lbz[i, nodes] = np.maximum(lbz[i, nodes], -entry)
+    for p, ph in enumerate(phases):
+        if ph.hold is None:
+            continue
+        s, k = np.sign(ph.hold), first[p]
+        prev = phases[p - 1] if p else None
+        if prev is not None and prev.hold is None and prev.control is not None:
+            if np.sign(prev.control) == s:
+                lbz[i, k] = ubz[i, k] = s * entry
+                continue
+        if s > 0:
+            lbz[i, k], ubz[i, k] = entry, np.inf
+        else:
+            lbz[i, k], ubz[i, k] = -np.inf, -entry
 
 
 #: NLPs with a fixed scaling kept for re-solves (most recent last)
@@ -300,14 +364,14 @@ def _nlp(model, phases, scale, t_ref, tol, settings: Settings):
     per_interval[np.arange(n_int), phase_of] = t_ref[phase_of] / sizes[phase_of]
     H = ca.mtimes(_sparse(per_interval), S).T
 
-    # one integrator per distinct substep count, mapped over its intervals
-    groups = [
-        np.flatnonzero(np.array([phases[p].substeps for p in phase_of]) == sub)
-        for sub in sorted({p.substeps for p in phases})
-    ]
+    # one integrator per distinct substep count (and, on a lagged, rate-limited model, per kind
+    # of control: the command's offset or the command itself), mapped over its intervals
+    commanded = model.commanded(phases, phase_of)
+    kinds = [(phases[p].substeps, bool(c)) for p, c in zip(phase_of, commanded, strict=True)]
+    groups = [np.flatnonzero([k == kind for k in kinds]) for kind in sorted(set(kinds))]
     nxt = ca.horzcat(
         *[
-            model.rk4(phases[phase_of[idx[0]]].substeps).map(len(idx))(
+            model.rk4(*kinds[idx[0]]).map(len(idx))(
                 X[:, idx.tolist()], U[:, idx.tolist()], H[:, idx.tolist()]
             )
             for idx in groups
@@ -316,11 +380,17 @@ def _nlp(model, phases, scale, t_ref, tol, settings: Settings):
     order = np.argsort(np.concatenate(groups)).tolist()
     G = nxt[:, order] - X[:, 1:]
     g = ca.vec(ca.mtimes(_sparse(np.diag(1.0 / scale)), G))
+    if _n_mixed(model, phases):
+        # the command delta + w within +-delta_max at the right node of each free interval
+        # (the rudder moves towards w's side, so the right node is where |delta + w| is largest)
+        k = np.flatnonzero(free).tolist()
+        rudder = X[model.rudder, [j + 1 for j in k]]
+        g = ca.vertcat(g, ca.vec((rudder + U[:, k]) / model.delta_max))
     cost = sum(t_ref[p] * S[p] for p in range(n_ph) if phases[p].counted)
 
     w = ca.vertcat(S, ca.vec(Z), V)
     opts = {
-        "expand": model.rudder_rate is None if settings.expand is None else settings.expand,
+        "expand": model.rudder is None if settings.expand is None else settings.expand,
         "print_time": False,
         "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": settings.max_iter},
     }

@@ -18,8 +18,16 @@ certificate (named checks, each {value, tolerance, ok, note}) and certificate_ok
 is a state moving at most at that rate (rest and the end of the adjusting time's phase 2 then
 include the rudder amidships): also rudder_rate_max_deg_s, each arc's type (delta_dot=+rate,
 delta_dot=-rate, delta=+delta_max, delta=-delta_max, interior) and rudder rate, the switch times
-are the rudder's corners, and the certificate adds the state constraint's checks. Exit 1 if a
-check fails; a solve that does not converge exits 2 with IPOPT's status."""
+are the rudder's corners, and the certificate adds the state constraint's checks. With
+--servo-lag S (or a scenario's servo_lag_s) the rudder follows the command delta_c (T_s
+delta_dot = delta_c - delta, the simulator's servo; with a rate limit also |delta_c - delta| <=
+R T_s): the control is the command, bang-bang at the end of its feasible interval; also
+servo_lag_s, each arc's type (delta_c=+delta_max, delta_c=-delta_max: the command held at its
+bound, the rudder approaching it; delta_dot=+rate, delta_dot=-rate: a ramp), command_deg and
+delta_dot_deg_s, and the certificate adds command_side, command_at_bound and, with a rate limit,
+mixed_constraint_sign. A lag the simulator refuses (beyond 10 T, or shorter than the integration
+step) exits 2. Exit 1 if a check fails; a solve that does not converge exits 2 with IPOPT's
+status."""
 
 from __future__ import annotations
 
@@ -57,6 +65,13 @@ def add_arguments(p):
         type=ranged("rudder_rate_deg_s"),
         metavar="DEG_S",
         help="rudder rate limit (deg/s; default none: the paper's ideal rudder)",
+    )
+    p.add_argument(
+        "--servo-lag",
+        type=ranged("servo_lag_s"),
+        metavar="S",
+        help="first-order rudder servo lag T_s (s; default 0: none): the rudder follows the "
+        "command, as in 'sptoc simulate --servo-lag'",
     )
     p.add_argument(
         "--n",
