@@ -94,6 +94,16 @@ def test_lag_and_rate_rest_agrees_with_the_closed_form_shooting():
     assert opt.ok, {k: v for k, v in opt.certificate.items() if not v.ok}
 
 
+def test_a_rate_limit_beyond_the_command_range_starts_on_the_command_bound():
+    # R T_s = 30 deg > delta_max = 24 deg: at rest the feasible interval's end is delta_max
+    # itself (min(delta_max, 0 + R T_s)), so the first arc holds the command there; after the
+    # reversal the command delta - R T_s is inside +-delta_max until |delta| = R T_s - delta_max
+    # = 6 deg: a ramp, then the command arc; the way back to rest the same.
+    opt = solve_optimum(model_from_scenario(scenario(rate=300.0, lag=0.1)), "rest", n=N)
+    assert labels(opt) == "=+ - =- + =+"
+    assert opt.ok, {k: v for k, v in opt.certificate.items() if not v.ok}
+
+
 def test_the_lag_costs_first_order_without_a_rate_limit():
     model = model_from_scenario(scenario(lag=0.0))
     out = lag_convergence(model, (0.04, 0.02, 0.01), metric="rest", n=N)

@@ -20,8 +20,9 @@ Each check is a number with a tolerance and a verdict:
   sign(u) = -sign(sigma), sigma = lambda . df/du (= lambda2 K/T on Nomoto; the costate of delta
   with a rate-limited rudder). It must be 1 (tolerance 0 on the shortfall).
 - ``switching_function_at_switches``: |sigma| at each sharp switch over max |sigma| (away from
-  bound arcs): sigma vanishes where the control switches (the rudder reverses; with a
-  rate-limited rudder also where it reaches or leaves +-delta_max, H being continuous there).
+  bound arcs; a lag's command arcs count, sigma does not vanish there): sigma vanishes where
+  the control switches (the rudder reverses; with a rate-limited rudder also where it reaches
+  or leaves +-delta_max, H being continuous there).
   Tolerance :data:`SWITCH_TOL` (fourth-order costates, IPOPT 1e-10).
 - ``minimum_principle`` (interior arcs only): max |u - argmin H| / u_max at the
   interval midpoints, argmin over a fine grid refined by a parabola. O(h^2); tolerance 1e-2.
@@ -217,7 +218,9 @@ def certify(model: HeadingModel, traj: Trajectory) -> dict[str, Check]:
     )
     sw = ev.switch_nodes()
     if sw:
-        smax = float(np.max(np.abs(ev.sigma[c & ~ev.hold])))
+        # sigma vanishes on a rate-limited rudder's holds, not on a lag's command arcs
+        on = c if model.servo_lag is not None else c & ~ev.hold
+        smax = float(np.max(np.abs(ev.sigma[on])))
         checks["switching_function_at_switches"] = _at_most(
             float(np.max(np.abs(ev.sigma[sw]))) / smax,
             SWITCH_TOL,
