@@ -95,3 +95,19 @@ def test_busy_rudder_metrics_closed_forms():
     assert M.rudder_rate_rms(np.r_[0.0, 0.0, math.pi * ts], ts) == pytest.approx(
         math.pi / math.sqrt(2)
     )
+
+
+def test_the_lagged_optimum_beside_the_section(section):
+    # the section's case with its 30 deg/s rudder and the simulator's servo lag of 0.05 s: a
+    # lagged rudder is a rate-limited one (|delta_dot| <= R, |delta| <= delta_max), so its
+    # optimum cannot be faster than the section's at that rate (and costs O(T_s^2) only, derived
+    # on (8)); the simulator reproduces it open loop (both RK4 at T_s / 8 or finer)
+    _, rr = section
+    lag = R.lag_optimum(rr)
+    assert lag.rate_deg_s == 30.0 and lag.servo_lag_s == 0.05
+    assert lag.certificate_ok and lag.ipopt_status == "Solve_Succeeded"
+    assert lag.lagless_adjusting_s == next(o.adjusting_s for o in rr.optima if o.rate_deg_s == 30.0)
+    assert lag.excess_s > 0.0 and lag.excess_s == lag.adjusting_s - lag.lagless_adjusting_s
+    assert lag.arcs == "+ =+ -"
+    assert lag.simulator_replay < 1e-8
+    assert set(to_json(lag)) >= {"adjusting_s", "lagless_adjusting_s", "excess_s"}

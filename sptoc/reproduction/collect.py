@@ -18,6 +18,7 @@ from sptoc.reproduction.records import (
     DrawnFigure,
     Gains,
     GapMapSection,
+    LagOptimum,
     Optima,
     PaperToc,
     ParameterTables,
@@ -216,6 +217,7 @@ def collect(
     claims: list,
     figures: list[DrawnFigure],
     real_rudder: RealRudder | None = None,
+    real_rudder_lag: LagOptimum | None = None,
     gap_map: GapMapSection | None = None,
     beyond_paper: BeyondPaper | None = None,
 ) -> Report:
@@ -248,6 +250,7 @@ def collect(
         figures=[p.name for f in figures for p in f.files],
         figure_panels={f.stem: f.description for f in figures},
         real_rudder=real_rudder,
+        real_rudder_lag=real_rudder_lag,
         gap_map=gap_map,
         beyond_paper=beyond_paper,
     )

@@ -357,6 +357,27 @@ class RealRudder:
 
 
 @dataclass(frozen=True)
+class LagOptimum:
+    """Beside the section "a real rudder" (its own key, ``real_rudder_lag``): the minimum 2 %
+    adjusting time of its case with the rudder rate-limited at ``rate_deg_s`` and the
+    simulator's servo lag ``servo_lag_s`` (the OCP sees the same rudder), the lagless optimum at
+    that rate (the section's), the lag's excess, the arcs, IPOPT's status, the certificate and
+    the largest deviation of the simulator driven open loop with the optimum's command
+    (relative)."""
+
+    rate_deg_s: float
+    servo_lag_s: float
+    adjusting_s: float
+    lagless_adjusting_s: float
+    excess_s: float
+    arcs: str
+    ipopt_status: str
+    certificate_ok: bool
+    simulator_replay: float
+    solve_s: float
+
+
+@dataclass(frozen=True)
 class GapMapSection:
     """The certified gap map of the paper's controllers (and SYTOC's, ``beyond_paper``): where
     it comes from, its axes, each controller's ratio range and worst cell, its cells (the rows
@@ -491,6 +512,8 @@ class Report:
     figures: list[str]
     figure_panels: dict[str, FigureDescription]
     real_rudder: RealRudder | None = field(default=None, metadata=OMIT_NONE)
+    #: the lagged optimum beside the real rudder's section, None without it
+    real_rudder_lag: LagOptimum | None = field(default=None, metadata=OMIT_NONE)
     #: the certified gap map's section (:mod:`sptoc.reproduction.gapmap`), None without one
     gap_map: GapMapSection | None = field(default=None, metadata=OMIT_NONE)
     beyond_paper: BeyondPaper | None = field(default=None, metadata=OMIT_NONE)

@@ -3,11 +3,12 @@
 One call runs every simulation the paper's figures and tables need (:mod:`.runs`), the optimum
 of each Table 8 case (:mod:`.optima`, on ``sptoc.verify``), Table 8 under every alternative of
 the assumptions register (:mod:`.variants`), a real rudder beyond the paper (:mod:`.rudder`:
-the degradation table over rudder rate limits and sensor noise, the claims under noise), the
-gap map and the section beyond the paper (:mod:`.gapmap`, :mod:`.beyond`, :mod:`.montecarlo`),
-and writes the figures, ``report.md`` and ``results.json``. Every number in the report comes from
-this run: nothing is pasted. The paper's own numbers (``sptoc/paper.toml``) are shown beside,
-never used to tune.
+the degradation table over rudder rate limits and sensor noise, the claims under noise; beside
+it, under its own key ``real_rudder_lag``, the optimum with the servo lag), the gap map and the
+section beyond the paper (:mod:`.gapmap`, :mod:`.beyond`, :mod:`.montecarlo`), and writes the
+figures, ``report.md`` and ``results.json``. Every number in the report comes from this run:
+nothing is pasted. The paper's own numbers (``sptoc/paper.toml``) are shown beside, never used
+to tune.
 """
 
 from __future__ import annotations
@@ -75,7 +76,7 @@ def reproduce(
     alt_vehicles = vehicle_alternatives(vehicle) if sensitivity else []
     n_optima = 8 if optimum else 0
     n_sens = 6 * (len(alt_readings) + len(alt_vehicles))
-    n_rudder = rudder.work(optimum) if real_rudder else 0
+    n_rudder = rudder.work(optimum) + (1 if optimum else 0) if real_rudder else 0
     with_map = optimum or gap_map is not None
     beyond_paper = beyond_paper and with_map
     n_beyond = beyond.work() + 1 if beyond_paper else 0
@@ -99,6 +100,10 @@ def reproduce(
     drawn = figures.draw(inputs, out_dir)
     prog("figures")
     real = rudder.real_rudder(out_dir, prog, jobs, path, optimum) if real_rudder else None
+    lagged = None
+    if real_rudder and optimum:
+        lagged = rudder.lag_optimum(real)
+        prog("optimum wl3 3 V adjusting, rudder 30 deg/s lagged 0.05 s")
     map_section = None
     if with_map:
         from sptoc.reproduction import gapmap as G
@@ -126,6 +131,7 @@ def reproduce(
         claims=claims(results),
         figures=drawn,
         real_rudder=real,
+        real_rudder_lag=lagged,
         gap_map=map_section,
         beyond_paper=past,
     )

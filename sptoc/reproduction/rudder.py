@@ -32,6 +32,7 @@ from sptoc.reproduction.claims import estimate_settling
 from sptoc.reproduction.records import (
     Claim,
     DegradationRow,
+    LagOptimum,
     Noise,
     RateOptimum,
     RealRudder,
@@ -253,6 +254,42 @@ def real_rudder(
         claims=claims,
         figures=figures,
         figure_panels=panels,
+    )
+
+
+#: The lagged optimum beside the section (``real_rudder_lag``): (rate limit deg/s, servo lag s).
+LAG_CASE = (30.0, 0.05)
+
+
+def lag_optimum(real: RealRudder | None, case: tuple[float, float] = LAG_CASE) -> LagOptimum:
+    """The section's case with the rudder rate-limited and lagged (``case``), its optimum
+    (:func:`sptoc.verify.model.lagged`: the simulator's servo in the OCP), against the section's
+    lagless optimum at that rate (solved here when the section has none), and the simulator
+    driven open loop with its command (:func:`sptoc.verify.optimum.simulator_replay`). One WL-3
+    solve, about 5 s; a solve that does not converge raises SolverFailed: never a number."""
+    from sptoc.verify.optimum import (
+        arc_label,
+        model_from_scenario,
+        simulator_replay,
+        solve_optimum,
+    )
+
+    rate, lag = case
+    sc = scenario("sptoc", rate, STUDY.noise[0]).with_(servo_lag_s=lag)
+    opt = solve_optimum(model_from_scenario(sc), "adjusting")
+    known = [o for o in (real.optima or []) if o.rate_deg_s == rate] if real is not None else []
+    lagless = known[0].adjusting_s if known else _solve(rate).adjusting_s
+    return LagOptimum(
+        rate_deg_s=rate,
+        servo_lag_s=lag,
+        adjusting_s=opt.tf,
+        lagless_adjusting_s=lagless,
+        excess_s=opt.tf - lagless,
+        arcs=" ".join(arc_label(a) for a in opt.arcs),
+        ipopt_status=opt.refined.status,
+        certificate_ok=opt.ok,
+        simulator_replay=simulator_replay(opt, sc),
+        solve_s=opt.elapsed_s,
     )
 
 
