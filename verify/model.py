@@ -398,7 +398,7 @@ def rate_limited(model: HeadingModel, rate: float) -> HeadingModel:
 
 #: RK4 steps per servo lag T_s where the rudder follows a held command (see
 #: :attr:`HeadingModel.lag_step`): the amplification of RK4 at h / T_s = 1/8 matches e^(-1/8)
-#: to 1e-7.
+#: to 2.8e-7 relative (1e-5 at 1/4), and the transient it errs on decays within a few T_s.
 LAG_STEPS = 8
 
 
