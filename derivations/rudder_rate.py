@@ -223,8 +223,9 @@ def lag_constants(solution) -> tuple[sp.Expr, sp.Expr]:
     return 2 * sp.log(2), c_adj
 
 
-def lag_rate_order(ramp, solution) -> int:
-    """The order in T_s at which the lag costs with a rate limit R (R T_s < delta_max): 2.
+def lag_rate_order(ramp, solution) -> tuple[int, sp.Expr]:
+    """(The order in T_s at which the lag costs with a rate limit R (R T_s < delta_max): 2, the
+    rudder area the lag loses where a ramp meets the bound: R T_s^2 / 2).
 
     With the lag the rudder ramps at R whenever the command's bound is farther than R T_s (the
     feasible interval's end delta +- R T_s), so it ramps as the rate-limited rudder does, from
@@ -233,7 +234,12 @@ def lag_rate_order(ramp, solution) -> int:
     approaches delta_max exponentially. Checked: from any state, the ramp from delta0 to
     delta_max - R T_s followed by the approach (settled) agrees with the ramp to delta_max and
     the hold for the same total time to O(T_s^2) in (psi_e, r) (no first-order term), and so do
-    the end conditions: the switch times and t_f move by O(T_s^2)."""
+    the end conditions: the switch times and t_f move by O(T_s^2). The area between the two
+    rudders, from where the lagged ramp ends (s = 0) on: the rate-limited one ramps on for T_s
+    and holds, the lagged one approaches delta_max, integral of (R s - R T_s + R T_s e^(-s/T_s))
+    over [0, T_s] plus R T_s e^(-s/T_s) beyond = R T_s^2 / 2 (derived). To first order in it
+    (the maximum principle's sensitivity) the lag costs that area times the hold's multiplier
+    density eta at its entry (see verify/certificate.py), per hold."""
     hold = sp.Symbol("H", positive=True)
     start = (psi_e0, r0, delta0)
     up = (dmax - rate * T_s - delta0) / rate
@@ -243,7 +249,12 @@ def lag_rate_order(ramp, solution) -> int:
         diff = sp.series(a - b, T_s, 0, 2).removeO()
         assert is_zero(diff)
     assert is_zero(sp.simplify(lagged[2] - dmax))
-    return 2
+    approach = dmax - rate * T_s * sp.exp(-s / T_s)  # the lagged rudder, s after its ramp ended
+    ramped = sp.Min(dmax - rate * T_s + rate * s, dmax)
+    area = sp.integrate((ramped - approach).rewrite(sp.Piecewise), (s, 0, sp.oo))
+    area = sp.simplify(area)
+    assert is_zero(area - rate * T_s**2 / 2)
+    return 2, area
 
 
 def quantiser() -> sp.Expr:
@@ -281,12 +292,12 @@ def laws(solution, c_rest, c_adj, servo_rates, quantised, lagged=None) -> list[L
     """nomoto_rate_arc (the arc of (8) under a constant rudder rate), rate_limit_cost (the
     first-order cost of the rate limit), servo_lag and servo_rate (the simulator's rudder
     servo), quantise (a sensor's resolution); with ``lagged`` = (lag solution, its constants,
-    the command interval): nomoto_lag_arc, lag_cost, servo_command_bounds (the OCP with the
-    servo lag)."""
+    the command interval, the lagged ramp's lost area): nomoto_lag_arc, lag_cost, lag_rate_area,
+    servo_command_bounds (the OCP with the servo lag)."""
     lag_rate, limited = servo_rates
     extra = []
     if lagged is not None:
-        lag_sol, (l_rest, l_adj), (lo, hi) = lagged
+        lag_sol, (l_rest, l_adj), (lo, hi), area = lagged
         extra = [
             Law(
                 "nomoto_lag_arc",
@@ -313,6 +324,16 @@ def laws(solution, c_rest, c_adj, servo_rates, quantised, lagged=None) -> list[L
                 "adjusting time entered under full command; O(T_s^2) beyond. With a rate limit "
                 "R (R T_s < delta_max) the lag costs O(T_s^2) only.",
                 domain=(("T_s", 0.0, 0.5),),
+            ),
+            Law(
+                "lag_rate_area",
+                (rate, T_s),
+                area,
+                "(8) with T_s d delta/dt = delta_c - delta, |d delta/dt| <= R",
+                "The rudder area (rad s) the lagged, rate-limited rudder loses against the "
+                "rate-limited one where a ramp meets the bound, R T_s^2 / 2: times the hold's "
+                "multiplier density at its entry, the lag's cost to second order.",
+                domain=(("rate", 0.05, 20.0), ("T_s", 0.0, 0.5)),
             ),
             Law(
                 "servo_command_bounds",
@@ -379,14 +400,14 @@ def build() -> Section:
     c_rest, c_adj = rest_constant(solution, first), adjusting_constant(solution, first)
     lag_sol = lag_solution()
     lag_c = lag_constants(lag_sol)
-    order = lag_rate_order(solution, lag_sol)
+    order, area = lag_rate_order(solution, lag_sol)
     bounds = command_interval()
     return Section(
         module="rudder_rate",
         title="A rate-limited rudder on the Nomoto model (beyond the paper)",
         intro=NOTES("intro"),
         equations=[],
-        laws=laws(solution, c_rest, c_adj, servo(), quantiser(), (lag_sol, lag_c, bounds)),
+        laws=laws(solution, c_rest, c_adj, servo(), quantiser(), (lag_sol, lag_c, bounds, area)),
         extra_md=notes(solution, first, c_rest, c_adj)
         + "\n\n"
         + NOTES(
@@ -397,5 +418,6 @@ def build() -> Section:
             c_rest=_tex(lag_c[0]),
             c_adj=_tex(lag_c[1]),
             order=str(order),
+            area=_tex(area),
         ),
     )

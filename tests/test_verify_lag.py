@@ -13,7 +13,9 @@ What is expected and why:
   for the adjusting time entered under full command; the remainder is O(T_s^2), so the distance
   of excess / T_s to c halves with T_s. With a rate limit the lagged rudder ramps as the
   rate-limited one does and only meets the bound differently, a difference of O(T_s^2)
-  (``lag_rate_order``): halving T_s quarters the excess (4 + O(T_s)).
+  (``lag_rate_order``): halving T_s quarters the excess (4 + O(T_s)), and the excess is, to
+  leading order, the rudder area R T_s^2 / 2 the lag loses at the hold's entry (derived) times
+  the lagless optimum's multiplier density there (the maximum principle's sensitivity).
 - The simulator's ServoPlant (its generated servo laws, its RK4) driven open loop with the
   optimum's command reproduces the optimum's states: both integrate the same servo by RK4 at
   T_s / 8 or finer, so they agree to their integration error (~1e-10; tolerance 1e-8).
@@ -135,6 +137,11 @@ def test_with_a_rate_limit_the_lag_costs_second_order():
     assert out["order"] == 2 and first["certificate_ok"] and second["certificate_ok"]
     assert first["excess_s"] > second["excess_s"] > 0
     assert 3.8 < first["excess_s"] / second["excess_s"] < 4.2  # 4 + O(T_s)
+    # its leading term: the area R T_s^2 / 2 lost at the hold's entry (derived) times the
+    # lagless optimum's multiplier density there; the remainder is O(T_s^3) (measured 4e-6
+    # relative)
+    for row in (first, second):
+        assert row["excess_s"] == pytest.approx(row["second_order_s"], rel=1e-3)
 
 
 @pytest.fixture(scope="module")

@@ -285,6 +285,23 @@ def integration_error(model: HeadingModel, traj: Trajectory) -> float:
     return float(np.max(np.abs(fine - traj.x[:, end]) / xs))
 
 
+def hold_entry_densities(model: HeadingModel, traj: Trajectory) -> list[float]:
+    """The multiplier density eta = -s lambda . df/ddelta of the state constraint at the first
+    node of each bound arc of a rate-limited (unlagged) model's counted phases, in order: the
+    cost of the rudder area lost at the arc's entry, per unit area (the maximum principle's
+    sensitivity; ``sptoc.verify.optimum.lag_convergence`` prices the lag's lost area with it)."""
+    ev = Evaluated(model, traj)
+    n = len(traj.u)
+    lam_nodes = np.hstack([traj.lam[:, :1], traj.lam])
+    eta = np.asarray(ev.eta_of.map(n + 1)(traj.x, np.append(traj.u, 0.0), lam_nodes)).ravel()
+    first = np.concatenate([[0], np.cumsum([ph.intervals for ph in traj.phases])])
+    return [
+        float(eta[first[p]])
+        for p, ph in enumerate(traj.phases)
+        if ph.hold is not None and ph.counted
+    ]
+
+
 def state_constraint(ev: Evaluated) -> dict[str, Check]:
     """The two checks of the bound arcs (module docstring)."""
     from scipy.integrate import simpson

@@ -64,7 +64,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from sptoc.verify import adjusting as closed
-from sptoc.verify.certificate import Check, certify
+from sptoc.verify.certificate import Check, certify, hold_entry_densities
 from sptoc.verify.model import HeadingModel, lagged, nomoto_model, plant_model, rate_limited
 from sptoc.verify.multiphase import (
     Arc,
@@ -298,7 +298,7 @@ def solve_optimum(
     if model.smoothed is None:
         twin, certified = model, refined
     else:
-        twin = model.smoothed(SMOOTHING * np.maximum(np.max(np.abs(refined.x), axis=1), 1e-9))
+        twin = _twin(model, refined)
         certified = resolve(twin, refined, settings)
     checks = certify(twin, certified)
     tf = float(refined.cost)
@@ -343,6 +343,12 @@ def solve_optimum(
     return Optimum(
         model, metric, n, direct, refined, certified, checks, cf, time.perf_counter() - start
     )
+
+
+def _twin(model: HeadingModel, refined: Trajectory) -> HeadingModel:
+    """The certificate's twin of a model with |.|: |x_i| smoothed at :data:`SMOOTHING` times the
+    largest |x_i| of the refined optimum."""
+    return model.smoothed(SMOOTHING * np.maximum(np.max(np.abs(refined.x), axis=1), 1e-9))
 
 
 def convergence(
@@ -426,13 +432,19 @@ def lag_convergence(
     the excess is first order, c T_s with the constant derived on the Nomoto plant (generated
     ``lag_cost``: 2 ln 2 rest-to-rest, 1 for the adjusting time entered under full command;
     ``first_order_s``); with a rate limit the lag only changes how the rudder meets the bound
-    and the excess is O(T_s^2) (``derivations/rudder_rate.py``, ``lag_rate_order``)."""
-    from sptoc.laws.rudder_rate import lag_cost
+    and the excess is O(T_s^2) (``derivations/rudder_rate.py``, ``lag_rate_order``): to
+    leading order the rudder area lost at each hold's entry (generated ``lag_rate_area``, R
+    T_s^2 / 2) times the lagless optimum's multiplier density there
+    (:func:`sptoc.verify.certificate.hold_entry_densities`; ``second_order_s``)."""
+    from sptoc.laws.rudder_rate import lag_cost, lag_rate_area
     from sptoc.ops import FLOAT
 
     R = None if rate is None else rad(rate)
     base = model if R is None else rate_limited(model, R)
     lagless = solve_optimum(base, metric, n)
+    if R is not None:
+        twin = base if lagless.certified is lagless.refined else _twin(base, lagless.refined)
+        density = sum(hold_entry_densities(twin, lagless.certified))
     rows = []
     for lag in lags:
         opt = solve_optimum(lagged(model, lag, R), metric, n)
@@ -449,6 +461,8 @@ def lag_convergence(
         }
         if R is None:
             row["first_order_s"] = float(lag_cost(FLOAT, lag)[0 if metric == "rest" else 1])
+        else:
+            row["second_order_s"] = density * float(lag_rate_area(FLOAT, R, lag))
         rows.append(row)
     return {
         "metric": metric,
