@@ -14,6 +14,7 @@ import json
 from pathlib import Path
 
 import sympy as sp
+
 from sptoc.derivations.codegen import render_module
 from sptoc.derivations.record import Section
 

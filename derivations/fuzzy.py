@@ -11,10 +11,10 @@ from __future__ import annotations
 import math
 
 import sympy as sp
+
 from sptoc.derivations import wl3_model
 from sptoc.derivations.codegen import Law
 from sptoc.derivations.record import Equation, Notes, Section, verdict_of
-
 from sptoc.paper import paper
 
 NOTES = Notes("fuzzy")

@@ -14,8 +14,9 @@ This module generates no law: :func:`rotation` is used by ``derivations/wl3_mode
 from __future__ import annotations
 
 import sympy as sp
-from sptoc.derivations.record import Equation, Notes, Section, is_zero
 from sympy.physics.vector import ReferenceFrame
+
+from sptoc.derivations.record import Equation, Notes, Section, is_zero
 
 NOTES = Notes("kinematics")
 psi = sp.Symbol("psi", real=True)

@@ -19,11 +19,11 @@ from __future__ import annotations
 import functools
 
 import sympy as sp
+
 from sptoc.derivations import wl3_model as W
 from sptoc.derivations.codegen import Law
 from sptoc.derivations.record import Equation, Notes, Section
 from sptoc.derivations.wl3_model import C, Iz, L, delta, dist_r, m, r, rdot, rho, u, v, vdot
-
 from sptoc.paper import paper
 from sptoc.units import KNOT_EXACT_M_S
 

@@ -10,9 +10,9 @@ from __future__ import annotations
 import math
 
 import sympy as sp
+
 from sptoc.derivations.codegen import Law
 from sptoc.derivations.record import Equation, Notes, Section, is_zero
-
 from sptoc.paper import paper
 
 NOTES = Notes("observer")

@@ -22,6 +22,7 @@ from functools import cached_property
 from pathlib import Path
 
 import sympy as sp
+
 from sptoc.derivations.codegen import Law
 
 VERDICTS = ("confirmed", "erratum", "ambiguous")

@@ -12,11 +12,11 @@ from __future__ import annotations
 import math
 
 import sympy as sp
+
 from sptoc.derivations import scaling, toc, wl3_model
 from sptoc.derivations.codegen import Law
 from sptoc.derivations.record import Equation, Notes, Section, verdict_of
 from sptoc.derivations.toc import f_T, to_log1p
-
 from sptoc.paper import paper
 from sptoc.readings import FIXED
 

@@ -22,6 +22,7 @@ d delta/dt = u with |u| <= R). :func:`quantiser` is a sensor's resolution (gener
 from __future__ import annotations
 
 import sympy as sp
+
 from sptoc.derivations.codegen import Law
 from sptoc.derivations.record import Notes, Section, is_zero
 

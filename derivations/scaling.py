@@ -13,10 +13,10 @@ from __future__ import annotations
 import functools
 
 import sympy as sp
+
 from sptoc.derivations import wl3_model
 from sptoc.derivations.codegen import Law
 from sptoc.derivations.record import Equation, Notes, Section, is_zero, verdict_of
-
 from sptoc.paper import paper
 from sptoc.readings import FIXED, FIXED_CHOICES
 

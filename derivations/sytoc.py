@@ -31,6 +31,7 @@ import math
 
 import numpy as np
 import sympy as sp
+
 from sptoc.derivations import wl3_model as W
 from sptoc.derivations.codegen import Law
 from sptoc.derivations.record import Equation, Notes, Section, is_zero

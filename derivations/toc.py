@@ -14,10 +14,10 @@ import math
 from dataclasses import dataclass
 
 import sympy as sp
+
 from sptoc.derivations import nomoto, wl3_model
 from sptoc.derivations.codegen import Law, log1p
 from sptoc.derivations.record import Equation, Notes, Section, is_zero, verdict_of
-
 from sptoc.paper import paper
 from sptoc.readings import FIXED
 

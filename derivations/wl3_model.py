@@ -23,10 +23,10 @@ import functools
 import random
 
 import sympy as sp
+
 from sptoc.derivations.codegen import Law
 from sptoc.derivations.kinematics import psi, rotation
 from sptoc.derivations.record import Equation, Notes, Section, is_zero
-
 from sptoc.readings import FIXED
 from sptoc.vehicle import (
     CG_FOLD,

@@ -9,9 +9,8 @@
 # `python examples/03_optimum_with_certificate.py`.
 
 # %%
-from sptoc.verify.optimum import model_from_scenario, solve_optimum
-
 from sptoc.scenarios import Scenario
+from sptoc.verify.optimum import model_from_scenario, solve_optimum
 
 for plant, metric in (("nomoto", "rest"), ("wl3", "adjusting")):
     scenario = Scenario(plant=plant, step_deg=30.0, volt=3.0)

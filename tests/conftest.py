@@ -76,8 +76,7 @@ def optimum():
 def wl3_cell_map():
     """``gap_map`` of WL-3 at 30 deg, 3 V (the Table 8 case) for the reproduction's map
     controllers (SPTOC, MC-ADRC, SYTOC; the section beyond the paper uses SPTOC and SYTOC)."""
-    from sptoc.verify.gapmap import gap_map
-
     from sptoc.reproduction.gapmap import controllers
+    from sptoc.verify.gapmap import gap_map
 
     return gap_map("wl3", controllers(), (30.0,), (3.0,))

@@ -10,13 +10,13 @@ targets' steps 5-150 deg) checked on hand-made cells.
 import json
 
 import pytest
-import sptoc.verify.nmpc as nmpc
-from sptoc.verify.gap import RATIO_TOL
-from sptoc.verify.gapmap import Cell
 
+import sptoc.verify.nmpc as nmpc
 from sptoc.reproduction import beyond as B
 from sptoc.reproduction.markdown import beyond_markdown
 from sptoc.reproduction.records import to_json
+from sptoc.verify.gap import RATIO_TOL
+from sptoc.verify.gapmap import Cell
 
 
 @pytest.fixture(scope="module")

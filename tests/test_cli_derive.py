@@ -6,9 +6,9 @@ import json
 import shutil
 
 import pytest
-from sptoc.derivations import build
 
 from sptoc.cli import main
+from sptoc.derivations import build
 
 #: the equations the derivations must check (every one of Sections II-III), by the paper's number
 REQUIRED = {

@@ -13,13 +13,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
+
+from sptoc import ops as O
 from sptoc.derivations import fuzzy as d_fuzzy
 from sptoc.derivations import observer as d_observer
 from sptoc.derivations import rtoc as d_rtoc
 from sptoc.derivations import scaling as d_scaling
 from sptoc.derivations import toc as d_toc
-
-from sptoc import ops as O
 from sptoc.laws import fuzzy, observer, rtoc, scaling, toc
 from sptoc.paper import paper
 

@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 import pytest
-from sptoc.derivations import kinematics, wl3_model
 
+from sptoc.derivations import kinematics, wl3_model
 from sptoc.laws import nomoto as NL
 from sptoc.laws import wl3_model as WL
 from sptoc.ops import FLOAT, NUMPY

@@ -8,6 +8,7 @@ notes file is left unread (no dead prose).
 import importlib
 
 import pytest
+
 from sptoc.derivations import build
 from sptoc.derivations.record import NOTES_DIR, Notes
 

@@ -17,9 +17,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from sptoc.verify import design as design_mod
-from sptoc.verify.design import design, scaled
-from sptoc.verify.gap import RATIO_TOL, Case
 
 from sptoc.cli import main
 from sptoc.errors import InputError
@@ -27,6 +24,9 @@ from sptoc.plants import nominal_nomoto
 from sptoc.scenarios import table8_scenario
 from sptoc.simulation import build, simulate
 from sptoc.vehicle import load_vehicle
+from sptoc.verify import design as design_mod
+from sptoc.verify.design import design, scaled
+from sptoc.verify.gap import RATIO_TOL, Case
 
 WL3 = Path(__file__).resolve().parent.parent / "sptoc" / "vehicles" / "wl3.toml"
 N = 30  # intervals of the OCP's direct method (the switch-time refinement makes t_f exact)

@@ -17,6 +17,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+from sptoc import registry
+from sptoc.errors import InputError
+from sptoc.metrics import BAND
+from sptoc.runsetup import build, settle_window_s
+from sptoc.simulation import simulate
+from sptoc.sweep import SweepSpec, Uniform, spec_from_toml, tasks
 from sptoc.verify.gap import RATIO_TOL
 from sptoc.verify.montecarlo import (
     MAX_OPTIMA,
@@ -27,13 +34,6 @@ from sptoc.verify.montecarlo import (
     montecarlo,
     montecarlo_spec,
 )
-
-from sptoc import registry
-from sptoc.errors import InputError
-from sptoc.metrics import BAND
-from sptoc.runsetup import build, settle_window_s
-from sptoc.simulation import simulate
-from sptoc.sweep import SweepSpec, Uniform, spec_from_toml, tasks
 
 
 def test_the_bundled_spec_is_the_study():
@@ -154,10 +154,9 @@ def test_stats_are_those_of_the_rows_and_a_report_again_solves_nothing(reduced):
 def test_reproduce_shows_the_study_of_a_folder(reduced, tmp_path):
     """reproduce --montecarlo DIR: the study read back is the one written (as_json round trip),
     its summary and table are its statistics, its figures drawn again; nothing is solved."""
-    from sptoc.verify.montecarlo import MonteCarlo
-
     from sptoc.reproduction.markdown import montecarlo_markdown
     from sptoc.reproduction.montecarlo import read_study, summary
+    from sptoc.verify.montecarlo import MonteCarlo
 
     tmp, _ = reduced
     doc = json.loads((tmp / "out" / "montecarlo.json").read_text())

@@ -9,16 +9,16 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-import sptoc.verify.nmpc as nmpc
-from sptoc.verify import phases
-from sptoc.verify.gap import RATIO_TOL, Case
-from sptoc.verify.ocp import band_phases, solve_direct
-from sptoc.verify.optimum import model_from_scenario
 
+import sptoc.verify.nmpc as nmpc
 from sptoc import fastpath, registry
 from sptoc.errors import InputError
 from sptoc.simulation import build, simulate
 from sptoc.units import rad
+from sptoc.verify import phases
+from sptoc.verify.gap import RATIO_TOL, Case
+from sptoc.verify.ocp import band_phases, solve_direct
+from sptoc.verify.optimum import model_from_scenario
 
 
 def test_registered_and_reference_path_only():

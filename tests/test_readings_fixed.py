@@ -12,9 +12,9 @@ import math
 
 import pytest
 import sympy as sp
-from sptoc.derivations import rtoc, scaling, toc, wl3_model
 
 from sptoc import readings as RD
+from sptoc.derivations import rtoc, scaling, toc, wl3_model
 from sptoc.laws import rtoc as RL
 from sptoc.laws import scaling as SL
 from sptoc.laws import toc as TL

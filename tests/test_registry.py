@@ -1,11 +1,11 @@
 """sptoc.registry: the one list of plant and controller names, read by every user."""
 
 import pytest
-from sptoc.verify import gap
 
 from sptoc.errors import InputError
 from sptoc.registry import CONTROLLERS, PLANTS, lookup, title
 from sptoc.scenarios import SCENARIOS, Scenario
+from sptoc.verify import gap
 
 
 def test_users_read_the_registry():

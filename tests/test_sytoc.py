@@ -11,7 +11,6 @@ right-hand side (scipy's adaptive solver with an event at r = 0).
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
-from sptoc.verify.gap import RATIO_TOL, Case
 
 from sptoc import metrics as M
 from sptoc import ops as O
@@ -22,6 +21,7 @@ from sptoc.registry import make_controller
 from sptoc.simulation import simulate
 from sptoc.units import deg, rad
 from sptoc.vehicle import load_vehicle
+from sptoc.verify.gap import RATIO_TOL, Case
 
 VEH = load_vehicle("wl3")
 K0, T0 = nominal_nomoto(VEH)

@@ -339,9 +339,8 @@ def test_speed_range_propeller_refuses_a_voltage_and_checks_speeds():
 def test_conversion_tables_are_those_of_3_and_a_wrong_entry_is_caught(
     monkeypatch, table, key, wrong
 ):
-    from sptoc.derivations import wl3_model as W
-
     from sptoc import vehicle
+    from sptoc.derivations import wl3_model as W
 
     checks = {
         "CG_FOLD": W.cg_fold_holds,

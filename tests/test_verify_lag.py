@@ -29,6 +29,12 @@ import math
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+
+from sptoc.cli import main
+from sptoc.errors import InputError, SolverFailed
+from sptoc.laws.rudder_rate import lag_cost, nomoto_lag_arc
+from sptoc.ops import FLOAT
+from sptoc.scenarios import Scenario
 from sptoc.verify import adjusting
 from sptoc.verify.model import lagged
 from sptoc.verify.ocp import solve_direct
@@ -40,12 +46,6 @@ from sptoc.verify.optimum import (
     solve_optimum,
 )
 from sptoc.verify.phases import Guess, Settings, solve
-
-from sptoc.cli import main
-from sptoc.errors import InputError, SolverFailed
-from sptoc.laws.rudder_rate import lag_cost, nomoto_lag_arc
-from sptoc.ops import FLOAT
-from sptoc.scenarios import Scenario
 
 N = 50
 

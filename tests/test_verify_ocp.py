@@ -13,14 +13,14 @@ import math
 import numpy as np
 import pytest
 from scipy.optimize import brentq
-from sptoc.verify.model import bang_bang
-from sptoc.verify.ocp import solve_direct
-from sptoc.verify.optimum import model_from_scenario, solve_optimum
-from sptoc.verify.phases import Guess, Phase, Settings, solve
 
 from sptoc.errors import InputError, SolverFailed
 from sptoc.ops import FLOAT
 from sptoc.scenarios import Scenario
+from sptoc.verify.model import bang_bang
+from sptoc.verify.ocp import solve_direct
+from sptoc.verify.optimum import model_from_scenario, solve_optimum
+from sptoc.verify.phases import Guess, Phase, Settings, solve
 
 STEP = 30.0
 
@@ -131,10 +131,9 @@ def test_bad_input(model, kw):
 def test_the_hamiltonian_is_the_papers_9(model, rest):
     # the certificate's H = 1 + lambda . f of the transcription equals (9) of the paper, the
     # generated toc.hamiltonian, at every node of the refined optimum
-    from sptoc.verify.certificate import Evaluated
-
     from sptoc.laws.toc import hamiltonian
     from sptoc.ops import NUMPY
+    from sptoc.verify.certificate import Evaluated
 
     tr = rest.refined
     K, T = model.nomoto_KT

@@ -23,17 +23,17 @@ import math
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
-from sptoc.verify import adjusting
-from sptoc.verify.model import ramped_bang_bang, rate_limited
-from sptoc.verify.ocp import solve_direct
-from sptoc.verify.optimum import arc_label, model_from_scenario, solve_optimum
-from sptoc.verify.phases import Guess, Settings, solve
 
 from sptoc.cli import main
 from sptoc.errors import InputError, SolverFailed
 from sptoc.laws.rudder_rate import nomoto_rate_arc, rate_limit_cost
 from sptoc.ops import FLOAT
 from sptoc.scenarios import Scenario
+from sptoc.verify import adjusting
+from sptoc.verify.model import ramped_bang_bang, rate_limited
+from sptoc.verify.ocp import solve_direct
+from sptoc.verify.optimum import arc_label, model_from_scenario, solve_optimum
+from sptoc.verify.phases import Guess, Settings, solve
 
 N = 50
 

@@ -11,12 +11,12 @@ import math
 
 import numpy as np
 import pytest
-from sptoc.verify.optimum import model_from_scenario, solve_optimum
 
 from sptoc.cli import main
 from sptoc.readings import PAPER
 from sptoc.scenarios import Scenario, table8_scenario
 from sptoc.simulation import simulate
+from sptoc.verify.optimum import model_from_scenario, solve_optimum
 
 
 @pytest.fixture(scope="module")

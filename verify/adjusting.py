@@ -26,10 +26,10 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.optimize import brentq
-from sptoc.verify.model import HeadingModel
 
 from sptoc.errors import InputError, SolverFailed
 from sptoc.ops import FLOAT
+from sptoc.verify.model import HeadingModel
 
 
 def rest_to_rest(model: HeadingModel) -> tuple[float, float]:

@@ -87,10 +87,10 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
-from sptoc.verify.model import HeadingModel
-from sptoc.verify.phases import Trajectory
 
 from sptoc.ops import NUMPY
+from sptoc.verify.model import HeadingModel
+from sptoc.verify.phases import Trajectory
 
 #: Tolerance of ``switching_function_at_switches`` (|sigma| at a switch over max |sigma|).
 SWITCH_TOL = 1e-4

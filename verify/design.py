@@ -28,9 +28,6 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
-from sptoc.verify.gap import CONTROLLERS, RATIO_TOL, Case, run_case
-from sptoc.verify.optimum import Optimum
-
 from sptoc import ops as O
 from sptoc.controllers import RTOC, SPTOC, TOC
 from sptoc.errors import InputError
@@ -40,6 +37,8 @@ from sptoc.nomoto import nomoto_params
 from sptoc.scenarios import CASE1_VOLT
 from sptoc.units import deg
 from sptoc.vehicle import load_vehicle
+from sptoc.verify.gap import CONTROLLERS, RATIO_TOL, Case, run_case
+from sptoc.verify.optimum import Optimum
 
 #: Each run lasts at least this many times the vehicle's slowest Nomoto time constant after the
 #: step (and 30 s, and 3 times the optimum, as in the gap table).

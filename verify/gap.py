@@ -31,12 +31,12 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from sptoc.verify.optimum import Optimum, model_from_scenario, solve_optimum
 
 from sptoc import metrics as M
 from sptoc import registry
 from sptoc.scenarios import CASE1_VOLT, CASES, table8_scenario
 from sptoc.units import deg
+from sptoc.verify.optimum import Optimum, model_from_scenario, solve_optimum
 
 #: every registered controller and plant (sptoc.registry), in its order (the reference-path
 #: peers, registry.PEERS, are measured apart)

@@ -35,6 +35,7 @@ import time
 from dataclasses import asdict, dataclass, field
 
 import sptoc.verify.nmpc  # noqa: F401  (registers the NMPC peer: --controllers may name it)
+from sptoc.errors import InputError, SolverFailed
 from sptoc.verify.gap import (
     CONTROLLERS,
     NEVER_KEEPS_BAND,
@@ -46,8 +47,6 @@ from sptoc.verify.gap import (
 )
 from sptoc.verify.optimum import Optimum, model_from_scenario, solve_optimum
 from sptoc.verify.phases import Settings
-
-from sptoc.errors import InputError, SolverFailed
 
 STEPS_DEG = (2.0, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0, 60.0, 90.0, 120.0, 150.0, 180.0)
 VOLTS = (1.0, 2.0, 3.0, 4.0, 5.0)

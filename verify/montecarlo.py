@@ -36,14 +36,14 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from sptoc.verify.gap import RATIO_TOL
-from sptoc.verify.gapmap import SETTINGS
-from sptoc.verify.optimum import model_from_scenario, solve_optimum
 
 from sptoc.errors import InputError, SolverFailed
 from sptoc.metrics import BAND
 from sptoc.scenarios import Scenario
 from sptoc.sweep import SweepSpec, run_sweep, spec_from_toml, tasks
+from sptoc.verify.gap import RATIO_TOL
+from sptoc.verify.gapmap import SETTINGS
+from sptoc.verify.optimum import model_from_scenario, solve_optimum
 
 #: the bundled spec of the study
 SPEC = "montecarlo"

@@ -30,6 +30,7 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
+
 from sptoc.verify.model import HeadingModel
 from sptoc.verify.phases import DEFAULT, Guess, Phase, Settings, Trajectory, solve
 

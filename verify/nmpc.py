@@ -39,9 +39,6 @@ import time
 from dataclasses import dataclass, replace
 
 import numpy as np
-from sptoc.verify.model import HeadingModel, plant_model
-from sptoc.verify.ocp import DIRECT_TOL, band_phases, solve_direct
-from sptoc.verify.phases import Guess, Trajectory, solve
 
 from sptoc import registry
 from sptoc.controllers.sytoc import ACCEL, AIM_FRACTION, AIM_MAX_DEG, BRAKE, HOLD, SYTOC
@@ -49,6 +46,9 @@ from sptoc.errors import InputError, SolverFailed
 from sptoc.metrics import BAND
 from sptoc.plants import WL3Plant, nominal_nomoto
 from sptoc.units import rad, wrap
+from sptoc.verify.model import HeadingModel, plant_model
+from sptoc.verify.ocp import DIRECT_TOL, band_phases, solve_direct
+from sptoc.verify.phases import Guess, Trajectory, solve
 
 #: intervals of the counted phase (the band phase has its share, see sptoc.verify.ocp.SETTLE)
 INTERVALS = 40

@@ -44,14 +44,14 @@ Initial guess: the one-switch bang-bang manoeuvre of the plant
 :func:`sptoc.verify.model.ramped_bang_bang`), then the rudder amidships for phase 2 (with a lag
 the same command, the lag without a rate limit, or the trapezoid's rudder rates as offsets),
 integrated on the grid with :data:`GUESS_SUBSTEPS` RK4 steps per interval (at least, with a lag:
-enough to resolve it); if that diverges, again with steps of at most T/5 (T the plant's Nomoto time constant; the refinement's rule,
-:func:`sptoc.verify.multiphase.refine`). A straight-line unstable vehicle drifts into a turn
-over phase 2 with the rudder amidships, and RK4 steps too long for that turn's dynamics diverge:
-the REMUS 100 at N = 30 (phase 2's coarse part of 18 T = 50 s on 15 intervals, 3.3 s each, so
-0.83 s steps; its sway-yaw poles are +1.0 and -2.3 1/s) gave a NaN guess, so NaN state scales
-and bounds, and IPOPT stopped on them. A guess that is still not finite raises
-SolverFailed("Invalid_Guess") with the hint to raise N. (A guess that is finite with 4 steps is
-the same as before: the fallback changes no solve that worked.)
+enough to resolve it); if that diverges, again with steps of at most T/5 (T the plant's Nomoto
+time constant; the refinement's rule, :func:`sptoc.verify.multiphase.refine`). A straight-line
+unstable vehicle drifts into a turn over phase 2 with the rudder amidships, and RK4 steps too
+long for that turn's dynamics diverge: the REMUS 100 at N = 30 (phase 2's coarse part of 18 T =
+50 s on 15 intervals, 3.3 s each, so 0.83 s steps; its sway-yaw poles are +1.0 and -2.3 1/s)
+gave a NaN guess, so NaN state scales and bounds, and IPOPT stopped on them. A guess that is
+still not finite raises SolverFailed("Invalid_Guess") with the hint to raise N. (A guess that is
+finite with 4 steps is the same as before: the fallback changes no solve that worked.)
 
 IPOPT runs to tol 1e-6 here: a uniform grid on a bang-bang optimum has a control-degenerate
 KKT system near the switch (the rudder at its bound with a vanishing multiplier) on which
@@ -65,10 +65,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from sptoc.verify.model import HeadingModel, bang_bang, ramped_bang_bang
-from sptoc.verify.phases import DEFAULT, Guess, Phase, Settings, Trajectory, solve
 
 from sptoc.errors import InputError, SolverFailed
+from sptoc.verify.model import HeadingModel, bang_bang, ramped_bang_bang
+from sptoc.verify.phases import DEFAULT, Guess, Phase, Settings, Trajectory, solve
 
 METRICS = ("rest", "adjusting", "settle")
 DIRECT_TOL = 1e-6

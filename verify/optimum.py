@@ -63,6 +63,9 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+
+from sptoc.errors import InputError, SolverFailed
+from sptoc.units import deg, rad
 from sptoc.verify import adjusting as closed
 from sptoc.verify.certificate import Check, certify, hold_entry_densities
 from sptoc.verify.model import HeadingModel, lagged, nomoto_model, plant_model, rate_limited
@@ -77,9 +80,6 @@ from sptoc.verify.multiphase import (
 )
 from sptoc.verify.ocp import solve_direct
 from sptoc.verify.phases import DEFAULT, Settings, Trajectory, resolve
-
-from sptoc.errors import InputError, SolverFailed
-from sptoc.units import deg, rad
 
 #: relative width of the |x| smoothing of the certificate's twin, and the relative tolerance of
 #: the twin's optimum against the reported one

@@ -52,9 +52,9 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
-from sptoc.verify.model import HeadingModel
 
 from sptoc.errors import SolverFailed
+from sptoc.verify.model import HeadingModel
 
 #: IPOPT tolerances: with every control fixed (bang arcs only) the NLP is regular and IPOPT
 #: converges quadratically to 1e-10; with free control intervals whose optimum sits on the bound

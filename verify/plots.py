@@ -9,10 +9,10 @@ WL-3) and, for the adjusting metric, the 2 % band.
 from __future__ import annotations
 
 import numpy as np
-from sptoc.verify.gap import CONTROLLERS
-from sptoc.verify.optimum import Optimum
 
 from sptoc.units import deg
+from sptoc.verify.gap import CONTROLLERS
+from sptoc.verify.optimum import Optimum
 
 
 def plot_optimum(
