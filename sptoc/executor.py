@@ -16,8 +16,11 @@ The contract (the sweeps of :mod:`sptoc.sweep` use it; any study of many cells c
       with open_executor(scheduler="tcp://host:8786") as ex:   # an existing Dask cluster
           rows = ex.map(fn, tasks)
 
-  ``map`` may be called many times on one executor (a sweep calls it once per batch, writing its
-  results after each): the workers and what they have cached stay. A worker keeps the compiled
+  ``map`` may be called many times on one executor: the workers and what they have cached
+  stay. ``imap`` is ``map`` as an iterator: its tasks are handed out at once and the rows come
+  back in order as they are done, so a caller can hand out the next tasks before it reads (a
+  sweep hands out its next batch, then writes the current one's rows while the workers go
+  on). A worker keeps the compiled
   closed loop of each program structure it met (:func:`sptoc.fastpath.compiled`'s process
   cache), so a sweep builds once per structure per worker, not once per run.
 
@@ -43,6 +46,9 @@ from sptoc.errors import InputError
 CONNECT_TIMEOUT_S = 5
 #: Chunks per worker and call of a local pool (fewer: less pickling; more: better balance).
 CHUNKS_PER_WORKER = 4
+#: The most tasks in one chunk of a local pool: the workers stay balanced to a call's end and
+#: its rows come back steadily (a 30 s sweep run is ~10 ms: 10 runs are ~0.1 s of a worker).
+MAX_CHUNK = 10
 
 
 class LocalExecutor:
@@ -57,10 +63,13 @@ class LocalExecutor:
         self._pool = ProcessPoolExecutor(jobs) if jobs > 1 else None
 
     def map(self, fn: Callable, tasks: Sequence) -> list:
+        return list(self.imap(fn, tasks))
+
+    def imap(self, fn: Callable, tasks: Sequence) -> Iterator:
         if self._pool is None:
-            return [fn(t) for t in tasks]
-        chunk = max(1, len(tasks) // (self.workers * CHUNKS_PER_WORKER))
-        return list(self._pool.map(fn, tasks, chunksize=chunk))
+            return (fn(t) for t in tasks)
+        chunk = max(1, min(MAX_CHUNK, len(tasks) // (self.workers * CHUNKS_PER_WORKER)))
+        return self._pool.map(fn, tasks, chunksize=chunk)
 
     def close(self) -> None:
         if self._pool is not None:
@@ -88,9 +97,15 @@ class DaskExecutor:
         self.inherits = False  # the cluster's workers build their own
 
     def map(self, fn: Callable, tasks: Sequence) -> list:
+        return self._client.gather(self._submit(fn, tasks))
+
+    def imap(self, fn: Callable, tasks: Sequence) -> Iterator:
+        return (future.result() for future in self._submit(fn, tasks))
+
+    def _submit(self, fn: Callable, tasks: Sequence) -> list:
         # pure=False: a task given twice is run twice (its rows are equal anyway, and the keys
         # stay unique without hashing every task)
-        return self._client.gather(self._client.map(fn, list(tasks), pure=False))
+        return self._client.map(fn, list(tasks), pure=False)
 
     def close(self) -> None:
         self._client.close()

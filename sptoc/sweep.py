@@ -277,7 +277,10 @@ def run_sweep(spec: SweepSpec, executor=None, done: dict | None = None, on_batch
 
     ``executor``: one of :mod:`sptoc.executor` (default: this process). ``done``: rows already
     computed, by run index (a resumed sweep: they are not run again). ``on_batch(rows, n_done,
-    n_total)``: called after each batch with every row so far (the CLI writes them, atomically).
+    n_total)``: called after each batch (:func:`batch_size` runs) with every row so far (the CLI
+    writes them, atomically). The next batch is handed out (the executor's ``imap``) before a
+    batch's rows are read, so the workers go on while the rows are written and none waits for
+    the slowest at a batch's end; at most two batches are in flight.
     """
     from sptoc.executor import LocalExecutor
 
@@ -292,11 +295,16 @@ def run_sweep(spec: SweepSpec, executor=None, done: dict | None = None, on_batch
             rows[task.index] = run_task(task).to_dict()
             pending.remove(task)
     size = batch_size(len(pending), ex.workers)
-    for start in range(0, len(pending), size):
-        for row in ex.map(run_task, pending[start : start + size]):
+    batches = [pending[start : start + size] for start in range(0, len(pending), size)]
+    running = ex.imap(run_task, batches[0]) if batches else iter(())
+    for k in range(len(batches)):
+        current = running
+        if k + 1 < len(batches):  # the next batch handed out before this one is read
+            running = ex.imap(run_task, batches[k + 1])
+        for row in current:
             rows[row.index] = row.to_dict()
         if on_batch is not None:
-            on_batch([rows[k] for k in sorted(rows)], len(rows), len(todo))
+            on_batch([rows[i] for i in sorted(rows)], len(rows), len(todo))
     return [rows[t.index] for t in todo]
 
 
