@@ -202,3 +202,38 @@ def rate_limited_entry(model: HeadingModel) -> float:
 
     hi = tau + s / (K * dm) + 10 * T  # full rudder turns at K delta_max after a few T
     return float(brentq(excess, 0.0, hi, xtol=1e-15, rtol=1e-15))
+
+
+def rate_limited_band_cut(model: HeadingModel) -> float:
+    """An upper bound on the rate-limited minimum 2 % adjusting time (Nomoto plant): the time at
+    which the rate-limited rest-to-rest optimum to the far edge of the band (a step of |step| +
+    b, :func:`rate_limited_rest`, its arcs the generated ``nomoto_rate_arc``) enters the band,
+    psi_e = b (root by brentq). From there it comes to rest at psi_e = -b with the yaw rate of
+    one sign (checked on 200 points per arc, else SolverFailed), so it keeps the band: an
+    admissible manoeuvre of the adjusting problem, whose minimum is at most this (unlike the ideal
+    rudder's case (B) not equal to it: the optimum's rudder brakes inside the band). Independent
+    of the OCP."""
+    from dataclasses import replace
+
+    from sptoc.laws.rudder_rate import nomoto_rate_arc
+
+    K, T = _nomoto(model)
+    if model.rudder_rate is None or model.servo_lag is not None:
+        raise InputError("the band cut is the rate-limited rudder's (no servo lag)")
+    b, s, R = model.band, abs(model.step), model.rudder_rate
+    far = replace(model, x0=np.array([s + b, 0.0, 0.0]), band_of=None)
+    corners, t_f, seq = rate_limited_rest(far)
+    durations = np.diff([0.0, *corners, t_f])
+
+    def state(t):
+        x, t0 = (s + b, 0.0, 0.0), 0.0
+        for rate, dur in zip(seq, durations, strict=True):
+            x = nomoto_rate_arc(FLOAT, *x, rate * R, min(dur, max(t - t0, 0.0)), K, T)
+            t0 += dur
+        return x
+
+    ts = np.linspace(0.0, t_f, 200 * len(seq) + 1)
+    if min(state(t)[1] for t in ts) < -1e-12 * s / T:
+        raise SolverFailed("Shooting_Failed", "the far-edge manoeuvre turns back: no band cut")
+    k = int(np.argmax([state(t)[0] <= 2.0 * b for t in ts]))
+    return float(brentq(lambda t: state(t)[0] - 2.0 * b, ts[k - 1], ts[k], xtol=1e-15, rtol=1e-15))

@@ -659,7 +659,7 @@ class RampedBangBang:
         return self.per_rate * np.diff(self.rudder_at(t)) / np.diff(t)
 
 
-def ramped_bang_bang(model: HeadingModel) -> RampedBangBang:
+def ramped_bang_bang(model: HeadingModel, crossing: bool = False) -> RampedBangBang:
     """The initial guess of a rate-limited model: the :class:`RampedBangBang` whose command times
     (t_s, t_c) bring psi_e and the yaw rate to zero when the rudder is back at zero, by bounded
     least squares on the model itself (on the Nomoto plant this is the trapezoid of the
@@ -667,7 +667,18 @@ def ramped_bang_bang(model: HeadingModel) -> RampedBangBang:
     half the time the rudder takes to reach delta_max (the first-order effect of the first ramp).
     It is only a guess: the best fit is taken as it is. Other rest states (sway) are left as they
     fall. On a lagged model the control is the command's offset T_s times the rate (the
-    trapezoid may leave the command bound near +-delta_max: the NLP corrects that)."""
+    trapezoid may leave the command bound near +-delta_max: the NLP corrects that).
+
+    The unknowns (t_s, t_c - t_s) have a plateau: while the reversal ends before the rudder
+    crosses amidships (t_c - t_s < |a1| / R, a1 the rudder at t_s), the command 0 after t_c
+    carries the rudder on to zero at the same rate, so the end state does not depend on t_c and
+    the fit stalls there without ever reversing the rudder (a manoeuvre that never brakes; on a
+    small step with a slow rudder the start lies in it: 5 deg at 30 deg/s on WL-3). With
+    ``crossing`` the second unknown is the time the rudder spends past amidships instead,
+    q = t_c - t_s - |a1| / R >= 0, so every reversal crosses to the other side and the plateau
+    is gone; the start is the Nomoto plant's trapezoid or triangle of the closed-form shooting
+    (:func:`sptoc.verify.adjusting.rate_limited_rest`'s starting ramps: the triple integrator's
+    quarter time t_q where the rudder is too slow to reach delta_max within it)."""
     from scipy.optimize import least_squares
 
     from sptoc.laws.toc import toc_times
@@ -680,9 +691,12 @@ def ramped_bang_bang(model: HeadingModel) -> RampedBangBang:
     scale = np.array([abs(model.step), abs(model.step) / T])
 
     per_rate = 1.0 if model.servo_lag is None else model.servo_lag
+    tau = dm / R
 
-    def guess(p):  # p = (t_s, t_c - t_s)
-        return RampedBangBang(s, float(p[0]), float(p[0] + p[1]), dm, R, per_rate)
+    def guess(p):  # p = (t_s, t_c - t_s), or with crossing (t_s, q)
+        t_s = float(p[0])
+        reversal = float(p[1]) + (min(t_s, tau) if crossing else 0.0)
+        return RampedBangBang(s, t_s, t_s + reversal, dm, R, per_rate)
 
     def miss(p):
         g = guess(p)
@@ -690,5 +704,13 @@ def ramped_bang_bang(model: HeadingModel) -> RampedBangBang:
         x_end = np.asarray(roll(model.x0, g.control(t), g.t_f / steps))[:, -1]
         return np.array([model.psi_e(x_end), x_end[model.rate]]) / scale
 
-    start = np.array([t_s0 + dm / (2 * R), t_f0 - t_s0])
+    if crossing:
+        # the rudder's arcs of the trapezoid (tau up, hold, 2 tau across, hold, tau back) or
+        # the triangle (t_q, 2 t_q, t_q), the holds of the ideal rudder's arcs less 1.5 tau
+        unit = min(tau, (abs(model.step) / (2.0 * K * R)) ** (1.0 / 3.0))
+        start = np.array(
+            [unit + max(t_s0 - 1.5 * tau, 0.0), unit + max(t_f0 - t_s0 - 1.5 * tau, 0.0)]
+        )
+    else:
+        start = np.array([t_s0 + dm / (2 * R), t_f0 - t_s0])
     return guess(least_squares(miss, start, bounds=(0.0, np.inf), x_scale=t_f0).x)

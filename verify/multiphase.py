@@ -184,6 +184,47 @@ def completed_sweep(model: HeadingModel, found: list[Arc]) -> list[Arc] | None:
     ]
 
 
+def bounded_ramps(model: HeadingModel, found: list[Arc]) -> list[Arc] | None:
+    """The other reading of arcs with a ramp that would carry the rudder past its bound (rate-
+    limited model): the ramp ends where the rudder reaches the bound and the rest of it is a
+    hold there (merged into a hold of the same sign that follows). A hold shorter than a grid
+    interval is smeared by the direct solution into the ramps beside it, and read as one ramp
+    too long to be admissible (WL-3 10 deg at 10 deg/s, rest: a first ramp of 2.414 s from
+    amidships, delta_max / R = 2.4 s); its refinement then has no feasible point nearby. The
+    rudder is followed from amidships along the arcs: a ramp moves it by R times its duration, a
+    hold puts it at the bound (with a lag: where the lag has carried it towards the command bound
+    from the ramp's end, delta_max - R T_s), an interior arc leaves it unknown until the next
+    hold. None when no ramp goes past the bound."""
+    if model.rudder_rate is None:
+        return None
+    dm, R, lag = model.delta_max, model.rudder_rate, model.servo_lag
+    limit = dm if lag is None else model.command_entry  # |delta| where a hold begins
+    out: list[Arc] = []
+    delta: float | None = 0.0
+    changed = False
+    for a in found:
+        if a.bound:
+            if out and out[-1].bound and out[-1].sign == a.sign:  # the hold split off before
+                out[-1] = Arc(a.sign, out[-1].start, a.end, True)
+            else:
+                out.append(a)
+            away = 0.0 if lag is None else (dm - limit) * math.exp(-a.duration / lag)
+            delta = a.sign * (dm - away)
+        elif a.sign and delta is not None:
+            reach = a.sign * delta + R * a.duration  # the rudder on the ramp's side at its end
+            if reach > limit * (1.0 + 1e-12):
+                hit = a.start + (limit - a.sign * delta) / R
+                out += [Arc(a.sign, a.start, hit), Arc(a.sign, hit, a.end, True)]
+                delta, changed = a.sign * limit, True
+            else:
+                out.append(a)
+                delta = delta + a.sign * R * a.duration
+        else:
+            out.append(a)
+            delta = None
+    return out if changed else None
+
+
 def refine(
     model: HeadingModel,
     direct: Trajectory,

@@ -53,6 +53,18 @@ gave a NaN guess, so NaN state scales and bounds, and IPOPT stopped on them. A g
 still not finite raises SolverFailed("Invalid_Guess") with the hint to raise N. (A guess that is
 finite with 4 steps is the same as before: the fallback changes no solve that worked.)
 
+The trapezoid's fit can stall on a plateau where its rudder never reverses past amidships
+(:func:`sptoc.verify.model.ramped_bang_bang`): a manoeuvre that never brakes, so on a small step
+with a slow rudder (5 deg at 30 deg/s on WL-3) it never entered the band, the band entry read
+t_a = 0, a phase of zero duration and a NaN guess. When the direct solve from it fails (any
+SolverFailed: such a guess, or IPOPT's status), it is solved again from the fit that always
+reverses (``crossing=True``: the triangle or trapezoid through amidships), which solves its
+rest conditions to 7e-8 of the step or better on every case measured ({2, 5, 10} deg x {2.5,
+10, 30, 60} deg/s and 30 deg at 10 and 30 deg/s, WL-3 and Nomoto at 3 V, with and without the
+servo lag 0.05 s; the first fit misses by up to 0.7 on half of them). The first fit is kept where its solve works: no solve that worked
+changes. A guess that never enters the band raises SolverFailed("Invalid_Guess") rather than
+a zero-length phase.
+
 IPOPT runs to tol 1e-6 here: a uniform grid on a bang-bang optimum has a control-degenerate
 KKT system near the switch (the rudder at its bound with a vanishing multiplier) on which
 IPOPT stalls below about 1e-8; 1e-6 is far below the grid's own O(1/N^2) error in t_f. The
@@ -93,8 +105,21 @@ def solve_direct(
         raise InputError(f"unknown metric {metric!r}; choose one of: {', '.join(METRICS)}")
     if isinstance(n, bool) or not isinstance(n, int) or n < 10:
         raise InputError(f"the number of intervals N must be an integer >= 10 (got {n!r})")
+    if warm is None and model.rudder_rate is not None:
+        try:
+            return _solve_guessed(model, n, metric, settings, ramped_bang_bang(model))
+        except SolverFailed:  # the fit stalled on its plateau: the guess that always reverses
+            crossing = ramped_bang_bang(model, crossing=True)
+            return _solve_guessed(model, n, metric, settings, crossing)
+    return _solve_guessed(model, n, metric, settings, warm)
+
+
+def _solve_guessed(model, n, metric, settings, start) -> Trajectory:
+    """The direct solution from ``start``: a warm start (see :func:`solve_direct`), a
+    :class:`~sptoc.verify.model.RampedBangBang`, or None for the bang-bang manoeuvre."""
+    warm = start if isinstance(start, tuple) else None
     if warm is None:
-        bb = bang_bang(model) if model.rudder_rate is None else ramped_bang_bang(model)
+        bb = bang_bang(model) if start is None else start
         t_1 = bb.t_f if metric == "rest" else _band_entry(model, bb)
     else:
         prev, scale = warm
@@ -192,4 +217,10 @@ def _band_entry(model: HeadingModel, bb) -> float:
     t = np.linspace(0.0, bb.t_f, 4001)
     x = model.simulate(bb.control(t), np.diff(t), substeps=1)
     inside = np.abs(model.psi_e(x)) <= model.band
+    if not np.any(inside):
+        raise SolverFailed(
+            "Invalid_Guess",
+            "the initial guess never enters the 2 % band (status: Invalid_Guess): its "
+            f"manoeuvre ends {math.degrees(abs(model.psi_e(x[:, -1]))):.3g} deg from the target",
+        )
     return float(t[np.argmax(inside)])

@@ -9,7 +9,10 @@
    if IPOPT cannot solve it and the arcs end on a sweep between the bounds, once more with the
    sweep completed and the rudder held at the far bound
    (:func:`sptoc.verify.multiphase.completed_sweep`: the grid cannot tell the two apart when the
-   counted phase ends within an interval of the rudder reaching the bound);
+   counted phase ends within an interval of the rudder reaching the bound), and then, if a ramp
+   was read too long for the rudder to stay within its bound, with that ramp ended at the bound
+   and a hold after it (:func:`sptoc.verify.multiphase.bounded_ramps`: a hold shorter than an
+   interval, smeared into the ramp; small steps, the rudder just touching delta_max);
 3. when the plant's right-hand side has |.| (the r|r|, v|v|, |v|r terms of (3)), the same
    refined problem on the twin with |x_i| smoothed at width :data:`SMOOTHING` times the largest
    |x_i| of the optimum (relative: a 5 deg step at 1 V has rates ten times below a 30 deg step
@@ -72,6 +75,7 @@ from sptoc.verify.model import HeadingModel, lagged, nomoto_model, plant_model, 
 from sptoc.verify.multiphase import (
     Arc,
     arcs,
+    bounded_ramps,
     completed_sweep,
     corners,
     phase_arcs,
@@ -288,13 +292,8 @@ def solve_optimum(
     direct = solve_direct(model, n, metric, settings, warm)
     try:
         refined = refine(model, direct, bang_intervals=bang_intervals, settings=settings)
-    except SolverFailed:
-        found = completed_sweep(model, arcs(direct, model))
-        if found is None:
-            raise
-        refined = refine(
-            model, direct, bang_intervals=bang_intervals, found=found, settings=settings
-        )
+    except SolverFailed as failed:
+        refined = _other_readings(model, direct, bang_intervals, settings, failed)
     if model.smoothed is None:
         twin, certified = model, refined
     else:
@@ -343,6 +342,32 @@ def solve_optimum(
     return Optimum(
         model, metric, n, direct, refined, certified, checks, cf, time.perf_counter() - start
     )
+
+
+def _other_readings(
+    model: HeadingModel,
+    direct: Trajectory,
+    bang_intervals: int,
+    settings: Settings,
+    failed: SolverFailed,
+) -> Trajectory:
+    """The refinement with the other readings of the direct solution's arcs, in turn, when the
+    first one has no solution (rate-limited rudder): the sweep completed
+    (:func:`sptoc.verify.multiphase.completed_sweep`), then the ramps ended at the bound
+    (:func:`sptoc.verify.multiphase.bounded_ramps`); ``failed`` is raised when neither applies
+    or solves."""
+    found = arcs(direct, model)
+    for reading in (completed_sweep, bounded_ramps):
+        other = reading(model, found)
+        if other is None:
+            continue
+        try:
+            return refine(
+                model, direct, bang_intervals=bang_intervals, found=other, settings=settings
+            )
+        except SolverFailed as e:
+            failed = e
+    raise failed
 
 
 def _twin(model: HeadingModel, refined: Trajectory) -> HeadingModel:
