@@ -61,9 +61,9 @@ SolverFailed: such a guess, or IPOPT's status), it is solved again from the fit 
 reverses (``crossing=True``: the triangle or trapezoid through amidships), which solves its
 rest conditions to 7e-8 of the step or better on every case measured ({2, 5, 10} deg x {2.5,
 10, 30, 60} deg/s and 30 deg at 10 and 30 deg/s, WL-3 and Nomoto at 3 V, with and without the
-servo lag 0.05 s; the first fit misses by up to 0.7 on half of them). The first fit is kept where its solve works: no solve that worked
-changes. A guess that never enters the band raises SolverFailed("Invalid_Guess") rather than
-a zero-length phase.
+servo lag 0.05 s; the first fit misses by up to 0.7 on half of them). The first fit is kept
+where its solve works: no solve that worked changes. A guess that never enters the band raises
+SolverFailed("Invalid_Guess") rather than a zero-length phase.
 
 IPOPT runs to tol 1e-6 here: a uniform grid on a bang-bang optimum has a control-degenerate
 KKT system near the switch (the rudder at its bound with a vanishing multiplier) on which
