@@ -361,11 +361,27 @@ def rate_limited(model: HeadingModel, rate: float) -> HeadingModel:
     1/2, or 0 a rounding error beyond). So the plant is evaluated without it
     (:func:`unclipped_ops`).
     """
+    _check_rate(model, rate)
+    _check(model.rudder_rate is None, "the model's rudder is rate-limited already")
+    n = model.nx
+    x, u = ca.SX.sym("x", n + 1), ca.SX.sym("delta_dot")
+    plant_f = model.f if model.f_of is None else model.f_of(unclipped_ops(model.delta_max))
+    f = ca.Function("f", [x, u], [ca.vertcat(plant_f(x[:n], x[n]), u)])
+    return _with_rudder(
+        model,
+        f,
+        lambda twin: rate_limited(twin, rate),
+        {"rudder_rate_max_deg_s": math.degrees(rate)},
+        rudder_rate=float(rate),
+    )
+
+
+def _check_rate(model: HeadingModel, rate) -> None:
+    """InputError unless ``rate`` (rad/s) is a rudder rate limit the OCP can solve with."""
     _check(
         isinstance(rate, (int, float)) and math.isfinite(rate) and rate > 0,
         f"the rudder rate limit must be a positive, finite number (got {rate!r} rad/s)",
     )
-    _check(model.rudder_rate is None, "the model's rudder is rate-limited already")
     T = model.nomoto_KT[1]
     _check(
         model.delta_max / rate <= SLOWEST_RUDDER * T,
@@ -373,15 +389,18 @@ def rate_limited(model: HeadingModel, rate: float) -> HeadingModel:
         f"must reach delta_max within {SLOWEST_RUDDER:g} Nomoto time constants "
         f"(at least {math.degrees(model.delta_max / (SLOWEST_RUDDER * T)):.3g} deg/s)",
     )
+
+
+def _with_rudder(model: HeadingModel, f, twin, params: dict, **fields) -> HeadingModel:
+    """``model`` with the rudder delta as its last state: right-hand side ``f`` of (x, delta),
+    delta = 0 at the start and among the rest states, ``params`` added to its parameters, the
+    smoothed twin ``twin(model's twin)`` when ``model`` has one, and the other ``fields``."""
     n = model.nx
-    x, u = ca.SX.sym("x", n + 1), ca.SX.sym("delta_dot")
-    plant_f = model.f if model.f_of is None else model.f_of(unclipped_ops(model.delta_max))
-    f = ca.Function("f", [x, u], [ca.vertcat(plant_f(x[:n], x[n]), u)])
     smoothed = None
     if model.smoothed is not None:
 
         def smoothed(widths: np.ndarray) -> HeadingModel:
-            return rate_limited(model.smoothed(np.asarray(widths)[:n]), rate)
+            return twin(model.smoothed(np.asarray(widths)[:n]))
 
     return replace(
         model,
@@ -389,10 +408,10 @@ def rate_limited(model: HeadingModel, rate: float) -> HeadingModel:
         f=f,
         x0=np.append(model.x0, 0.0),
         rest=(*model.rest, n),
-        params={**model.params, "rudder_rate_max_deg_s": math.degrees(rate)},
+        params={**model.params, **params},
         smoothed=smoothed,
-        rudder_rate=float(rate),
         f_of=None,
+        **fields,
     )
 
 
@@ -422,14 +441,7 @@ def lagged(model: HeadingModel, lag: float, rate: float | None = None) -> Headin
     )
     _check(model.rudder is None, "the model's rudder is rate-limited or lagged already")
     if rate is not None:
-        _check(
-            isinstance(rate, (int, float)) and math.isfinite(rate) and rate > 0,
-            f"the rudder rate limit must be a positive, finite number (got {rate!r} rad/s)",
-        )
-        _check(
-            model.delta_max / rate <= SLOWEST_RUDDER * model.nomoto_KT[1],
-            f"the rudder rate limit {math.degrees(rate):g} deg/s is too slow for the OCP",
-        )
+        _check_rate(model, rate)
     from sptoc.laws.rudder_rate import servo_lag
 
     n = model.nx
@@ -445,27 +457,17 @@ def lagged(model: HeadingModel, lag: float, rate: float | None = None) -> Headin
     else:
         f = ca.Function("f", [x, u], [rhs(x[n] + u)])
         f_command = ca.Function("f_command", [x, u], [rhs(u)])
-    smoothed = None
-    if model.smoothed is not None:
-
-        def smoothed(widths: np.ndarray) -> HeadingModel:
-            return lagged(model.smoothed(np.asarray(widths)[:n]), lag, rate)
-
     extra = {"servo_lag_s": float(lag)}
     if rate is not None:
         extra["rudder_rate_max_deg_s"] = math.degrees(rate)
-    return replace(
+    return _with_rudder(
         model,
-        state_names=(*model.state_names, "delta"),
-        f=f,
-        x0=np.append(model.x0, 0.0),
-        rest=(*model.rest, n),
-        params={**model.params, **extra},
-        smoothed=smoothed,
+        f,
+        lambda twin: lagged(twin, lag, rate),
+        extra,
         rudder_rate=None if rate is None else float(rate),
         servo_lag=float(lag),
         f_command=f_command,
-        f_of=None,
     )
 
 
