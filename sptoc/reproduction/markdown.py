@@ -162,13 +162,18 @@ def real_rudder_markdown(rr: RealRudder) -> list[str]:
         "t_a / optimum: the 2 % adjusting time over the optimum with the same rudder; reversals "
         "and rate RMS over the step response.",
         "",
-        "| claim under noise | holds | criterion | measured |",
-        "|---|---|---|---|",
+        *claims_markdown(rr.claims, "claim under noise"),
     ]
-    for c in rr.claims:
+    out += [""] + [f"- [{f}]({f})" for f in rr.figures if f.endswith(".png")] + [""]
+    return out
+
+
+def claims_markdown(claims, heading: str = "claim") -> list[str]:
+    """The table of measured claims: each claim, whether it holds, its criterion, the numbers."""
+    out = [f"| {heading} | holds | criterion | measured |", "|---|---|---|---|"]
+    for c in claims:
         meas = "; ".join(f"{k}: {_measured(v)}" for k, v in c.measured.items())
         out.append(f"| {c.claim} | {'yes' if c.holds else 'NO'} | {c.criterion} | {meas} |")
-    out += [""] + [f"- [{f}]({f})" for f in rr.figures if f.endswith(".png")] + [""]
     return out
 
 
@@ -334,12 +339,8 @@ def render(rep: Report) -> str:
         "",
         "## The paper's claims, measured",
         "",
-        "| claim | holds | criterion | measured |",
-        "|---|---|---|---|",
+        *claims_markdown(rep.claims),
     ]
-    for c in rep.claims:
-        meas = "; ".join(f"{k}: {_measured(v)}" for k, v in c.measured.items())
-        out.append(f"| {c.claim} | {'yes' if c.holds else 'NO'} | {c.criterion} | {meas} |")
     vc = rep.verdict_counts
     out += [
         "",
