@@ -396,14 +396,6 @@ def _source(fn) -> str:
     return inline_minmax(cg.dump())
 
 
-def _compile(fn, workdir: Path, disk: bool = True):
-    """``fn`` generated as C, compiled with the system compiler and loaded (casadi.external);
-    with ``disk``, from the disk cache when an earlier process compiled the same source."""
-    import casadi as ca
-
-    return ca.external(fn.name(), str(_library(_source(fn), workdir, disk)))
-
-
 #: The JIT's rollout: ``n`` samples of the generated sample function, called from C (no
 #: mapaccum). Its state alternates between two buffers, its parameters q are passed once (not
 #: repeated per sample), the noise and the log are read and written in place: the log row by

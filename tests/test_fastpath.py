@@ -190,7 +190,7 @@ def test_the_inlined_min_and_max_are_the_c_librarys_bit_for_bit(tmp_path):
     cg.add(fn)
     source = fastpath.inline_minmax(cg.dump())
     assert all(body in source for body in fastpath.EXACT_MINMAX.values())
-    jit = fastpath._compile(fn, tmp_path, disk=False)
+    jit = ca.external(fn.name(), str(fastpath._library(source, tmp_path, disk=False)))
     values = [0.0, -0.0, 1.5, -2.0, math.inf, -math.inf, math.nan, 5e-324]
     for a in values:
         for b in values:
