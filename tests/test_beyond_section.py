@@ -29,6 +29,7 @@ def section(wl3_cell_map):
     return m, bp
 
 
+@pytest.mark.slow
 def test_the_map_summary_is_its_cells(section):
     m, bp = section
     assert [o.certified for o in m.optima] == [True]
@@ -40,6 +41,7 @@ def test_the_map_summary_is_its_cells(section):
         assert cm.ratio_min >= 1.0 - RATIO_TOL
 
 
+@pytest.mark.slow
 def test_corners_against_the_cells_optimum(section):
     _, bp = section
     assert {(c.b_scale, c.T_scale) for c in bp.corners} == set(B.CORNERS)
@@ -48,6 +50,7 @@ def test_corners_against_the_cells_optimum(section):
         assert c.ratio is not None and c.ratio >= 1.0 - RATIO_TOL
 
 
+@pytest.mark.slow
 def test_the_nmpc_row(section):
     m, bp = section
     (row,) = bp.nmpc
@@ -58,6 +61,7 @@ def test_the_nmpc_row(section):
     assert bp.nmpc_sytoc_ratio == [sytoc.ratio]
 
 
+@pytest.mark.slow
 def test_markdown_and_json(section):
     _, bp = section
     text = "\n".join(beyond_markdown(bp, None))

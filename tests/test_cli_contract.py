@@ -333,6 +333,7 @@ def test_bad_sweep_spec_file_exits_2_naming_it(capsys, alarm, tmp_path, case):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.mark.slow
 def test_an_unreachable_scheduler_is_refused_within_seconds(capsys, alarm, tmp_path):
     """Nothing listens on port 9 (discard) of this machine: the connection is refused and the
     executor gives up after its timeout (sptoc.executor.CONNECT_TIMEOUT_S), before any folder."""

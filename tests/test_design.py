@@ -56,6 +56,7 @@ def wl3_cli(tmp_path_factory):
     return code, json.loads((tmp / "d.json").read_text()), tmp / "d.png"
 
 
+@pytest.mark.slow
 def test_wl3_design_is_table8_at_3v(wl3_cli):
     code, res, png = wl3_cli
     assert code == 0 and res["ok"] and res["failures"] == []
@@ -74,6 +75,7 @@ def test_wl3_design_is_table8_at_3v(wl3_cli):
     assert png.stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_wl3_design_reports_both_nomoto_forms_and_the_scaling(wl3_cli):
     _, res, _ = wl3_cli
     nom = res["nomoto"]
@@ -90,6 +92,7 @@ def test_wl3_design_reports_both_nomoto_forms_and_the_scaling(wl3_cli):
     assert set(res["scaling"]["rtoc"]) == {"b", "T"} and res["scaling"]["toc"] == {"K": K0, "T": T0}
 
 
+@pytest.mark.slow
 def test_a_wl3_copy_at_another_speed(tmp_path):
     copy = wl3_copy(tmp_path)
     res = design(str(copy), n=N)
@@ -203,6 +206,7 @@ def test_design_rejects_bad_input_before_the_work(argv, message, capsys):
     assert message in err and "Traceback" not in err
 
 
+@pytest.mark.slow
 def test_a_course_unstable_vehicle_gets_a_certified_optimum():
     """The REMUS 100 is straight-line unstable at u0 (sway-yaw pole +1.0 1/s): the optimum's
     certificate must hold all the same (its integration check measures the transcription over

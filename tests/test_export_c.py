@@ -61,6 +61,7 @@ def assert_same_loop(su, tmp_path):
     return ref
 
 
+@pytest.mark.slow
 @needs_cc
 @pytest.mark.parametrize("controller", CONTROLLERS)
 def test_c_step_drives_the_closed_loop_as_the_python_step(controller, tmp_path):
@@ -71,6 +72,7 @@ def test_c_step_drives_the_closed_loop_as_the_python_step(controller, tmp_path):
     assert np.ptp(ref.delta[k_dist:]) > 0.0
 
 
+@pytest.mark.slow
 @needs_cc
 @pytest.mark.parametrize(
     "kw",
@@ -92,6 +94,7 @@ def test_c_step_matches_in_the_other_designs(kw, tmp_path):
     assert_same_loop(loop("sptoc", **kw), tmp_path)
 
 
+@pytest.mark.slow
 @needs_cc
 def test_parameters_are_read_from_the_struct(tmp_path):
     """One build, another gamma in the struct: the rudder of a Python SPTOC built with it."""
@@ -179,6 +182,7 @@ def test_export_refuses_a_file_as_out_dir(tmp_path, capsys):
     assert "is a file, not a folder" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_bench_times_both_steps_on_the_same_inputs():
     from sptoc.bench import step_times
 

@@ -85,6 +85,7 @@ def test_paths_agree_on_every_controller(sc):
     assert_agree(*both(sc))
 
 
+@pytest.mark.slow
 def test_paths_agree_on_the_paper_toc_run_and_a_disturbance():
     # The whole toc-nomoto run (60 s, 60 001 samples: bang-bang, the relaxed stop (39)) and an
     # SPTOC run through the disturbance onset: trajectories and every metric, the disturbance
@@ -325,6 +326,7 @@ def test_a_new_process_loads_the_compiled_program_from_the_disk_cache(tmp_path, 
     assert fastpath.compiled(tr).jit and list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_bench_cli_reports_both_paths(capsys):
     assert (
         main(

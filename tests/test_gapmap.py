@@ -30,6 +30,7 @@ def nomoto_map():
     return gap_map("nomoto", steps=(5.0, 30.0), volts=(1.0, 3.0), n=N)
 
 
+@pytest.mark.slow
 def test_nomoto_map_meets_the_closed_form(nomoto_map):
     assert len(nomoto_map.optima) == 4
     for o in nomoto_map.optima:
@@ -43,6 +44,7 @@ def test_nomoto_map_meets_the_closed_form(nomoto_map):
     assert [o.warm_started for o in nomoto_map.optima] == [False, True, False, True]
 
 
+@pytest.mark.slow
 def test_nomoto_map_has_every_controller_and_says_why_a_number_is_missing(nomoto_map):
     doc = nomoto_map.as_json()
     assert {c["controller"] for c in doc["cells"]} == set(registry.CONTROLLERS)
@@ -57,6 +59,7 @@ def test_nomoto_map_has_every_controller_and_says_why_a_number_is_missing(nomoto
     assert doc["ok"] and doc["wall_s"] > 0.0
 
 
+@pytest.mark.slow
 def test_a_wl3_cell_is_certified_and_equals_the_default_build(wl3_cell_map):
     # the session's one-cell map (tests/conftest.py: gap_map's defaults, N = 100 and SETTINGS):
     # its one chain is map_cell(Case("wl3", 3.0, 30.0), ...), the SPTOC row among its rows
@@ -81,6 +84,7 @@ def test_a_failed_solve_gives_its_status_and_no_number():
     assert "Maximum_Iterations_Exceeded" in cell.reason
 
 
+@pytest.mark.slow
 def test_the_cli_writes_map_json_and_a_heat_map_per_controller(tmp_path, capsys):
     import json
 
@@ -103,6 +107,7 @@ def test_the_cli_writes_map_json_and_a_heat_map_per_controller(tmp_path, capsys)
     assert "1 cells x 2 controllers on nomoto: 1 optima certified, 0 not" in err
 
 
+@pytest.mark.slow
 def test_the_reproduction_section_of_a_map(nomoto_map, tmp_path):
     from sptoc.reproduction import gapmap as G
 
@@ -116,6 +121,7 @@ def test_the_reproduction_section_of_a_map(nomoto_map, tmp_path):
     assert {c["controller"] for c in s.cells} == set(G.controllers())
 
 
+@pytest.mark.slow
 def test_reproduce_reads_only_a_wl3_map_folder(nomoto_map, tmp_path):
     import json
 

@@ -19,6 +19,8 @@ import tomllib
 import zipfile
 from pathlib import Path
 
+import pytest
+
 REPO = Path(__file__).resolve().parent.parent
 #: import prefix -> folder of the repository (pyproject's package-dir)
 FOLDERS = {"sptoc": "sptoc", "sptoc.derivations": "derivations", "sptoc.verify": "verify"}
@@ -151,6 +153,7 @@ def test_pyproject_lists_every_package_folder():
     assert set(conf["packages"]) == found
 
 
+@pytest.mark.slow
 def test_only_sptoc_is_importable_from_outside_the_repository(tmp_path):
     code = (
         "import importlib.util as u; import sptoc.derivations.build as b, sptoc.verify.gap; "
@@ -163,6 +166,7 @@ def test_only_sptoc_is_importable_from_outside_the_repository(tmp_path):
     assert Path(out[2]) == REPO  # derive writes into this checkout (editable install)
 
 
+@pytest.mark.slow
 def test_the_wheel_holds_one_import_name(tmp_path):
     proc = subprocess.run(
         [sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(tmp_path), str(REPO)],

@@ -100,6 +100,7 @@ def reduced(tmp_path_factory):
     return tmp, proc
 
 
+@pytest.mark.slow
 def test_reduced_study_rows_are_direct_simulations_of_the_same_draws(reduced):
     tmp, proc = reduced
     doc = json.loads((tmp / "out" / "montecarlo.json").read_text())
@@ -130,6 +131,7 @@ def test_reduced_study_rows_are_direct_simulations_of_the_same_draws(reduced):
     assert "sptoc" in proc.stderr and "ratio med" in proc.stderr
 
 
+@pytest.mark.slow
 def test_stats_are_those_of_the_rows_and_a_report_again_solves_nothing(reduced):
     tmp, _ = reduced
     out = tmp / "out"
@@ -151,6 +153,7 @@ def test_stats_are_those_of_the_rows_and_a_report_again_solves_nothing(reduced):
         assert st.failures == sum(r["failure"] in (NEVER_SETTLES, OVERSHOOTS) for r in mine)
 
 
+@pytest.mark.slow
 def test_reproduce_shows_the_study_of_a_folder(reduced, tmp_path):
     """reproduce --montecarlo DIR: the study read back is the one written (as_json round trip),
     its summary and table are its statistics, its figures drawn again; nothing is solved."""

@@ -47,6 +47,7 @@ def test_band_bounds_limit_the_overshoot():
     assert later.band == pytest.approx(b)
 
 
+@pytest.mark.slow
 def test_fixed_scaling_reuses_one_nlp_and_gives_the_same_solution():
     model = model_from_scenario(Case("wl3", 3.0, 5.0).scenario())
     first = solve_direct(model, 20, "adjusting")
@@ -62,6 +63,7 @@ def test_fixed_scaling_reuses_one_nlp_and_gives_the_same_solution():
     assert b.cost == a.cost
 
 
+@pytest.mark.slow
 def test_gap_against_the_certified_optimum(monkeypatch, optimum):
     monkeypatch.setattr(nmpc, "INTERVALS", 20)
     case = Case("wl3", 3.0, 5.0)

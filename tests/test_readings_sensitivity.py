@@ -42,6 +42,7 @@ SMALL = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("field,value", sorted(SMALL))
 def test_alternative_moves_table8_by_at_most_the_registered_amount(base, field, value):
     alt = table8(RD.PAPER.with_(**{field: value}))
@@ -57,6 +58,7 @@ def test_printed_observer_sign_never_settles():
     assert all(t is None for t in alt.values())
 
 
+@pytest.mark.slow
 def test_printed_surge_term_reproduces_table8_closer_than_delta_squared(base):
     # the register's reason for taking (3)'s surge rudder term as printed
     alt = table8(RD.PAPER.with_(rudder_surge="delta-squared"))

@@ -176,6 +176,7 @@ def test_sweep_fields_include_the_servo_and_sensors():
     assert FIELDS["rudder_rate_max_deg_s"].endswith("| None")
 
 
+@pytest.mark.slow
 def test_the_plant_s_rudder_is_the_rate_limited_ocp_s():
     # The simulator's rate-limited WL-3 plant, driven open loop by the certified rate-limited
     # optimum's rudder rate (held over each of its intervals), reproduces the optimum's states

@@ -27,6 +27,7 @@ def section(tmp_path_factory):
     return out, R.real_rudder(out, jobs=2, study=SMALL)
 
 
+@pytest.mark.slow
 def test_the_table_has_every_controller_rudder_and_noise(section):
     _, rr = section
     assert isinstance(rr, RealRudder)
@@ -36,6 +37,7 @@ def test_the_table_has_every_controller_rudder_and_noise(section):
     }
 
 
+@pytest.mark.slow
 def test_the_optimum_bounds_every_controller_from_below(section):
     _, rr = section
     best = {o.rate_deg_s: o for o in rr.optima}
@@ -50,6 +52,7 @@ def test_the_optimum_bounds_every_controller_from_below(section):
             assert r.ratio_to_optimum == pytest.approx(r.adjusting_time_s / r.optimum_s)
 
 
+@pytest.mark.slow
 def test_a_rate_limited_rudder_moves_at_most_at_its_limit(section):
     _, rr = section
     for r in rr.table:
@@ -58,6 +61,7 @@ def test_a_rate_limited_rudder_moves_at_most_at_its_limit(section):
         assert r.reversals_per_s >= 0.0
 
 
+@pytest.mark.slow
 def test_the_claims_under_noise_are_measured(section):
     _, rr = section
     over, reso = rr.claims
@@ -66,6 +70,7 @@ def test_the_claims_under_noise_are_measured(section):
     assert "f_hat_within_10pct_s" in reso.measured and reso.measured["f_hat_change_deg_s2"] < 0
 
 
+@pytest.mark.slow
 def test_figures_and_serialisation(section):
     out, rr = section
     assert sorted(rr.figures) == sorted(
@@ -97,6 +102,7 @@ def test_busy_rudder_metrics_closed_forms():
     )
 
 
+@pytest.mark.slow
 def test_the_lagged_optimum_beside_the_section(section):
     # the section's case with its 30 deg/s rudder and the simulator's servo lag of 0.05 s: a
     # lagged rudder is a rate-limited one (|delta_dot| <= R, |delta| <= delta_max), so its

@@ -82,10 +82,12 @@ def repro(tmp_path_factory, private_tmp, sections, wl3_cell_map):
     return out, rep
 
 
+@pytest.mark.slow
 def test_the_run_leaves_no_temporary_folder(repro, private_tmp):
     assert list(private_tmp.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_every_file_is_written(repro):
     out, _ = repro
     for stem in PANELS:
@@ -93,6 +95,7 @@ def test_every_file_is_written(repro):
     assert (out / "report.md").is_file() and (out / "results.json").is_file()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("stem", sorted(PANELS))
 def test_figures_are_readable_plots_with_the_papers_panels(repro, stem):
     out, rep = repro
@@ -109,6 +112,7 @@ def test_figures_are_readable_plots_with_the_papers_panels(repro, stem):
             assert label.endswith(")"), label
 
 
+@pytest.mark.slow
 def test_results_json_table8_keys_and_paper_values(repro):
     out, rep = repro
     doc = json.loads((out / "results.json").read_text())
@@ -124,6 +128,7 @@ def test_results_json_table8_keys_and_paper_values(repro):
     assert doc == json.loads(markdown.dumps(rep)) == to_json(rep)
 
 
+@pytest.mark.slow
 def test_results_json_names_the_runs_by_their_keys(repro):
     out, rep = repro
     doc = json.loads((out / "results.json").read_text())
@@ -139,6 +144,7 @@ def test_results_json_names_the_runs_by_their_keys(repro):
     assert doc["runs"][key.id]["adjusting_time_s"] == row.reproduced_s
 
 
+@pytest.mark.slow
 def test_report_shows_this_runs_numbers(repro):
     out, rep = repro
     text = (out / "report.md").read_text()
@@ -154,6 +160,7 @@ def test_report_shows_this_runs_numbers(repro):
     assert row.reproduced_s == pytest.approx(ref, abs=1e-9)
 
 
+@pytest.mark.slow
 def test_readme_table8_block_is_this_runs(repro):
     _, rep = repro
     text = (REPO / "README.md").read_text()
@@ -162,6 +169,7 @@ def test_readme_table8_block_is_this_runs(repro):
     )
 
 
+@pytest.mark.slow
 def test_readme_rewrite_replaces_only_the_block(repro):
     _, rep = repro
     text = f"# top\n\n{readme.BEGIN}\nold\n{readme.END}\n\ntail\n"
@@ -170,6 +178,7 @@ def test_readme_rewrite_replaces_only_the_block(repro):
     assert readme.rewrite(Path("README.md"), new, rep) == new  # idempotent
 
 
+@pytest.mark.slow
 def test_readme_is_never_written_from_a_run_without_the_optimum(repro):
     from dataclasses import replace
 
@@ -181,6 +190,7 @@ def test_readme_is_never_written_from_a_run_without_the_optimum(repro):
         readme.rewrite(Path("README.md"), text, replace(rep, optimum=None))
 
 
+@pytest.mark.slow
 def test_a_second_run_gives_the_same_numbers():
     runs = table8_runs(window_only=True)
     a = run_many(runs, 1, "fast")

@@ -51,6 +51,7 @@ def test_vehicle_alternatives_change_exactly_their_assumption():
     assert WL3 == load_vehicle("wl3")  # the parsed vehicle itself is untouched
 
 
+@pytest.mark.slow
 def test_a_scenario_carries_a_vehicle_record_like_its_name():
     sc = SCENARIOS["sptoc-3v"].with_(sweep=(), disturbance=False, t_step=0.5, duration=12.5)
     by_name, by_record = sc, sc.with_(vehicle=WL3)
@@ -81,6 +82,7 @@ def test_run_keys_are_the_runs_inputs():
     assert runs[k].self_tuning and runs[k].step_deg == 30.0
 
 
+@pytest.mark.slow
 def test_figures_leave_matplotlibs_global_state_alone(tmp_path):
     # rcParams["backend"] is not read: reading it makes matplotlib resolve (import) pyplot
     code = f"""

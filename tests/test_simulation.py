@@ -64,6 +64,7 @@ def test_toc_nomoto_against_the_closed_form(toc_run):
     assert 0.0 <= t_adj - m["adjusting_time_s"] <= ts
 
 
+@pytest.mark.slow
 @settings(max_examples=8, deadline=None)
 @given(psi0=st.floats(-40.0, 40.0).filter(lambda x: abs(x) > 1.0), r0=st.floats(-0.9, 0.9))
 def test_toc_reaches_the_origin_with_at_most_one_reversal(psi0, r0):
@@ -91,6 +92,7 @@ def test_toc_reaches_the_origin_with_at_most_one_reversal(psi0, r0):
     assert res.t[near[0]] <= tf + 0.05  # and about as fast as the optimum
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "controller,readings",
     [("mc-adrc", SYMMETRIC), ("rtoc", SYMMETRIC), ("sptoc", SYMMETRIC.with_(fuzzy_rows="psi_e"))],
@@ -105,6 +107,7 @@ def test_negative_step_mirrors_positive(controller, readings):
     assert np.max(np.abs(a.delta + b.delta)) < 1e-9
 
 
+@pytest.mark.slow
 def test_sptoc_mirror_breaks_exactly_at_the_asymmetric_cell():
     # With rows = r_hat, Table 4 gives omega_PD = 1 at (r_hat NB, psi_e Z) but its mirror cell
     # (PB, Z) is empty: a negative step follows the mirror of a positive one exactly until the
@@ -124,6 +127,7 @@ def test_sptoc_mirror_breaks_exactly_at_the_asymmetric_cell():
     assert differ.size and fires.size and differ[0] == fires[0]
 
 
+@pytest.mark.slow
 def test_350_deg_command_turns_minus_10():
     sc = table8_scenario("sptoc", 3.0).with_(
         step_deg=350.0, t_step=0.5, duration=8.5, disturbance=False
@@ -169,6 +173,7 @@ def test_build_checks_ts_against_T():
         build(Scenario(step_deg=360.0))
 
 
+@pytest.mark.slow
 def test_controller_units_reading_evidence():
     # Readings.controller_units (REGISTER evidence): MC-ADRC is the same in either unit, since its
     # observer error stays in fal's linear band |e| <= sigma, where fal (21) is unit-free; SPTOC's

@@ -78,6 +78,7 @@ def _cli(*args, cwd=None):
 SHORT = ["--scenario", "sptoc-3v", "--t-step", "1", "--duration", "12", "--ts", "0.005"]
 
 
+@pytest.mark.slow
 def test_cli_writes_json_and_csv_and_resumes(tmp_path):
     out = tmp_path / "sw"
     args = [*SHORT, "--no-disturbance", "--grid", "step_deg=10,30", "--out", str(out)]
@@ -99,6 +100,7 @@ def test_cli_writes_json_and_csv_and_resumes(tmp_path):
     assert json.loads((out / "runs.json").read_text())["runs"][0]["overshoot_deg"] == -1.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("extra", "says"),
     [

@@ -42,6 +42,7 @@ def entry_reversals(res) -> int:
     return M.rudder_reversals(res.delta[w][inside[0] :])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "volt,step,bound",
     [(3.0, 5.0, 1.02), (1.0, 30.0, 1.01)],

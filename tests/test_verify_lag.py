@@ -65,6 +65,7 @@ def labels(opt):
     return " ".join(arc_label(a) for a in opt.arcs)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("lag", [0.05, 0.02])
 def test_lag_rest_agrees_with_the_closed_form_shooting(lag):
     model = model_from_scenario(scenario(lag=lag))
@@ -83,6 +84,7 @@ def test_lag_rest_agrees_with_the_closed_form_shooting(lag):
     assert opt.certificate["closed_form_tf"].ok and opt.ok, opt.certificate
 
 
+@pytest.mark.slow
 def test_lag_and_rate_rest_agrees_with_the_closed_form_shooting():
     model = model_from_scenario(scenario(rate=30.0, lag=0.05))
     opt = solve_optimum(model, "rest", n=N)
@@ -96,6 +98,7 @@ def test_lag_and_rate_rest_agrees_with_the_closed_form_shooting():
     assert opt.ok, {k: v for k, v in opt.certificate.items() if not v.ok}
 
 
+@pytest.mark.slow
 def test_a_rate_limit_beyond_the_command_range_starts_on_the_command_bound():
     # R T_s = 30 deg > delta_max = 24 deg: at rest the feasible interval's end is delta_max
     # itself (min(delta_max, 0 + R T_s)), so the first arc holds the command there; after the
@@ -106,6 +109,7 @@ def test_a_rate_limit_beyond_the_command_range_starts_on_the_command_bound():
     assert opt.ok, {k: v for k, v in opt.certificate.items() if not v.ok}
 
 
+@pytest.mark.slow
 def test_the_lag_costs_first_order_without_a_rate_limit():
     model = model_from_scenario(scenario(lag=0.0))
     out = lag_convergence(model, (0.04, 0.02, 0.01), metric="rest", n=N)
@@ -120,6 +124,7 @@ def test_the_lag_costs_first_order_without_a_rate_limit():
     assert 1.8 < distance[0] / distance[1] < 2.2 and 1.8 < distance[1] / distance[2] < 2.2
 
 
+@pytest.mark.slow
 def test_the_adjusting_time_entered_under_full_command_pays_the_lag_once():
     model = model_from_scenario(scenario(lag=0.0))
     out = lag_convergence(model, (0.04, 0.02), metric="adjusting", n=N)
@@ -130,6 +135,7 @@ def test_the_adjusting_time_entered_under_full_command_pays_the_lag_once():
         assert row["excess_over_lag"] == pytest.approx(1.0, abs=1e-3)
 
 
+@pytest.mark.slow
 def test_with_a_rate_limit_the_lag_costs_second_order():
     model = model_from_scenario(scenario(lag=0.0))
     out = lag_convergence(model, (0.05, 0.025), rate=30.0, metric="rest", n=N)
@@ -151,6 +157,7 @@ def wl3():
     return sc, solve_optimum(model_from_scenario(sc), "adjusting", n=100)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("plant,rate", [("nomoto", None), ("nomoto", 30.0), ("wl3", 30.0)])
 def test_the_simulator_reproduces_the_optimum_open_loop(plant, rate, wl3):
     if plant == "wl3":
@@ -162,6 +169,7 @@ def test_the_simulator_reproduces_the_optimum_open_loop(plant, rate, wl3):
     assert simulator_replay(opt, sc) < 1e-8
 
 
+@pytest.mark.slow
 def test_wl3_lag_and_rate_adjusting_certifies(wl3):
     _, opt = wl3
     c = opt.certificate
@@ -210,6 +218,7 @@ def test_bad_lag_is_refused(lag):
         lagged(model_from_scenario(scenario(lag=0.0)), lag)
 
 
+@pytest.mark.slow
 def test_cli_optimum_with_a_lag_and_a_rate_limit(capsys):
     argv = ["optimum", "--plant", "nomoto", "--step", "30", "--n", str(N)]
     assert main([*argv, "--servo-lag", "0.05", "--rudder-rate-max", "30", "--json", "-"]) == 0

@@ -68,6 +68,7 @@ def test_direct_method_converges_towards_the_closed_form(model, rest):
     assert errors[2] < 10.0 / 100**2
 
 
+@pytest.mark.slow
 def test_adjusting_time_against_an_independent_calculation(model):
     opt = solve_optimum(model, "adjusting", n=50)
     K, T = model.nomoto_KT
@@ -84,6 +85,7 @@ def test_adjusting_time_against_an_independent_calculation(model):
     assert opt.switch_times == [] and opt.ok
 
 
+@pytest.mark.slow
 def test_adjusting_with_a_switch_before_the_band(model):
     # 5 deg: the band (0.1 deg) is too narrow to stop in from full speed: case (B), one reversal
     m = model_from_scenario(Scenario(plant="nomoto", controller="toc", volt=3.0, step_deg=5.0))

@@ -66,6 +66,7 @@ def test_rest_agrees_with_the_closed_form_shooting(rate, arcs):
     assert opt.certificate["closed_form_tf"].ok and opt.ok, opt.certificate
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "metric,const,rates", [("rest", 1.0, (10.0, 200.0, 1000.0)), ("adjusting", 0.5, (10.0, 1000.0))]
 )
@@ -88,6 +89,7 @@ def test_convergence_to_the_ideal_rudder(ideal, metric, const, rates):
     assert distance[-1] < 0.02
 
 
+@pytest.mark.slow
 def test_adjusting_with_a_fast_rudder_is_entered_under_full_rudder():
     model = nomoto(1000.0)
     opt = solve_optimum(model, "adjusting", n=N)
@@ -119,6 +121,7 @@ def test_certificate_of_a_trapezoid():
     assert len(pins) == 2 and min(pins) > 0
 
 
+@pytest.mark.slow
 def test_wl3_adjusting_converges_and_certifies():
     # the target case: 30 deg, 3 V, 10 deg/s, as sptoc optimum runs it (N = 100)
     sc = Scenario(plant="wl3", volt=3.0, step_deg=30.0, rudder_rate_max_deg_s=10.0)

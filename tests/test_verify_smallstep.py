@@ -52,6 +52,7 @@ def end_state(m, g: RampedBangBang, steps=4000):
     return m.simulate(g.control(t), np.diff(t), substeps=1)[:, -1]
 
 
+@pytest.mark.slow
 def test_the_plateau_of_the_first_fit():
     # WL-3 5 deg at 30 deg/s: two reversals that end before the rudder crosses amidships
     # (0.2 s and 0.5 s of -delta_max command) reach the same end state
@@ -65,6 +66,7 @@ def test_the_plateau_of_the_first_fit():
     assert np.min(np.sign(ramped_bang_bang(m).corners[1])) >= 0.0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("plant", ["nomoto", "wl3"])
 @pytest.mark.parametrize("lag", [0.0, 0.05])
 @pytest.mark.parametrize("step,rate", CASES)
@@ -79,6 +81,7 @@ def test_the_crossing_guess_solves_its_equations(plant, lag, step, rate):
     assert np.min(g.corners[1]) < 0.0 < np.max(g.corners[1])  # the rudder reverses
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("lag", [0.0, 0.05])
 @pytest.mark.parametrize("step,rate,arcs", [(5.0, 30.0, "+ =+ - +"), (2.0, 10.0, "+ - +")])
 def test_nomoto_rest_agrees_with_the_closed_form(step, rate, arcs, lag):
@@ -94,6 +97,7 @@ def test_nomoto_rest_agrees_with_the_closed_form(step, rate, arcs, lag):
     assert opt.ok, opt.failed_checks
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("step,rate", CASES)
 def test_nomoto_adjusting_between_its_bounds(step, rate):
     m = model("nomoto", step, rate)
@@ -104,6 +108,7 @@ def test_nomoto_adjusting_between_its_bounds(step, rate):
     assert all(math.isfinite(float(v)) for v in opt.direct.durations)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("metric", ["rest", "adjusting"])
 @pytest.mark.parametrize("step,rate", CASES)
 def test_wl3_small_steps_certify(step, rate, metric):
@@ -117,6 +122,7 @@ def test_wl3_small_steps_certify(step, rate, metric):
     assert lag.tf >= plain.tf * (1 - 1e-9)
 
 
+@pytest.mark.slow
 def test_a_direct_adjusting_guess_is_never_nan():
     # the case that gave a NaN phase bound (band entry at t = 0) and Invalid_Guess
     m = model("wl3", 5.0, 30.0)
@@ -136,6 +142,7 @@ def test_bounded_ramps_cuts_a_ramp_at_the_bound():
     assert bounded_ramps(m, [Arc(1.0, 0.0, 2.3), Arc(-1.0, 2.3, 6.0)]) is None
 
 
+@pytest.mark.slow
 def test_wl3_rest_with_a_hold_shorter_than_an_interval():
     # read as + - + - (the hold smeared into the first ramp), refined as + =+ - + -
     opt = solve_optimum(model("wl3", 2.0, 30.0), "rest", n=N)
@@ -144,6 +151,7 @@ def test_wl3_rest_with_a_hold_shorter_than_an_interval():
     assert opt.ok, opt.failed_checks
 
 
+@pytest.mark.slow
 def test_cli_the_reported_case(capsys):
     argv = ["optimum", "--plant", "wl3", "--step", "5", "--volt", "3", "--metric", "adjusting"]
     assert main([*argv, "--rudder-rate-max", "30", "--n", str(N), "--json", "-"]) == 0

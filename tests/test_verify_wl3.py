@@ -26,11 +26,13 @@ def quick(tmp_path_factory):
     return code, json.loads(path.read_text())
 
 
+@pytest.mark.slow
 def test_verify_quick_passes(quick):
     code, out = quick
     assert code == 0 and out["ok"] and not out["failures"]
 
 
+@pytest.mark.slow
 def test_every_controller_is_slower_than_the_optimum_on_wl3(quick):
     _, out = quick
     rows = [
@@ -45,6 +47,7 @@ def test_every_controller_is_slower_than_the_optimum_on_wl3(quick):
         assert r["ratio"] == pytest.approx(r["controller_s"] / r["optimal_s"], rel=1e-12)
 
 
+@pytest.mark.slow
 def test_wl3_optima_converged_and_certified(quick):
     _, out = quick
     wl3 = [o for o in out["optima"] if o["plant"] == "wl3"]
@@ -65,6 +68,7 @@ def test_the_ocp_is_the_simulated_plant():
     np.testing.assert_allclose(x[model.rate, :-1], res.r[k : k + 2000], rtol=0, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_even_rudder_drag_gives_smooth_reversals_that_satisfy_the_minimum_principle():
     # With Readings.rudder_surge = "delta-squared" H is quadratic in the rudder: the first
     # reversal is an interior arc on which the rudder minimises H (not bang-bang).
