@@ -90,7 +90,25 @@ def check_servo(plant: Plant, rate: float | None, lag: float, h: float) -> None:
     """InputError on a servo the plant cannot be simulated with: a lag above
     :data:`MAX_LAG_T` T, or a positive lag shorter than the integration step h (RK4 on the
     lag's pole -1/T_s needs h / T_s within its stability interval, 2.78; below h the lag is
-    no longer resolved: give 0 for no lag)."""
+    not resolved: give 0 for no lag).
+
+    Parameters
+    ----------
+    plant : Plant
+        The plant the servo drives (its time constant ``T`` at the run's speed).
+    rate : float or None
+        Rudder rate limit (rad/s); None for none.
+    lag : float
+        Servo lag T_s (s); 0 for none.
+    h : float
+        The integration step Ts / substeps (s).
+
+    Raises
+    ------
+    InputError
+        A rate limit that is not positive and finite, a lag longer than :data:`MAX_LAG_T` T,
+        or a positive lag shorter than ``h``.
+    """
     if rate is not None and not (math.isfinite(rate) and rate > 0):
         raise InputError(f"the rudder rate limit must be positive and finite, got {rate!r}")
     if lag > MAX_LAG_T * plant.T:

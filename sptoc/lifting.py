@@ -43,7 +43,23 @@ class Params:
         return s
 
     def lift(self, value, name: str = ""):
-        """``value`` with its floats replaced by symbols (a plant, controller...: a lifted copy)."""
+        """``value`` with its floats replaced by symbols (a plant, controller...: a lifted copy).
+
+        Parameters
+        ----------
+        value : object
+            A float, a tuple of floats (a named tuple's fields name its symbols), an instance
+            of :data:`LIFTED_TYPES` (lifted attribute by attribute, recursively), or anything
+            else (returned as it is).
+        name : str
+            The parameter's name, the prefix of its attributes' names.
+
+        Returns
+        -------
+        object
+            ``value`` itself when it holds no float to lift, else a copy whose floats are fresh
+            SX symbols (their values and names appended to :attr:`values`, :attr:`names`).
+        """
         if isinstance(value, float):
             return self(value, name)
         if isinstance(value, tuple) and value and all(isinstance(v, float) for v in value):

@@ -36,7 +36,18 @@ BAND = 0.02
 
 
 def heading_error(psi, psi_d) -> np.ndarray:
-    """psi - psi_d wrapped to (-pi, pi] (rad)."""
+    """psi - psi_d wrapped to (-pi, pi] (rad).
+
+    Parameters
+    ----------
+    psi, psi_d : array_like
+        Heading and its setpoint (rad), the same shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        The wrapped heading error (rad).
+    """
     return np.asarray(wrap(O.NUMPY, np.asarray(psi) - np.asarray(psi_d)), dtype=float)
 
 
@@ -47,7 +58,28 @@ def _last_out(inside: np.ndarray) -> int | None:
 
 
 def adjusting_time(t, err, band: float, t_step: float) -> float | None:
-    """2 % adjusting time (s from t_step) of |err| over a window starting at the step sample."""
+    """2 % adjusting time (s from t_step) of |err| over a window starting at the step sample.
+
+    The last sample outside the band and the next one are interpolated linearly for the time
+    |err| falls to ``band``.
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times (s) of the window.
+    err : array_like
+        Heading error (rad) at ``t``.
+    band : float
+        The band (rad): 2 % of the step.
+    t_step : float
+        Time of the setpoint change (s).
+
+    Returns
+    -------
+    float or None
+        Seconds from ``t_step`` after which |err| stays within ``band``; 0.0 when it never
+        leaves it, None when it is outside at the window's last sample (never keeps the band).
+    """
     a = np.abs(np.asarray(err, dtype=float))
     k = _last_out(a <= band)
     if k is None:
@@ -59,7 +91,20 @@ def adjusting_time(t, err, band: float, t_step: float) -> float | None:
 
 
 def overshoot(err, step_sign: float) -> float:
-    """max(0, max(sign(step) (psi - psi_d))) (rad) over the window."""
+    """max(0, max(sign(step) (psi - psi_d))) (rad) over the window.
+
+    Parameters
+    ----------
+    err : array_like
+        Heading error psi - psi_d (rad) over the window.
+    step_sign : float
+        The sign of the step (+1 or -1).
+
+    Returns
+    -------
+    float
+        The overshoot past the setpoint (rad), 0.0 when there is none.
+    """
     return float(max(0.0, np.max(step_sign * np.asarray(err, dtype=float))))
 
 
@@ -75,7 +120,23 @@ def _signs(delta) -> np.ndarray:
 
 
 def first_reversal(t, delta, t_step: float) -> tuple[float | None, int | None]:
-    """(time from t_step, index) of the first rudder sign reversal, or (None, None)."""
+    """(time from t_step, index) of the first rudder sign reversal, or (None, None).
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times (s).
+    delta : array_like
+        Rudder angle (rad) at ``t``; below :data:`RUDDER_DEADBAND` it has no sign.
+    t_step : float
+        Time of the setpoint change (s).
+
+    Returns
+    -------
+    tuple of (float or None, int or None)
+        The first sample whose rudder sign is opposite to the first signed sample's: its time
+        from ``t_step`` and its index; (None, None) when the rudder never reverses.
+    """
     s = _signs(delta)
     nz = np.flatnonzero(s)
     if nz.size == 0:
@@ -89,6 +150,18 @@ def first_reversal(t, delta, t_step: float) -> tuple[float | None, int | None]:
 
 
 def rudder_reversals(delta) -> int:
+    """Sign changes of the rudder, angles within :data:`RUDDER_DEADBAND` of 0 skipped.
+
+    Parameters
+    ----------
+    delta : array_like
+        Rudder angle (rad) per sample.
+
+    Returns
+    -------
+    int
+        The number of sign changes between successive signed samples.
+    """
     s = _signs(delta)
     s = s[s != 0]
     return int(np.count_nonzero(s[1:] != s[:-1]))
@@ -96,7 +169,22 @@ def rudder_reversals(delta) -> int:
 
 def reversals_in_band(err, delta, band: float) -> int | None:
     """Rudder reversals (:func:`rudder_reversals`) from the first sample with |err| <= band to
-    the end of the window; None when the heading never enters the band."""
+    the end of the window; None when the heading never enters the band.
+
+    Parameters
+    ----------
+    err : array_like
+        Heading error (rad) per sample.
+    delta : array_like
+        Rudder angle (rad) at the same samples.
+    band : float
+        The band (rad).
+
+    Returns
+    -------
+    int or None
+        The reversals inside the band, None when |err| never reaches ``band``.
+    """
     inside = np.flatnonzero(np.abs(np.asarray(err, dtype=float)) <= band)
     if not inside.size:
         return None
@@ -104,12 +192,45 @@ def reversals_in_band(err, delta, band: float) -> int | None:
 
 
 def rudder_effort(delta, ts: float) -> float:
-    """Integral of |delta| dt (rad s) of the held rudder."""
+    """Integral of |delta| dt (rad s) of the held rudder.
+
+    Parameters
+    ----------
+    delta : array_like
+        Rudder angle (rad) held over each sample.
+    ts : float
+        Sample time (s).
+
+    Returns
+    -------
+    float
+        sum |delta_k| Ts (rad s).
+    """
     return float(np.sum(np.abs(np.asarray(delta, dtype=float))) * ts)
 
 
 def settle_to_rest(t, err, r, band: float, t_step: float) -> float | None:
-    """First time (s from t_step) after which |err| <= band and |r| <= 2 % of the peak |r|."""
+    """First time (s from t_step) after which |err| <= band and |r| <= 2 % of the peak |r|.
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times (s).
+    err : array_like
+        Heading error (rad) at ``t``.
+    r : array_like
+        Yaw rate (rad/s) at ``t``.
+    band : float
+        The heading band (rad).
+    t_step : float
+        Time of the setpoint change (s).
+
+    Returns
+    -------
+    float or None
+        The time of the first sample from which both stay inside, from ``t_step`` (no
+        interpolation); 0.0 when they never leave, None when the last sample is outside.
+    """
     r = np.abs(np.asarray(r, dtype=float))
     inside = (np.abs(np.asarray(err, dtype=float)) <= band) & (r <= BAND * float(np.max(r)))
     k = _last_out(inside)
@@ -121,17 +242,54 @@ def settle_to_rest(t, err, r, band: float, t_step: float) -> float | None:
 
 
 def disturbance_peak(err) -> float:
-    """Largest |psi - psi_d| (rad) after the disturbance's onset."""
+    """Largest |psi - psi_d| (rad) after the disturbance's onset.
+
+    Parameters
+    ----------
+    err : array_like
+        Heading error (rad) from the disturbance's onset on.
+
+    Returns
+    -------
+    float
+        max |err| (rad).
+    """
     return float(np.max(np.abs(np.asarray(err, dtype=float))))
 
 
 def reversals_per_s(delta, ts: float) -> float:
-    """Rudder sign changes (:func:`rudder_reversals`) per second of the samples ``delta``."""
+    """Rudder sign changes (:func:`rudder_reversals`) per second of the samples ``delta``.
+
+    Parameters
+    ----------
+    delta : array_like
+        Rudder angle (rad) per sample.
+    ts : float
+        Sample time (s).
+
+    Returns
+    -------
+    float
+        Reversals over the samples' duration, len(delta) Ts (1/s).
+    """
     d = np.asarray(delta, dtype=float)
     return rudder_reversals(d) / (d.size * ts)
 
 
 def rudder_rate_rms(delta, ts: float) -> float:
     """Root mean square of the rudder's rate (rad/s) from sample to sample, (delta_k+1 -
-    delta_k) / Ts: a held rudder's jumps count as the rate a servo would need to follow it."""
+    delta_k) / Ts: a held rudder's jumps count as the rate a servo would need to follow it.
+
+    Parameters
+    ----------
+    delta : array_like
+        Rudder angle (rad) per sample (at least two).
+    ts : float
+        Sample time (s).
+
+    Returns
+    -------
+    float
+        The RMS rate (rad/s).
+    """
     return float(np.sqrt(np.mean((np.diff(np.asarray(delta, dtype=float)) / ts) ** 2)))

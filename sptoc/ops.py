@@ -70,7 +70,14 @@ _CASADI = None
 
 
 def casadi_ops() -> SimpleNamespace:
-    """The ops namespace for CasADi SX/MX symbols (built on first use)."""
+    """The ops namespace for CasADi SX/MX symbols (built on first use).
+
+    Returns
+    -------
+    types.SimpleNamespace
+        The same functions as :data:`FLOAT` and :data:`NUMPY`, on CasADi symbols (one
+        namespace per process; CasADi is imported here, not at import time).
+    """
     global _CASADI
     if _CASADI is None:
         import casadi as ca

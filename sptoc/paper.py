@@ -164,7 +164,24 @@ def _rules(data: dict, name: str, sources: dict) -> RuleTable:
 
 
 def parse(data: dict) -> Paper:
-    """The typed record of a parsed paper.toml (PaperDataError when it is malformed)."""
+    """The typed record of a parsed paper.toml.
+
+    Parameters
+    ----------
+    data : dict
+        ``paper.toml`` as ``tomllib`` parsed it.
+
+    Returns
+    -------
+    Paper
+        Every number checked finite, with where it stands in the paper (``sources``).
+
+    Raises
+    ------
+    PaperDataError
+        A missing or malformed entry (the message names it), or a Table 8 row without one
+        time per volt of ``[cases]``.
+    """
     src: dict[str, str] = {}
     cases = _record(Cases, data, "cases", src)
     t8 = data.get("table8", {})
@@ -193,6 +210,12 @@ def parse(data: dict) -> Paper:
 
 @cache
 def paper() -> Paper:
-    """The paper's numbers (parsed once per process)."""
+    """The paper's numbers (parsed once per process).
+
+    Returns
+    -------
+    Paper
+        :func:`parse` of the bundled ``sptoc/paper.toml``.
+    """
     text = resources.files("sptoc").joinpath("paper.toml").read_text(encoding="utf-8")
     return parse(tomllib.loads(text))

@@ -37,14 +37,49 @@ WL3_INPUTS = ("psi", "u", "v", "r", "delta", "delta_surge", "tau_u", "dist_r")
 
 
 def nominal_nomoto(vehicle, u: float | None = None) -> tuple[float, float]:
-    """(K, T) of the simplified Nomoto form (38) at speed ``u`` (default: the vehicle's u0)."""
+    """(K, T) of the simplified Nomoto form (38) at speed ``u`` (default: the vehicle's u0).
+
+    Parameters
+    ----------
+    vehicle : sptoc.vehicle.Vehicle
+        The vehicle whose coefficients (38) takes.
+    u : float, optional
+        Surge speed (m/s); the vehicle's ``u0`` when None.
+
+    Returns
+    -------
+    tuple of (float, float)
+        K (1/s) and T (s), the generated ``nomoto.nomoto_simplified``.
+    """
     u = vehicle.u0 if u is None else u
     return bind(nomoto_laws.nomoto_simplified, vehicle, "u")(O.FLOAT, u)
 
 
 def run_speed(plant: str, vehicle, volt: float, speed: float | None) -> float:
     """The plant's speed (m/s): ``speed`` if given, else the propeller's steady speed at
-    ``volt`` (InputError outside the propeller's range)."""
+    ``volt``.
+
+    Parameters
+    ----------
+    plant : str
+        The plant's name (for the message).
+    vehicle : sptoc.vehicle.Vehicle
+        Its propeller gives the speed at ``volt``.
+    volt : float
+        Propeller input voltage (V).
+    speed : float or None
+        A given surge speed (m/s), which takes the place of the voltage's.
+
+    Returns
+    -------
+    float
+        The surge speed (m/s).
+
+    Raises
+    ------
+    InputError
+        A voltage outside the propeller's range, or a speed that is not positive and finite.
+    """
     if speed is None:
         return vehicle.propeller.speed(volt)
     if not (math.isfinite(speed) and speed > 0):

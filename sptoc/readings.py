@@ -68,6 +68,23 @@ PAPER = Readings()
 
 
 def validate(r: Readings) -> Readings:
+    """``r`` itself when every field holds one of its :data:`CHOICES`.
+
+    Parameters
+    ----------
+    r : Readings
+        The readings of a run.
+
+    Returns
+    -------
+    Readings
+        ``r``, unchanged.
+
+    Raises
+    ------
+    ValueError
+        A field whose value is not among its choices (the message names both).
+    """
     for f in fields(r):
         if getattr(r, f.name) not in CHOICES[f.name]:
             raise ValueError(f"reading {f.name}={getattr(r, f.name)!r} not in {CHOICES[f.name]}")
@@ -75,7 +92,19 @@ def validate(r: Readings) -> Readings:
 
 
 def alternatives(base: Readings = PAPER):
-    """Yield (field, value, Readings) for every single-field alternative to ``base``."""
+    """Yield (field, value, Readings) for every single-field alternative to ``base``.
+
+    Parameters
+    ----------
+    base : Readings
+        The readings the alternatives depart from (default the paper's reading, :data:`PAPER`).
+
+    Yields
+    ------
+    tuple of (str, str, Readings)
+        The field's name, its other value, and ``base`` with that one field changed, in the
+        order of the fields and of their :data:`CHOICES`.
+    """
     for f in fields(base):
         for value in CHOICES[f.name]:
             if value != getattr(base, f.name):

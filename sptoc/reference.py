@@ -27,9 +27,21 @@ from sptoc.sampling import delay_buffer, measure, sample, schedule
 
 
 def run_reference(su: Setup, progress=None) -> Result:
-    """Run a Setup sample by sample (see the module doc); ``progress`` takes the fraction done.
+    """Run a Setup sample by sample (see the module doc).
 
     The last sample's plant step is computed and dropped (the run ends at t_n).
+
+    Parameters
+    ----------
+    su : Setup
+        The checked run (:func:`sptoc.runsetup.build`).
+    progress : callable, optional
+        Called with the fraction done (0..1).
+
+    Returns
+    -------
+    Result
+        The run at t_k = k Ts, k = 0..n, with ``path="reference"``.
     """
     start = time.perf_counter()
     F = O.FLOAT

@@ -89,7 +89,26 @@ class Result:
         elapsed_s: float,
     ) -> Result:
         """The Result of a run of ``setup`` on either path: its :data:`ROWS` and the
-        controller's ``signals`` at t_k = k Ts, k = 0..n."""
+        controller's ``signals`` at t_k = k Ts, k = 0..n.
+
+        Parameters
+        ----------
+        setup : Setup
+            The run that was simulated.
+        rows : mapping of str to numpy.ndarray
+            Each of :data:`ROWS` (SI units), n + 1 samples.
+        signals : mapping of str to numpy.ndarray
+            The controller's logged signals, n + 1 samples each.
+        path : str
+            The path that ran it (``"reference"`` or ``"fast"``).
+        elapsed_s : float
+            Its wall time (s).
+
+        Returns
+        -------
+        Result
+            The one record both paths return.
+        """
         return cls(
             scenario=setup.scenario,
             t=np.arange(setup.n + 1) * setup.ts,
@@ -112,7 +131,14 @@ class Result:
 
     def metrics(self) -> dict:
         """The run's metrics, keyed as in the JSON (degrees), with ``undefined`` reasons; every
-        metric undefined, with the reason, when the run diverged."""
+        metric undefined, with the reason, when the run diverged.
+
+        Returns
+        -------
+        dict
+            :data:`METRIC_KEYS` (each a float, an int or None) and ``undefined`` (metric ->
+            why it is None), measured on the step-response window from the setpoint change.
+        """
         t_bad = self.diverged_at()
         if t_bad is not None:
             why = f"the run diverged: its state is not finite from t = {t_bad:g} s"
@@ -192,13 +218,26 @@ class Result:
         return cols
 
     def to_csv(self, path) -> None:
+        """Write :meth:`columns` as CSV (a header line, ``%.10g`` values).
+
+        Parameters
+        ----------
+        path : str or Path
+            The file; its folder is created when missing.
+        """
         cols = self.columns()
         data = np.column_stack(list(cols.values()))
         Path(path).parent.mkdir(parents=True, exist_ok=True)
         np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt="%.10g")
 
     def to_npz(self, path) -> None:
-        """SI arrays plus the JSON summary under ``meta``."""
+        """Write the SI arrays plus the JSON summary under ``meta`` as a compressed NPZ.
+
+        Parameters
+        ----------
+        path : str or Path
+            The file; its folder is created when missing.
+        """
         Path(path).parent.mkdir(parents=True, exist_ok=True)
         np.savez_compressed(
             path,

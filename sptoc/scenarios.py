@@ -223,7 +223,26 @@ _TABLE8_BASE = {SCENARIOS[n].volt: SCENARIOS[n] for n in ("sptoc-1v", "sptoc-3v"
 
 
 def table8_scenario(controller: str, volt: float) -> Scenario:
-    """The Table 8 run: Fig. 14 (3 V, b~ = b0) or Figs. 16-17 (1 V, 5 V, self-tuning)."""
+    """The Table 8 run: Fig. 14 (3 V, b~ = b0) or Figs. 16-17 (1 V, 5 V, self-tuning).
+
+    Parameters
+    ----------
+    controller : str
+        A registered controller name (``sptoc.registry``).
+    volt : float
+        One of Table 8's voltages (1, 3, 5 V).
+
+    Returns
+    -------
+    Scenario
+        The volt's scenario (``sptoc-1v``, ``sptoc-3v``, ``sptoc-5v``) with ``controller``, no
+        sweep, named ``table8-<controller>-<volt>v``.
+
+    Raises
+    ------
+    InputError
+        A voltage Table 8 does not have.
+    """
     base = _TABLE8_BASE.get(float(volt))
     if base is None:
         have = ", ".join(f"{v:g}" for v in sorted(_TABLE8_BASE))
@@ -237,6 +256,23 @@ def table8_scenario(controller: str, volt: float) -> Scenario:
 
 
 def get_scenario(name: str) -> Scenario:
+    """A named scenario of Section IV.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SCENARIOS` (``sptoc simulate --list`` names them).
+
+    Returns
+    -------
+    Scenario
+        The scenario, with its sweep.
+
+    Raises
+    ------
+    InputError
+        An unknown name (the message lists the known ones).
+    """
     try:
         return SCENARIOS[name]
     except KeyError:

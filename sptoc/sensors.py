@@ -8,7 +8,7 @@ The paper's controllers measure the heading, the surge speed and the yaw rate ex
    ``numpy.random.default_rng(seed)`` (:meth:`Sensors.noise`): both simulation paths take the
    same array, the compiled one as an input sequence of its rollout. The unit draws of the
    last few (seed, samples) are kept (:func:`unit_noise`): the runs of a sweep share their
-   seed, and a 250 s run's draw costs about 6 ms (500 002 normal numbers);
+   seed, so a sweep draws each (seed, samples) once (the draw's cost: ``docs/performance.md``);
 2. the heading rounded to the compass's resolution ``quantisation`` (rad; generated
    ``quantise``);
 3. a delay of ``delay`` samples: the controller at t_k sees the measurements taken at
@@ -29,7 +29,20 @@ import numpy as np
 @lru_cache(maxsize=4)
 def unit_noise(seed: int, samples: int) -> np.ndarray:
     """``samples`` x 2 standard normal numbers from ``numpy.random.default_rng(seed)``, in the
-    order it draws them (row by row), read-only: drawn once per (seed, samples) and kept."""
+    order it draws them (row by row), read-only: drawn once per (seed, samples) and kept.
+
+    Parameters
+    ----------
+    seed : int
+        The generator's seed.
+    samples : int
+        Rows to draw (one per sample of the run).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (samples, 2), not writeable: column 0 for the heading, 1 for the yaw rate.
+    """
     out = np.empty((samples, 2))
     np.random.default_rng(seed).standard_normal(out=out)
     out.flags.writeable = False

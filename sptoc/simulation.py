@@ -9,7 +9,7 @@
 ``simulate(scenario, path)`` builds the scenario's :class:`~sptoc.runsetup.Setup` once and runs
 it on the path named (``PATHS``); both paths return the same :class:`~sptoc.results.Result`
 (to rounding: ``tests/test_fastpath.py``). ``build``, ``Setup`` and ``run_reference`` are
-re-exported here, where the Python API has always had them.
+re-exported here, where the Python API finds them.
 """
 
 from __future__ import annotations
@@ -30,7 +30,27 @@ PATHS = {"reference": run_reference, "fast": run_fast}
 def simulate(scenario: Scenario, path: str = "reference", progress=None) -> Result:
     """Run one scenario (its sweep is ignored: see :func:`simulate_runs`).
 
-    ``progress``: optional callable taking the fraction done (0..1).
+    A controller that cannot be traced into the compiled loop (it calls an optimiser from
+    Python, the NMPC peer) runs on the reference path, with a warning.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The run; checked and made concrete by :func:`sptoc.runsetup.build`.
+    path : str
+        A key of :data:`PATHS`: ``"reference"`` (the Python loop) or ``"fast"`` (compiled).
+    progress : callable, optional
+        Called with the fraction done (0..1).
+
+    Returns
+    -------
+    Result
+        The run's signals and metrics (the same on both paths, to rounding).
+
+    Raises
+    ------
+    InputError
+        An unknown ``path``, or a scenario :func:`~sptoc.runsetup.build` refuses.
     """
     if path not in PATHS:
         raise InputError(f"unknown simulation path {path!r}; choose one of: {', '.join(PATHS)}")
@@ -46,7 +66,22 @@ def simulate(scenario: Scenario, path: str = "reference", progress=None) -> Resu
 
 
 def simulate_runs(scenario: Scenario, path: str = "reference", progress=None) -> list[Result]:
-    """Every run of a scenario's sweep (or the scenario alone), in order."""
+    """Every run of a scenario's sweep (or the scenario alone), in order.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The scenario; :meth:`Scenario.runs` gives its runs.
+    path : str
+        As :func:`simulate`.
+    progress : callable, optional
+        Called with the fraction of all the runs done (0..1).
+
+    Returns
+    -------
+    list of Result
+        One per run, in the order of :meth:`Scenario.runs`.
+    """
     runs = scenario.runs()
     out = []
     for i, sc in enumerate(runs):

@@ -76,7 +76,26 @@ def _kind(name: str) -> str:
 
 
 def parse_value(name: str, value):
-    """``value`` (text from the command line, or a TOML value) as field ``name`` takes it."""
+    """``value`` (text from the command line, or a TOML value) as field ``name`` takes it.
+
+    Parameters
+    ----------
+    name : str
+        A field of :data:`FIELDS` or ``readings.NAME``.
+    value : str, bool, int or float
+        The value as given.
+
+    Returns
+    -------
+    object
+        The value in the field's type (a reading's choice, None for ``none`` where the field
+        allows it, a bool, an int, a finite float or a string).
+
+    Raises
+    ------
+    InputError
+        An unknown field, or a value the field cannot take (the message names both).
+    """
     kind = _kind(name)
     text = value.strip() if isinstance(value, str) else None
     try:
@@ -122,7 +141,25 @@ class Uniform:
 
     @classmethod
     def parse(cls, name: str, text: str) -> Uniform:
-        """``uniform:LO:HI`` or ``integers:LO:HI`` for float field ``name``."""
+        """``uniform:LO:HI`` or ``integers:LO:HI`` for float field ``name``.
+
+        Parameters
+        ----------
+        name : str
+            A number field of :data:`FIELDS`.
+        text : str
+            ``uniform:LO:HI`` or ``integers:LO:HI`` (whole LO and HI), LO < HI.
+
+        Returns
+        -------
+        Uniform
+            The draw.
+
+        Raises
+        ------
+        InputError
+            A field that is not a number, another form, an empty range.
+        """
         if not _kind(name).startswith("float"):
             raise InputError(f"--random {name}: only number fields are drawn, {name} is not one")
         kind, *bounds = str(text).split(":")
@@ -136,7 +173,19 @@ class Uniform:
         return cls(name, lo, hi, kind == "integers")
 
     def draw(self, u: np.ndarray) -> np.ndarray:
-        """The values for uniform numbers ``u`` in [0, 1)."""
+        """The values for uniform numbers ``u`` in [0, 1).
+
+        Parameters
+        ----------
+        u : numpy.ndarray
+            Uniform draws in [0, 1).
+
+        Returns
+        -------
+        numpy.ndarray
+            LO + (HI - LO) u, or with ``integers`` the whole numbers LO..HI, each with
+            probability 1 / (HI - LO + 1).
+        """
         if self.integers:
             return self.lo + np.floor((self.hi - self.lo + 1.0) * u)
         return self.lo + (self.hi - self.lo) * u
@@ -218,7 +267,20 @@ class Row:
 
 
 def with_fields(base: Scenario, values: dict) -> Scenario:
-    """``base`` with the fields of ``values`` (``readings.NAME`` too) replaced."""
+    """``base`` with the fields of ``values`` (``readings.NAME`` too) replaced.
+
+    Parameters
+    ----------
+    base : Scenario
+        The base run.
+    values : dict
+        Field -> value (parsed, :func:`parse_value`).
+
+    Returns
+    -------
+    Scenario
+        A new scenario (not checked: :meth:`Scenario.check`).
+    """
     plain = {k: v for k, v in values.items() if not k.startswith(READING)}
     reads = {k.removeprefix(READING): v for k, v in values.items() if k.startswith(READING)}
     if reads:
@@ -227,7 +289,18 @@ def with_fields(base: Scenario, values: dict) -> Scenario:
 
 
 def points(spec: SweepSpec) -> list[tuple]:
-    """The grid's points (values in the grid's field order), the last field fastest."""
+    """The grid's points (values in the grid's field order), the last field fastest.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+
+    Returns
+    -------
+    list of tuple
+        One tuple of values per point; ``[()]`` without a grid.
+    """
     out = [()]
     for _, values in spec.grid:
         out = [p + (v,) for p in out for v in values]
@@ -235,7 +308,25 @@ def points(spec: SweepSpec) -> list[tuple]:
 
 
 def tasks(spec: SweepSpec) -> list[Task]:
-    """The runs of a spec, in order, each scenario checked (InputError names the run)."""
+    """The runs of a spec, in order, each scenario checked.
+
+    Every grid point runs the same ``n`` draws of ``numpy.random.default_rng(spec.seed)``.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+
+    Returns
+    -------
+    list of Task
+        Indexed 0.. in order: grid points (:func:`points`) outside, draws inside.
+
+    Raises
+    ------
+    InputError
+        A run whose scenario does not check (the message names the run and its inputs).
+    """
     names = [k for k, _ in spec.grid]
     draws: np.ndarray = np.empty((1, 0))
     if spec.random:
@@ -260,7 +351,21 @@ def _text(inputs: dict) -> str:
 
 
 def run_task(task: Task) -> Row:
-    """Simulate one task: its Row (metrics of :meth:`sptoc.results.Result.metrics`)."""
+    """Simulate one task: its Row (metrics of :meth:`sptoc.results.Result.metrics`).
+
+    A pure function of ``task`` (the executors run it on their workers).
+
+    Parameters
+    ----------
+    task : Task
+        One run of :func:`tasks`.
+
+    Returns
+    -------
+    Row
+        Its index, inputs, the :data:`METRICS`, ``undefined`` and, when the task keeps it, its
+        trajectory (the result's columns as lists).
+    """
     from sptoc.simulation import simulate
 
     res = simulate(task.scenario, task.path)
@@ -281,6 +386,22 @@ def run_sweep(spec: SweepSpec, executor=None, done: dict | None = None, on_batch
     writes them, atomically). The next batch is handed out (the executor's ``imap``) before a
     batch's rows are read, so the workers go on while the rows are written and none waits for
     the slowest at a batch's end; at most two batches are in flight.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep (checked here, any count allowed).
+    executor : optional
+        An executor of :mod:`sptoc.executor`; a one-process local pool when None.
+    done : dict, optional
+        Rows already computed, by run index.
+    on_batch : callable, optional
+        ``on_batch(rows, n_done, n_total)`` after each batch.
+
+    Returns
+    -------
+    list of dict
+        Every run's row (:meth:`Row.to_dict`), in run order.
     """
     from sptoc.executor import LocalExecutor
 
@@ -317,7 +438,20 @@ def first_of_each_point(pending: list[Task], per_point: int) -> list[Task]:
     a local pool runs them in this process first (at most one in :data:`WARM_SHARE` x workers,
     so that a grid of single runs stays parallel): it builds the compiled loop of every program
     structure a grid point can change (controller, plant, readings...) once, and the workers,
-    forked after it, inherit what it built instead of each building it again."""
+    forked after it, inherit what it built instead of each building it again.
+
+    Parameters
+    ----------
+    pending : list of Task
+        The runs still to do, in order.
+    per_point : int
+        Runs per grid point (the draws).
+
+    Returns
+    -------
+    list of Task
+        The first pending task of each point that has one, in order.
+    """
     seen, out = set(), []
     for task in pending:
         if task.index // per_point not in seen:
@@ -328,13 +462,37 @@ def first_of_each_point(pending: list[Task], per_point: int) -> list[Task]:
 
 def batch_size(pending: int, workers: int) -> int:
     """Runs per batch (results are written after each): at least 8 per worker, and at most 50
-    batches in a sweep (each batch rewrites the whole result file)."""
+    batches in a sweep (each batch rewrites the whole result file).
+
+    Parameters
+    ----------
+    pending : int
+        Runs to do.
+    workers : int
+        The executor's workers.
+
+    Returns
+    -------
+    int
+        max(8 workers, ceil(pending / 50), 1).
+    """
     return max(8 * workers, -(-pending // 50), 1)
 
 
 def to_csv(rows: list[dict]) -> str:
     """The rows as CSV: one column per input and metric (empty: undefined), ``undefined``
-    naming the undefined metrics (``;``-separated); trajectories are left out."""
+    naming the undefined metrics (``;``-separated); trajectories are left out.
+
+    Parameters
+    ----------
+    rows : list of dict
+        Rows of :func:`run_sweep`.
+
+    Returns
+    -------
+    str
+        The CSV text, a header line first (columns in order of first appearance).
+    """
     cols: list[str] = []
     for r in rows:
         cols += [k for k in r if k not in cols and k != "trajectory"]
@@ -357,13 +515,35 @@ def _cell(v) -> str:
 
 
 def bundled_specs() -> list[str]:
-    """The names of the spec files shipped in ``sptoc/specs/`` (``--spec NAME``)."""
+    """The names of the spec files shipped in ``sptoc/specs/`` (``--spec NAME``).
+
+    Returns
+    -------
+    list of str
+        Sorted, without ``.toml``.
+    """
     files = (resources.files("sptoc") / "specs").iterdir()
     return sorted(p.name[:-5] for p in files if p.name.endswith(".toml"))
 
 
 def spec_text(name_or_file) -> tuple[str, str]:
-    """(TOML text, where it is from) of a spec: a bundled spec by name, else a file."""
+    """(TOML text, where it is from) of a spec: a bundled spec by name, else a file.
+
+    Parameters
+    ----------
+    name_or_file : str or Path
+        A name of :func:`bundled_specs` or a file's path.
+
+    Returns
+    -------
+    tuple of (str, str)
+        The text and ``name_or_file`` as text.
+
+    Raises
+    ------
+    InputError
+        A file that cannot be read (the message lists the bundled specs).
+    """
     name = str(name_or_file)
     if name in bundled_specs():
         return (resources.files("sptoc") / "specs" / f"{name}.toml").read_text("utf-8"), name
@@ -378,7 +558,25 @@ def spec_text(name_or_file) -> tuple[str, str]:
 
 def spec_from_toml(spec_file, **overrides) -> SweepSpec:
     """A spec (see the module doc): a bundled spec's name (:func:`bundled_specs`) or a TOML
-    file; ``overrides`` (path, keep_trajectories, n, seed) win over the file's."""
+    file; ``overrides`` (path, keep_trajectories, n, seed) win over the file's.
+
+    Parameters
+    ----------
+    spec_file : str or Path
+        As :func:`spec_text`.
+    **overrides
+        Fields of :class:`SweepSpec` (``path``, ``keep_trajectories``, ``n``, ``seed``).
+
+    Returns
+    -------
+    SweepSpec
+        The spec (not checked: :meth:`SweepSpec.check`).
+
+    Raises
+    ------
+    InputError
+        Unreadable TOML, an unknown key, a grid entry that is not a list, a bad value.
+    """
     text, where = spec_text(spec_file)
     try:
         doc = tomllib.loads(text)
@@ -401,7 +599,25 @@ def spec_from_toml(spec_file, **overrides) -> SweepSpec:
 
 def load_rows(path: Path, spec: SweepSpec) -> dict:
     """The finished rows of an earlier run of the same ``spec`` in ``path`` (runs.json), by
-    run index; {} if there is none. InputError if it holds another sweep."""
+    run index; {} if there is none.
+
+    Parameters
+    ----------
+    path : Path
+        The sweep's ``runs.json``.
+    spec : SweepSpec
+        The sweep about to run; the file's ``spec`` must equal :meth:`SweepSpec.to_dict`.
+
+    Returns
+    -------
+    dict
+        Run index -> row.
+
+    Raises
+    ------
+    InputError
+        A file that is not a sweep's ``runs.json``, or holds another sweep.
+    """
     import json
 
     if not path.exists():

@@ -49,7 +49,8 @@ STYLE = {
     "svg.fonttype": "none",
 }
 
-#: Samples drawn per line at most: a 1 ms run has 200 000; drawing them all makes 30 s of SVG.
+#: Samples drawn per line at most: a 1 ms run has 200 000, which would make every SVG slow to
+#: write and to open.
 MAX_POINTS = 4000
 
 

@@ -266,7 +266,7 @@ def lag_optimum(real: RealRudder | None, case: tuple[float, float] = LAG_CASE) -
     (:func:`sptoc.verify.model.lagged`: the simulator's servo in the OCP), against the section's
     lagless optimum at that rate (solved here when the section has none), and the simulator
     driven open loop with its command (:func:`sptoc.verify.optimum.simulator_replay`). One WL-3
-    solve, about 5 s; a solve that does not converge raises SolverFailed: never a number."""
+    solve; a solve that does not converge raises SolverFailed: never a number."""
     from sptoc.verify.optimum import (
         arc_label,
         model_from_scenario,
