@@ -38,7 +38,21 @@ TARGET_STEPS = (5.0, 150.0)
 
 def controller_map(m, controller: str) -> ControllerMap:
     """One controller's summary of the map: ratio range (all cells and the targets' steps), the
-    worst cell, the largest overshoot, the rudder reversals inside the band."""
+    worst cell, the largest overshoot, the rudder reversals inside the band.
+
+    Parameters
+    ----------
+    m : sptoc.verify.gapmap.GapMap
+        The map.
+    controller : str
+        One of its controllers.
+
+    Returns
+    -------
+    ControllerMap
+        The summary (the worst cell over the targets' steps :data:`TARGET_STEPS` when any has
+        a ratio, else over all).
+    """
     cells = [c for c in m.cells if c.controller == controller]
     rated = [c for c in cells if c.ratio is not None]
     target = [c for c in rated if TARGET_STEPS[0] <= c.step_deg <= TARGET_STEPS[1]]
@@ -61,7 +75,20 @@ def controller_map(m, controller: str) -> ControllerMap:
 
 
 def optimum_of(m, volt: float, step_deg: float) -> float | None:
-    """The certified optimum (s) of the map's cell, None when the cell has none."""
+    """The certified optimum (s) of the map's cell, None when the cell has none.
+
+    Parameters
+    ----------
+    m : sptoc.verify.gapmap.GapMap
+        The map.
+    volt, step_deg : float
+        The cell.
+
+    Returns
+    -------
+    float or None
+        The cell's ``optimal_s``.
+    """
     return next((o.optimal_s for o in m.optima if (o.volt, o.step_deg) == (volt, step_deg)), None)
 
 
@@ -71,7 +98,20 @@ def _ratio(t, opt):
 
 def corners(m, progress=None) -> list[CornerRow]:
     """SPTOC and SYTOC at the Table 8 cases (those of the map's volts) with the model error of
-    each corner."""
+    each corner.
+
+    Parameters
+    ----------
+    m : sptoc.verify.gapmap.GapMap
+        The map whose optima of the Table 8 cells are the references.
+    progress : callable, optional
+        Called once per controller and volt.
+
+    Returns
+    -------
+    list of CornerRow
+        One per controller, volt and corner of :data:`CORNERS` (b~, T~ scales).
+    """
     from sptoc.simulation import simulate
     from sptoc.verify.gap import Case, horizon_s
 
@@ -96,7 +136,23 @@ def corners(m, progress=None) -> list[CornerRow]:
 
 
 def nmpc_row(m, volt: float, step_deg: float) -> NmpcRow:
-    """The NMPC on one cell (reference path): its ratio to the map's optimum, its solves."""
+    """The NMPC on one cell (reference path): its ratio to the map's optimum, its solves.
+
+    Parameters
+    ----------
+    m : sptoc.verify.gapmap.GapMap
+        The map whose optimum of the cell is the reference.
+    volt : float
+        The cell's voltage.
+    step_deg : float
+        The cell's step (deg).
+
+    Returns
+    -------
+    NmpcRow
+        Adjusting time, optimum, ratio, overshoot, the solves' count and first, mean and max
+        wall seconds, and the solving time per control sample over the manoeuvre.
+    """
     import warnings
 
     import sptoc.verify.nmpc  # noqa: F401  (registers the peer)
@@ -133,7 +189,25 @@ def nmpc_row(m, volt: float, step_deg: float) -> NmpcRow:
 def beyond_paper(m, source: str, progress=None, nmpc_cells=NMPC_CELLS) -> BeyondPaper:
     """The section on the gap map ``m`` (:class:`sptoc.verify.gapmap.GapMap` with SPTOC and
     SYTOC; ``source`` says where it comes from): the summaries, the corners, the NMPC on
-    ``nmpc_cells`` (volt, step deg)."""
+    ``nmpc_cells`` (volt, step deg).
+
+    Parameters
+    ----------
+    m : sptoc.verify.gapmap.GapMap
+        The map the section reads (its optima are the corners' and the NMPC's).
+    source : str
+        Where the map comes from.
+    progress : callable, optional
+        Called with each piece of work (:func:`work` of them).
+    nmpc_cells : sequence of (float, float)
+        The NMPC's cells (volt, step deg).
+
+    Returns
+    -------
+    BeyondPaper
+        The controllers' map summaries, the corners, the NMPC rows and SYTOC's ratio on the
+        NMPC's cells (its Monte-Carlo study is added by the caller).
+    """
     nmpc = []
     for volt, step in nmpc_cells:
         nmpc.append(nmpc_row(m, volt, step))
@@ -153,7 +227,13 @@ def beyond_paper(m, source: str, progress=None, nmpc_cells=NMPC_CELLS) -> Beyond
 
 
 def work() -> int:
-    """The pieces of work :func:`beyond_paper` reports to ``progress``: a progress bar's total."""
+    """The pieces of work :func:`beyond_paper` reports to ``progress``: a progress bar's total.
+
+    Returns
+    -------
+    int
+        The NMPC's cells and the corners' (controller, volt) pairs.
+    """
     return len(NMPC_CELLS) + len(MAP_CONTROLLERS) * len(CASES.volts)
 
 

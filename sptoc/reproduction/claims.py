@@ -97,5 +97,16 @@ def reso_settles(runs: dict) -> Claim:
 
 
 def claims(runs: dict) -> list[Claim]:
-    """The paper's qualitative claims, each with the measured numbers and a verdict."""
+    """The paper's qualitative claims, each with the measured numbers and a verdict.
+
+    Parameters
+    ----------
+    runs : dict
+        RunKey -> Result of the paper's runs.
+
+    Returns
+    -------
+    list of Claim
+        No overshoot, MC-ADRC's robustness, SPTOC's sensitivity, MC-RESO's settling.
+    """
     return [no_overshoot(runs), mcadrc_robust(runs), sptoc_sensitive(runs), reso_settles(runs)]

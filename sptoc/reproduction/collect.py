@@ -226,6 +226,34 @@ def collect(
     ``results`` and ``sensitivity``: Results by RunKey (the paper's runs; Table 8 under each
     alternative), ``derivations`` the derivations' record (``sptoc derive --json``),
     ``figures`` the figures written.
+
+    Parameters
+    ----------
+    results : dict
+        RunKey -> Result of every paper run (:func:`~sptoc.reproduction.runs.paper_runs`).
+    optima : Optima or None
+        The optima (None: ``--no-optimum``).
+    sensitivity : dict
+        RunKey -> Result of Table 8 under each alternative (empty: not measured).
+    vehicle : sptoc.vehicle.Vehicle
+        The vehicle of the runs.
+    vehicle_alternatives : list of VehicleAlternative
+        The vehicle file's assumptions and their alternatives.
+    nomoto : dict
+        The vehicle's Nomoto parameters at u0 (the ``sptoc nomoto`` keys).
+    derivations : dict
+        The derivations' record.
+    claims : list of Claim
+        The paper's claims, measured.
+    figures : list of DrawnFigure
+        The figures written.
+    real_rudder, real_rudder_lag, gap_map, beyond_paper : optional
+        The sections beyond the paper (None: not run).
+
+    Returns
+    -------
+    Report
+        Every number of ``report.md`` and ``results.json``.
     """
     metrics = _metrics(results)
     t8 = table8(metrics, optima)

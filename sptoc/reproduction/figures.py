@@ -171,7 +171,22 @@ PLAN = (
 
 
 def draw(inputs: Inputs, out_dir: Path, plan=PLAN) -> list[DrawnFigure]:
-    """Draw and save every figure of ``plan`` (PNG + SVG) into ``out_dir``."""
+    """Draw and save every figure of ``plan`` (PNG + SVG) into ``out_dir``.
+
+    Parameters
+    ----------
+    inputs : Inputs
+        The runs, optima, vehicle and readings the figures show.
+    out_dir : Path
+        The folder.
+    plan : sequence
+        The figures (default :data:`PLAN`, every figure of the paper that shows data).
+
+    Returns
+    -------
+    list of DrawnFigure
+        Each figure's stem, files and panel description, in the plan's order.
+    """
     out = []
     for spec in plan:
         with D.styled():

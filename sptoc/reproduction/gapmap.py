@@ -27,11 +27,30 @@ COARSE_STEPS_DEG = (5.0, 15.0, 30.0, 90.0, 150.0)
 
 
 def controllers() -> tuple[str, ...]:
+    """The controllers the section shows.
+
+    Returns
+    -------
+    tuple of str
+        The paper's (:data:`PAPER_CONTROLLERS`), then those beyond it (:data:`BEYOND_PAPER`).
+    """
     return PAPER_CONTROLLERS + BEYOND_PAPER
 
 
 def coarse_map(jobs: int = 1):
-    """The coarse WL-3 map of :func:`controllers`, solved here on ``jobs`` processes."""
+    """The coarse WL-3 map of :func:`controllers`, solved here on ``jobs`` processes.
+
+    Parameters
+    ----------
+    jobs : int
+        Processes of the executor (:func:`sptoc.executor.open_executor`).
+
+    Returns
+    -------
+    sptoc.verify.gapmap.GapMap
+        Steps :data:`COARSE_STEPS_DEG` x the paper's volts, each cell's optimum certified or
+        its reason.
+    """
     from sptoc.executor import open_executor
     from sptoc.verify.gapmap import gap_map
 
@@ -41,7 +60,24 @@ def coarse_map(jobs: int = 1):
 
 def read_map(folder: Path):
     """The map in ``folder/map.json`` (written by ``sptoc verify --map``), checked: a WL-3 map
-    with :func:`controllers` (InputError naming the folder and the fix otherwise)."""
+    with :func:`controllers`.
+
+    Parameters
+    ----------
+    folder : Path
+        The folder given with ``--map``.
+
+    Returns
+    -------
+    sptoc.verify.gapmap.GapMap
+        The map as written.
+
+    Raises
+    ------
+    InputError
+        No ``map.json``, one that is not a gap map, or a map of another plant or without every
+        controller of :func:`controllers` (the message names the folder and the fix).
+    """
     from sptoc.verify.gapmap import GapMap
 
     path = Path(folder) / "map.json"
@@ -63,7 +99,23 @@ def read_map(folder: Path):
 
 
 def section(m, source: str, out_dir: Path) -> GapMapSection:
-    """The section of the map ``m`` (its heat maps written into ``out_dir``)."""
+    """The section of the map ``m`` (its heat maps written into ``out_dir``).
+
+    Parameters
+    ----------
+    m : sptoc.verify.gapmap.GapMap
+        The map (coarse or full).
+    source : str
+        Where it comes from, as the report says it.
+    out_dir : Path
+        The reproduction's folder (the heat maps, PNG and SVG).
+
+    Returns
+    -------
+    GapMapSection
+        The cells of :func:`controllers`, each one's ratio range, worst cell and cells without
+        a number, the count of certified optima, the figures' names and the map's wall time.
+    """
     shown = controllers()
     files = mapfigure.write(m, Path(out_dir), shown)
     cells = [c for c in m.cells if c.controller in shown]
@@ -95,7 +147,19 @@ def section(m, source: str, out_dir: Path) -> GapMapSection:
 
 
 def markdown(s: GapMapSection) -> list[str]:
-    """The report's lines of the section."""
+    """The report's lines of the section.
+
+    Parameters
+    ----------
+    s : GapMapSection
+        The section.
+
+    Returns
+    -------
+    list of str
+        Markdown lines: the heading, each controller's ratio range and worst cell, the heat
+        maps' PNGs; the last line empty.
+    """
 
     def line(ctrl):
         r, w = s.ratio_range[ctrl], s.worst[ctrl]

@@ -287,6 +287,18 @@ def montecarlo_markdown(mc: MonteCarloSummary) -> list[str]:
 
 
 def render(rep: Report) -> str:
+    """``report.md``: every section of the report, from the record alone.
+
+    Parameters
+    ----------
+    rep : Report
+        The run.
+
+    Returns
+    -------
+    str
+        The Markdown text.
+    """
     toc = rep.toc_nomoto
     p = toc.paper
     out = [
@@ -397,11 +409,31 @@ def _json_default(o):
 
 
 def dumps(rep: Report) -> str:
-    """``results.json``: the report's serialisation."""
+    """``results.json``: the report's serialisation.
+
+    Parameters
+    ----------
+    rep : Report
+        The run.
+
+    Returns
+    -------
+    str
+        :func:`~.records.to_json` of it, indented by 2, no NaN, a final newline.
+    """
     return json.dumps(to_json(rep), indent=2, allow_nan=False, default=_json_default) + "\n"
 
 
 def write(rep: Report, out_dir: Path) -> None:
+    """Write ``results.json`` (:func:`dumps`) and ``report.md`` (:func:`render`).
+
+    Parameters
+    ----------
+    rep : Report
+        The run.
+    out_dir : Path
+        An existing folder (the CLI gives a temporary one, moved into place when complete).
+    """
     out_dir = Path(out_dir)
     (out_dir / "results.json").write_text(dumps(rep), encoding="utf-8")
     (out_dir / "report.md").write_text(render(rep), encoding="utf-8")

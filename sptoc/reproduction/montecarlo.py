@@ -38,7 +38,20 @@ class MonteCarloSection:
 
 
 def draw(mc: MonteCarlo, out_dir: Path) -> tuple[Path, ...]:
-    """The study's figures in ``out_dir`` (PNG and SVG each)."""
+    """The study's figures in ``out_dir`` (PNG and SVG each).
+
+    Parameters
+    ----------
+    mc : MonteCarlo
+        The study.
+    out_dir : Path
+        The folder.
+
+    Returns
+    -------
+    tuple of Path
+        The files written, those of :data:`FIGURES` in order.
+    """
     paths: list[Path] = []
     with drawing.styled():
         for stem, fig in zip(
@@ -59,14 +72,50 @@ def montecarlo_section(
     progress=None,
 ) -> MonteCarloSection:
     """The study of the bundled spec (``n`` draws, ``seed``, ``controllers``: the spec's
-    unless given) on ``executor`` (default: this process), and its figures in ``out_dir``."""
+    unless given) on ``executor`` (default: this process), and its figures in ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : Path
+        The folder of the figures.
+    n, seed : int, optional
+        Draws and seed (the spec's when None).
+    controllers : sequence of str, optional
+        The controllers (the spec's when None).
+    executor : optional
+        An executor of :mod:`sptoc.executor`.
+    progress : callable, optional
+        Passed to :func:`sptoc.verify.montecarlo.montecarlo`.
+
+    Returns
+    -------
+    MonteCarloSection
+        The study's record and its figures' paths.
+    """
     mc = montecarlo(montecarlo_spec(n, seed, controllers), executor, progress=progress)
     return MonteCarloSection(mc, draw(mc, out_dir))
 
 
 def read_study(folder: Path) -> MonteCarlo:
     """The study in ``folder/montecarlo.json`` (``sptoc sweep --spec montecarlo --report --out
-    DIR``), checked: InputError naming the folder and the fix otherwise."""
+    DIR``), checked.
+
+    Parameters
+    ----------
+    folder : Path
+        The folder given with ``--montecarlo``.
+
+    Returns
+    -------
+    MonteCarlo
+        The study as written.
+
+    Raises
+    ------
+    InputError
+        No ``montecarlo.json``, one that is not a study, or a study without runs (the message
+        names the folder and the fix).
+    """
     path = Path(folder) / "montecarlo.json"
     fix = "write it with 'sptoc sweep --spec montecarlo --report --out DIR'"
     try:
@@ -84,7 +133,26 @@ def read_study(folder: Path) -> MonteCarlo:
 
 def summary(out_dir: Path, study: Path | None, jobs: int = 1, progress=None):
     """The section's record: the study of ``study`` (a folder, see :func:`read_study`) or the
-    reduced one solved now on ``jobs`` processes; its figures drawn into ``out_dir``."""
+    reduced one solved now on ``jobs`` processes; its figures drawn into ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : Path
+        The reproduction's folder.
+    study : Path or None
+        The full study's folder; None for the reduced study (:data:`REDUCED_DRAWS` draws of
+        :data:`REDUCED_CONTROLLERS`).
+    jobs : int
+        Processes for the reduced study.
+    progress : callable, optional
+        Called once, when the study is done.
+
+    Returns
+    -------
+    MonteCarloSummary
+        Source, draws, seed, number of optima, the statistics per controller, the failed
+        checks and the figures' names.
+    """
     from sptoc.executor import open_executor
 
     if study is not None:

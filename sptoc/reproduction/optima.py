@@ -72,7 +72,26 @@ def _optimum(done: dict[Case, Solved], volt: float | None) -> Optimum:
 
 def optima(progress=None, jobs: int = 2) -> Optima:
     """The optimum of every Table 8 case and of the Sec. IV-A case; a solve that does not
-    converge raises SolverFailed (never a number)."""
+    converge raises SolverFailed (never a number).
+
+    Parameters
+    ----------
+    progress : callable, optional
+        Called with each solved case's name.
+    jobs : int
+        Processes (one solve each at a time; 1: in this process).
+
+    Returns
+    -------
+    Optima
+        Per Table 8 volt and for Sec. IV-A: the minimum 2 % adjusting time and rest-to-rest
+        time, the first switch, the IPOPT statuses and whether both certificates hold.
+
+    Raises
+    ------
+    SolverFailed
+        A solve that does not converge.
+    """
     volts = paper().cases.volts
     cases = [Case(v, m) for v in (*volts, None) for m in METRICS]
     done = {}

@@ -21,7 +21,19 @@ FIGURE = "fig14_sptoc_3v.png"
 
 
 def block(rep: Report) -> str:
-    """The generated block, markers included."""
+    """The generated block, markers included.
+
+    Parameters
+    ----------
+    rep : Report
+        The run; its Table 8 rows with a ratio to the optimum give the headline gap.
+
+    Returns
+    -------
+    str
+        :data:`BEGIN`, Table 8 beside the paper's and the optimum, the headline gap (when the
+        run has the optimum), :data:`END`; no final newline.
+    """
     t8 = rep.table8
     sp = [r for r in t8 if r.controller == "sptoc" and r.ratio_to_optimal is not None]
     lines = [BEGIN, "", table8_markdown(t8), ""]
@@ -59,13 +71,35 @@ def _span(path: Path, text: str) -> tuple[int, int]:
 
 
 def figure_path(path: Path) -> Path:
-    """Where the front-page figure of the README ``path`` goes."""
+    """Where the front-page figure of the README ``path`` goes.
+
+    Parameters
+    ----------
+    path : Path
+        The README.
+
+    Returns
+    -------
+    Path
+        ``docs/`` beside it, :data:`FIGURE`.
+    """
     return Path(path).parent / "docs" / FIGURE
 
 
 def check(path: Path) -> None:
     """Before the run: ``path`` is a readable text file with both markers in order, and the
-    folder of the front-page figure (``docs/`` beside it) exists."""
+    folder of the front-page figure (``docs/`` beside it) exists.
+
+    Parameters
+    ----------
+    path : Path
+        The README given with ``--readme``.
+
+    Raises
+    ------
+    InputError
+        No such file, an unreadable one, a missing or misplaced marker, no ``docs/`` folder.
+    """
     path = Path(path)
     if not path.is_file():
         raise InputError(f"--readme {path}: no such file (give the README to update)")
@@ -81,7 +115,28 @@ def check(path: Path) -> None:
 
 def rewrite(path: Path, text: str, rep: Report) -> str:
     """The README ``text`` (of file ``path``) with its block replaced by this run's numbers. A
-    run without the optimum is refused."""
+    run without the optimum is refused.
+
+    Parameters
+    ----------
+    path : Path
+        The README (for the messages).
+    text : str
+        Its text.
+    rep : Report
+        The run.
+
+    Returns
+    -------
+    str
+        ``text`` with everything from :data:`BEGIN` to :data:`END` replaced by :func:`block`;
+        the rest byte for byte (rewriting the result again changes nothing).
+
+    Raises
+    ------
+    InputError
+        A run without the optimum, or a text without both markers.
+    """
     if rep.optimum is None:
         raise InputError(
             f"--readme {path}: this run has no optimum (--no-optimum); the README's block "

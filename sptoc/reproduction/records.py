@@ -16,7 +16,20 @@ from sptoc.paper import Table6, Table7
 
 
 def to_json(x):
-    """JSON-ready data of a record (recursively); other values pass through."""
+    """JSON-ready data of a record (recursively); other values pass through.
+
+    Parameters
+    ----------
+    x : object
+        A record (a dataclass instance), a dict, a list or tuple, or a plain value.
+
+    Returns
+    -------
+    object
+        Records as dicts of their fields (a field's ``key`` metadata renames it, ``json=False``
+        leaves it out, ``omit_none`` leaves it out when None), mapping keys as ``str(key)``,
+        tuples as lists; anything else as it is.
+    """
     if is_dataclass(x) and not isinstance(x, type):
         out = {}
         for f in fields(x):

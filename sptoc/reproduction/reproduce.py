@@ -63,7 +63,43 @@ def reproduce(
     to show instead of the coarse one solved with the optima; ``beyond_paper``: the section
     beyond the paper on that map (:mod:`.beyond`: SYTOC beside SPTOC on the targets, the
     model-error corners, the NMPC peer) and the Monte-Carlo study (:mod:`.montecarlo`: the
-    full study in the folder ``montecarlo``, or a reduced one solved in the run)."""
+    full study in the folder ``montecarlo``, or a reduced one solved in the run).
+
+    Parameters
+    ----------
+    out_dir : Path
+        The folder the figures, ``report.md`` and ``results.json`` are written into.
+    optimum : bool
+        Solve the optimal-control problems.
+    jobs : int
+        Worker processes for the simulations and the optima.
+    path : str
+        Simulation path (``"fast"`` or ``"reference"``).
+    quiet : bool
+        No progress lines on stderr.
+    sensitivity : bool
+        Re-run Table 8 under every alternative of the register.
+    real_rudder : bool
+        The section on a real rudder (and, with ``optimum``, its lagged optimum).
+    gap_map : Path, optional
+        A folder with ``map.json`` (``sptoc verify --map --out``) shown instead of the coarse
+        map.
+    beyond_paper : bool
+        The section beyond the paper and the Monte-Carlo study.
+    montecarlo : Path, optional
+        A folder with ``montecarlo.json`` (``sptoc sweep --spec montecarlo --report --out``)
+        shown instead of the reduced study.
+
+    Returns
+    -------
+    Report
+        Every number of the run; ``results.json`` is :func:`~.records.to_json` of it.
+
+    Raises
+    ------
+    SolverFailed
+        An optimum that does not converge (never a number in its place).
+    """
     from sptoc.derivations import build
     from sptoc.nomoto import nomoto_params
     from sptoc.vehicle import load_vehicle

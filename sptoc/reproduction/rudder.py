@@ -80,7 +80,24 @@ class RudderKey:
 
 
 def scenario(controller: str, rate: float | None, noise: Noise, study: Study = STUDY):
-    """The run of ``controller`` with the rudder rate-limited at ``rate`` and ``noise``."""
+    """The run of ``controller`` with the rudder rate-limited at ``rate`` and ``noise``.
+
+    Parameters
+    ----------
+    controller : str
+        A registered controller.
+    rate : float or None
+        Rudder rate limit (deg/s); None for the ideal rudder.
+    noise : Noise
+        The sensors' noise.
+    study : Study
+        The section's set-up (step time, run length).
+
+    Returns
+    -------
+    Scenario
+        Table 8's 3 V case without the disturbance, labelled by its :class:`RudderKey`.
+    """
     return table8_scenario(controller, CASE1_VOLT).with_(
         name="real-rudder",
         label=str(RudderKey(controller, rate, noise.name)),
@@ -94,7 +111,18 @@ def scenario(controller: str, rate: float | None, noise: Noise, study: Study = S
 
 
 def runs(study: Study = STUDY) -> dict:
-    """Every run of the table, by :class:`RudderKey`: controllers, then rates, then noise."""
+    """Every run of the table, by :class:`RudderKey`: controllers, then rates, then noise.
+
+    Parameters
+    ----------
+    study : Study
+        The section's set-up.
+
+    Returns
+    -------
+    dict of RudderKey to Scenario
+        One run per controller, rate and noise level, in that order.
+    """
     return {
         RudderKey(c, rate, n.name): scenario(c, rate, n, study)
         for c in study.controllers
@@ -120,7 +148,28 @@ def _solve(rate: float | None) -> RateOptimum:
 
 def rate_optima(rates, progress=None, jobs: int = 1) -> list[RateOptimum]:
     """The optimum of the case at each of ``rates`` (deg/s; None: the ideal rudder; a solve
-    that does not converge raises SolverFailed: never a number)."""
+    that does not converge raises SolverFailed: never a number).
+
+    Parameters
+    ----------
+    rates : sequence of float or None
+        Rudder rate limits (deg/s).
+    progress : callable, optional
+        Called once per optimum, after all are solved.
+    jobs : int
+        Processes (1: in this process).
+
+    Returns
+    -------
+    list of RateOptimum
+        One per rate, in order: the minimum 2 % adjusting time, status, certificate, solve
+        time and trajectory.
+
+    Raises
+    ------
+    SolverFailed
+        A solve that does not converge.
+    """
     if jobs > 1:
         with ProcessPoolExecutor(max_workers=jobs) as pool:
             done = list(pool.map(_solve, rates))
@@ -133,7 +182,24 @@ def rate_optima(rates, progress=None, jobs: int = 1) -> list[RateOptimum]:
 
 
 def degradation_row(key: RudderKey, res, optimum_s: float | None) -> DegradationRow:
-    """The table's numbers of one run (``optimum_s``: the optimum with the same rudder)."""
+    """The table's numbers of one run (``optimum_s``: the optimum with the same rudder).
+
+    Parameters
+    ----------
+    key : RudderKey
+        The run's controller, rate and noise.
+    res : Result
+        The run.
+    optimum_s : float or None
+        The optimum with the same rudder (None: not solved in this run).
+
+    Returns
+    -------
+    DegradationRow
+        Adjusting time, its ratio to ``optimum_s``, overshoot, reversals per second and the
+        rudder's RMS rate in the step window (None when the run diverged), with the reason of
+        each missing number under ``undefined``.
+    """
     m = res.metrics()
     why = dict(m["undefined"])
     adj = m["adjusting_time_s"]
@@ -169,7 +235,24 @@ _ROW_METRICS = ("adjusting_time_s", "overshoot_deg", "ratio_to_optimum")
 def claims_under_noise(noise: Noise, progress=None, jobs: int = 1, path: str = "fast"):
     """The paper's claims measured again with the sensors' ``noise`` (ideal rudder): SPTOC and
     MC-ADRC without overshoot in the Table 8 runs, MC-RESO's estimate of the disturbance within
-    10 % of its change in about 3 s (the criteria of the ideal claims)."""
+    10 % of its change in about 3 s (the criteria of the ideal claims).
+
+    Parameters
+    ----------
+    noise : Noise
+        The sensors' noise.
+    progress : callable, optional
+        Passed to :func:`~sptoc.reproduction.runs.run_many`.
+    jobs : int
+        Processes.
+    path : str
+        Simulation path.
+
+    Returns
+    -------
+    list of Claim
+        The no-overshoot claim (Table 8 runs) and MC-RESO's settling claim, under ``noise``.
+    """
     sensors = {"heading_noise_deg": noise.heading_deg, "rate_noise_deg_s": noise.rate_deg_s}
     cases = {k: sc.with_(**sensors) for k, sc in table8_runs().items()}
     reso_key = "mcadrc-3v"
@@ -215,7 +298,29 @@ def real_rudder(
     study: Study = STUDY,
 ) -> RealRudder:
     """The section: every run of :func:`runs`, the optima (``optimum``), the claims under the
-    last noise level of the study, and the figures written into ``out_dir``."""
+    last noise level of the study, and the figures written into ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : Path
+        The reproduction's folder (one figure per noise level, PNG and SVG).
+    progress : callable, optional
+        Called with each piece of work (:func:`work` of them).
+    jobs : int
+        Processes.
+    path : str
+        Simulation path.
+    optimum : bool
+        Solve the optima at each rate (without them no ratio to the optimum).
+    study : Study
+        The section's set-up.
+
+    Returns
+    -------
+    RealRudder
+        The case, rates, noise levels, optima, the degradation table, the claims under noise
+        and the figures.
+    """
     results = run_many(runs(study), jobs, path, progress)
     optima = rate_optima(study.rates, progress, jobs) if optimum else None
     best = {o.rate_deg_s: o.adjusting_s for o in optima or ()}
@@ -266,7 +371,26 @@ def lag_optimum(real: RealRudder | None, case: tuple[float, float] = LAG_CASE) -
     (:func:`sptoc.verify.model.lagged`: the simulator's servo in the OCP), against the section's
     lagless optimum at that rate (solved here when the section has none), and the simulator
     driven open loop with its command (:func:`sptoc.verify.optimum.simulator_replay`). One WL-3
-    solve; a solve that does not converge raises SolverFailed: never a number."""
+    solve; a solve that does not converge raises SolverFailed: never a number.
+
+    Parameters
+    ----------
+    real : RealRudder or None
+        The section, whose optimum at the case's rate is reused (None: solved here).
+    case : tuple of (float, float)
+        Rate limit (deg/s) and servo lag (s).
+
+    Returns
+    -------
+    LagOptimum
+        The lagged optimum's 2 % adjusting time, the lagless one's, the excess, the arcs, the
+        status, the certificate, the simulator's replay error and the solve time.
+
+    Raises
+    ------
+    SolverFailed
+        A solve that does not converge.
+    """
     from sptoc.verify.optimum import (
         arc_label,
         model_from_scenario,
@@ -295,5 +419,18 @@ def lag_optimum(real: RealRudder | None, case: tuple[float, float] = LAG_CASE) -
 
 def work(optimum: bool = True, study: Study = STUDY) -> int:
     """The pieces of work :func:`real_rudder` reports to ``progress`` (runs, optima, the claims'
-    runs, the figures): a progress bar's total."""
+    runs, the figures): a progress bar's total.
+
+    Parameters
+    ----------
+    optimum : bool
+        Whether the optima are solved.
+    study : Study
+        The section's set-up.
+
+    Returns
+    -------
+    int
+        The count.
+    """
     return len(runs(study)) + (len(study.rates) if optimum else 0) + len(paper().table8) + 2

@@ -46,7 +46,18 @@ class VehicleAlternative:
 
 
 def reading_alternatives(base: RD.Readings = RD.PAPER) -> list[ReadingAlternative]:
-    """Every single-field alternative to ``base``, in the register's order."""
+    """Every single-field alternative to ``base``, in the register's order.
+
+    Parameters
+    ----------
+    base : Readings
+        The readings the alternatives depart from (default the paper's).
+
+    Returns
+    -------
+    list of ReadingAlternative
+        One per field and other value (:func:`sptoc.readings.alternatives`).
+    """
     return [
         ReadingAlternative(Alternative("readings", field, value), readings)
         for field, value, readings in RD.alternatives(base)
@@ -95,7 +106,18 @@ def power_law_first_speed(v: Vehicle) -> Vehicle:
 
 
 def vehicle_alternatives(v: Vehicle) -> list[VehicleAlternative]:
-    """The vehicle file's assumptions (see ``sptoc/vehicles/wl3.toml``) and their alternatives."""
+    """The vehicle file's assumptions (see ``sptoc/vehicles/wl3.toml``) and their alternatives.
+
+    Parameters
+    ----------
+    v : Vehicle
+        The parsed vehicle (WL-3).
+
+    Returns
+    -------
+    list of VehicleAlternative
+        Each assumption's alternative as a vehicle built from ``v`` by ``dataclasses.replace``.
+    """
     p, u1 = power_law(v)
     return [
         VehicleAlternative(
