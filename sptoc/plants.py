@@ -121,41 +121,162 @@ class Plant:
         cls, vehicle, volt: float, readings: Readings = PAPER, speed: float | None = None
     ) -> Plant:  # pragma: no cover - abstract
         """The plant of ``vehicle`` at propeller voltage ``volt`` (or the steady ``speed``): the
-        one constructor :func:`sptoc.registry.make_plant` calls."""
+        one constructor :func:`sptoc.registry.make_plant` calls.
+
+        Parameters
+        ----------
+        vehicle : sptoc.vehicle.Vehicle
+            The vehicle's coefficients.
+        volt : float
+            Propeller input voltage (V).
+        readings : Readings
+            The run's readings (the disturbance's and the surge rudder term's form).
+        speed : float, optional
+            A steady surge speed (m/s) instead of the voltage's (:func:`run_speed`).
+
+        Returns
+        -------
+        Plant
+            The plant.
+        """
         raise NotImplementedError
 
     def rhs(self, ops, x: tuple, delta, dist_r) -> tuple:
-        """x_dot at rudder command ``delta`` (clipped here) and disturbance ``dist_r``."""
+        """x_dot at rudder command ``delta`` (clipped here) and disturbance ``dist_r``.
+
+        Parameters
+        ----------
+        ops : namespace
+            The arithmetic (:mod:`sptoc.ops`).
+        x : tuple
+            The state, in the order of :attr:`state_names`.
+        delta : float or symbol
+            Rudder command (rad).
+        dist_r : float or symbol
+            Sea disturbance as a yaw acceleration (rad/s^2).
+
+        Returns
+        -------
+        tuple
+            x_dot, in the order of :attr:`state_names`.
+        """
         return self.f(ops, x, self.hold_at(ops, x, delta, dist_r))
 
     def hold_at(self, ops, x: tuple, delta, dist_r) -> tuple:
         """The held inputs of a sample that starts in state ``x``: :meth:`hold` (a plant with
-        the rudder as a state, :class:`sptoc.actuator.ServoPlant`, also reads the rudder)."""
+        the rudder as a state, :class:`sptoc.actuator.ServoPlant`, also reads the rudder).
+
+        Parameters
+        ----------
+        ops : namespace
+            The arithmetic.
+        x : tuple
+            The state at the sample's start.
+        delta, dist_r : float or symbol
+            Rudder command (rad) and disturbance (rad/s^2) of the sample.
+
+        Returns
+        -------
+        tuple
+            The inputs :meth:`f` takes, held over the sample.
+        """
         return self.hold(ops, delta, dist_r)
 
     def rudder_angle(self, x: tuple, delta):
         """The rudder angle over a sample from state ``x`` with the command ``delta`` applied:
-        the command itself (the ideal rudder acts at once)."""
+        the command itself (the ideal rudder acts at once).
+
+        Parameters
+        ----------
+        x : tuple
+            The state at the sample's start.
+        delta : float or symbol
+            Rudder command (rad).
+
+        Returns
+        -------
+        float or symbol
+            The rudder angle logged for the sample (rad).
+        """
         return delta
 
     def hold(self, ops, delta, dist_r) -> tuple:  # pragma: no cover - abstract
-        """The inputs as the dynamics take them (clipped rudder, ...), held over a sample."""
+        """The inputs as the dynamics take them (clipped rudder, ...), held over a sample.
+
+        Parameters
+        ----------
+        ops : namespace
+            The arithmetic.
+        delta, dist_r : float or symbol
+            Rudder command (rad) and disturbance (rad/s^2).
+
+        Returns
+        -------
+        tuple
+            The held inputs of :meth:`f`.
+        """
         raise NotImplementedError
 
     def f(self, ops, x: tuple, held: tuple) -> tuple:  # pragma: no cover - abstract
-        """x_dot with the held inputs of :meth:`hold` (``rhs`` = ``f`` after ``hold``)."""
+        """x_dot with the held inputs of :meth:`hold` (``rhs`` = ``f`` after ``hold``).
+
+        Parameters
+        ----------
+        ops : namespace
+            The arithmetic.
+        x : tuple
+            The state.
+        held : tuple
+            The inputs of :meth:`hold`.
+
+        Returns
+        -------
+        tuple
+            x_dot, in the order of :attr:`state_names`.
+        """
         raise NotImplementedError
 
     def initial_state(self, psi0: float, r0: float = 0.0) -> tuple:  # pragma: no cover - abstract
-        """The state at heading psi0 and yaw rate r0 (the paper's runs start at rest, r0 = 0)."""
+        """The state at heading psi0 and yaw rate r0 (the paper's runs start at rest, r0 = 0).
+
+        Parameters
+        ----------
+        psi0 : float
+            Heading (rad).
+        r0 : float
+            Yaw rate (rad/s).
+
+        Returns
+        -------
+        tuple
+            The state, in the order of :attr:`state_names`.
+        """
         raise NotImplementedError
 
     def surge(self, x):
-        """Surge speed u (m/s) in state ``x``."""
+        """Surge speed u (m/s) in state ``x``.
+
+        Parameters
+        ----------
+        x : tuple
+            The state.
+
+        Returns
+        -------
+        float or symbol
+            u (m/s); the plant's constant speed unless the state has the surge.
+        """
         return self.speed
 
     def describe(self) -> dict:
-        """The plant's parameters, SI units (for a result's inputs)."""
+        """The plant's parameters, SI units (for a result's inputs).
+
+        Returns
+        -------
+        dict
+            ``plant``, ``speed_m_s``, ``K_1_s``, ``T_s``, ``b_1_s2``, ``delta_max_rad`` (a
+            subclass adds its own).
+        """
         return {
             "plant": self.name,
             "speed_m_s": self.speed,

@@ -49,6 +49,18 @@ class Readings:
     rudder_surge: str = "printed"
 
     def with_(self, **kw) -> Readings:
+        """These readings with some fields replaced.
+
+        Parameters
+        ----------
+        **kw
+            Field -> value (not validated: :func:`validate`).
+
+        Returns
+        -------
+        Readings
+            A new record.
+        """
         return replace(self, **kw)
 
 

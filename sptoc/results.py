@@ -125,7 +125,13 @@ class Result:
 
     def diverged_at(self) -> float | None:
         """The first instant (s) at which the heading, yaw rate or rudder is not finite (the
-        run diverged), or None."""
+        run diverged), or None.
+
+        Returns
+        -------
+        float or None
+            The first such sample's time, None when every sample is finite.
+        """
         bad = ~(np.isfinite(self.psi) & np.isfinite(self.r) & np.isfinite(self.delta))
         return float(self.t[int(np.argmax(bad))]) if bad.any() else None
 
@@ -203,7 +209,14 @@ class Result:
         }
 
     def columns(self) -> dict[str, np.ndarray]:
-        """Report columns (degrees), name -> array, in CSV order."""
+        """Report columns (degrees), name -> array, in CSV order.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            ``t_s``, ``psi_deg``, ``psi_d_deg``, ``r_deg_s``, ``delta_deg``, ``u_m_s``, then each
+            controller signal with its unit's suffix (:data:`SIGNAL_UNITS`).
+        """
         cols = {
             "t_s": self.t,
             "psi_deg": deg(self.psi),

@@ -70,13 +70,37 @@ class Scenario:
     description: str = ""
 
     def with_(self, **overrides) -> Scenario:
+        """This scenario with some fields replaced.
+
+        Parameters
+        ----------
+        **overrides
+            Field -> value (not checked: :meth:`check`).
+
+        Returns
+        -------
+        Scenario
+            A new scenario.
+
+        Raises
+        ------
+        InputError
+            A name that is not a field of :class:`Scenario`.
+        """
         unknown = sorted(set(overrides) - {f.name for f in fields(self)})
         if unknown:
             raise InputError(f"unknown scenario field {unknown[0]!r}")
         return replace(self, **overrides)
 
     def runs(self) -> list[Scenario]:
-        """The runs of this case: one per sweep entry (``{}`` = this scenario), or just itself."""
+        """The runs of this case: one per sweep entry (``{}`` = this scenario), or just itself.
+
+        Returns
+        -------
+        list of Scenario
+            Each sweep entry's overrides applied, without the sweep, labelled by them
+            (``nominal`` for ``{}``); ``[self]`` without a sweep.
+        """
         if not self.sweep:
             return [self]
         return [self.with_(sweep=(), label=_label(o), **o) for o in self.sweep]
@@ -85,7 +109,19 @@ class Scenario:
         """Raise InputError on values no run can have: every number outside its range of
         :mod:`sptoc.limits`, a run longer than the bound on samples (the plant-dependent checks
         are in :func:`sptoc.runsetup.build`: the propeller's range and Ts against the plant's
-        T)."""
+        T).
+
+        Returns
+        -------
+        Scenario
+            ``self``, unchanged.
+
+        Raises
+        ------
+        InputError
+            The first value out of range (the message names the field, the range and its
+            reason).
+        """
         lookup(PLANTS, "plant", self.plant)
         controller_entry(self.controller)
         for name, key in limits.SCENARIO_FIELDS.items():
@@ -114,7 +150,13 @@ class Scenario:
         return self
 
     def to_dict(self) -> dict:
-        """The run's inputs, JSON-ready (readings as a dict, no sweep)."""
+        """The run's inputs, JSON-ready (readings as a dict, no sweep).
+
+        Returns
+        -------
+        dict
+            Every field but ``sweep``; ``readings`` as a dict of its fields.
+        """
         d = {k: v for k, v in asdict(self).items() if k not in ("sweep", "readings")}
         d["readings"] = asdict(self.readings)
         return d

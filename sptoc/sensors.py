@@ -67,7 +67,18 @@ class Sensors:
 
     def noise(self, samples: int) -> np.ndarray:
         """The (heading, yaw rate) noise of ``samples`` samples, shape (samples, 2): the unit
-        draws of :func:`unit_noise` times the standard deviations (a new array)."""
+        draws of :func:`unit_noise` times the standard deviations (a new array).
+
+        Parameters
+        ----------
+        samples : int
+            Samples of the run.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (samples, 2): heading noise (rad), yaw-rate noise (rad/s).
+        """
         return unit_noise(self.seed, samples) * np.array([self.heading_noise, self.rate_noise])
 
 

@@ -209,7 +209,24 @@ class SweepSpec:
         return math.prod(len(v) for _, v in self.grid) * (self.n if self.random else 1)
 
     def check(self, yes: bool = False) -> SweepSpec:
-        """Raise InputError on an unknown field, an empty grid, a bad count or seed."""
+        """Raise InputError on an unknown field, an empty grid, a bad count or seed.
+
+        Parameters
+        ----------
+        yes : bool
+            Allow more than :data:`MAX_RUNS_UNASKED` runs (``--yes``).
+
+        Returns
+        -------
+        SweepSpec
+            ``self``, unchanged.
+
+        Raises
+        ------
+        InputError
+            An unknown field, an empty grid axis, a negative or non-integer seed, ``n`` < 1,
+            or too many runs without ``yes``.
+        """
         for name, values in self.grid:
             _kind(name)
             if not values:
