@@ -15,7 +15,25 @@ from sptoc.reproduction.runs import table8_key
 
 
 def estimate_settling(res, frac=0.1) -> float | None:
-    """Time after the disturbance's onset for f^ to come within ``frac`` of its final change."""
+    """Time after the disturbance's onset for f^ to come within ``frac`` of its final change.
+
+    The final value is the mean of f^ over the run's last 2 s; the change is from the sample
+    before the onset.
+
+    Parameters
+    ----------
+    res : Result
+        A run with a disturbance and the observer's ``f_hat`` signal.
+    frac : float
+        The tolerance, a fraction of the change.
+
+    Returns
+    -------
+    float or None
+        Seconds from the onset after which f^ stays within ``frac`` of the change of its final
+        value; 0.0 when it never leaves; None without a disturbance, without ``f_hat``, for a
+        change below 1e-12, or when f^ is outside at the last sample.
+    """
     if res.k_dist is None or "f_hat" not in res.signals:
         return None
     f = res.signals["f_hat"]
@@ -43,6 +61,18 @@ def _case(runs: dict, scenario: str) -> dict[RunKey, dict]:
 
 
 def no_overshoot(runs: dict) -> Claim:
+    """MC-ADRC and SPTOC have no overshoot in the Table 8 runs (overshoot < 0.3 deg).
+
+    Parameters
+    ----------
+    runs : dict
+        RunKey -> Result of the paper's runs.
+
+    Returns
+    -------
+    Claim
+        The claim, its measured numbers, whether it holds, its criterion.
+    """
     t8 = {table8_key(c, v) for c, v in paper().table8}
     ov = {k: r.metrics()["overshoot_deg"] for k, r in runs.items() if k in t8}
     return Claim(
@@ -54,6 +84,19 @@ def no_overshoot(runs: dict) -> Claim:
 
 
 def mcadrc_robust(runs: dict) -> Claim:
+    """MC-ADRC is scarcely influenced by +-30 % error in b~ and T~ (Fig. 12): adjusting times
+    within 15 % of each other.
+
+    Parameters
+    ----------
+    runs : dict
+        RunKey -> Result of the paper's runs.
+
+    Returns
+    -------
+    Claim
+        The claim, its measured numbers, whether it holds, its criterion.
+    """
     mp = {k: m["adjusting_time_s"] for k, m in _case(runs, "mcadrc-perturbed").items()}
     vals = [v for v in mp.values() if v is not None]
     spread = (max(vals) - min(vals)) / min(vals) if len(vals) == len(mp) and vals else None
@@ -67,6 +110,19 @@ def mcadrc_robust(runs: dict) -> Claim:
 
 
 def sptoc_sensitive(runs: dict) -> Claim:
+    """SPTOC worsens with parameter error (Fig. 15): every perturbed run slower or with more
+    overshoot than the nominal.
+
+    Parameters
+    ----------
+    runs : dict
+        RunKey -> Result of the paper's runs.
+
+    Returns
+    -------
+    Claim
+        The claim, its measured numbers, whether it holds, its criterion.
+    """
     sp = _case(runs, "sptoc-perturbed")
     nominal = next(m for k, m in sp.items() if k.nominal)
 
@@ -86,6 +142,19 @@ def sptoc_sensitive(runs: dict) -> Claim:
 
 
 def reso_settles(runs: dict) -> Claim:
+    """MC-RESO estimates the disturbance in about 3 s (Fig. 12(d)): f^ within 10 % of its
+    final change 1-6 s after the onset (:func:`estimate_settling`).
+
+    Parameters
+    ----------
+    runs : dict
+        RunKey -> Result of the paper's runs.
+
+    Returns
+    -------
+    Claim
+        The claim, its measured numbers, whether it holds, its criterion.
+    """
     nominal = next(k for k in runs if k.scenario == "mcadrc-perturbed" and k.nominal)
     est = estimate_settling(runs[nominal])
     return Claim(

@@ -45,7 +45,20 @@ def _ratio(a, b):
 
 
 def table8(metrics: dict[RunKey, dict], optima: Optima | None) -> list[Table8Row]:
-    """Table 8 cell by cell (the paper's order): the paper, this run, the optimum."""
+    """Table 8 cell by cell (the paper's order): the paper, this run, the optimum.
+
+    Parameters
+    ----------
+    metrics : dict of RunKey to dict
+        Each paper run's metrics.
+    optima : Optima or None
+        The optima (None: no ratios, no optimum).
+
+    Returns
+    -------
+    list of Table8Row
+        One per cell of ``paper.toml``'s Table 8, in its order.
+    """
     rows = []
     for (c, v), paper_s in paper().table8.items():
         m = metrics[table8_key(c, v)]
@@ -71,7 +84,21 @@ def table8(metrics: dict[RunKey, dict], optima: Optima | None) -> list[Table8Row
 
 
 def toc_row(metrics: dict[RunKey, dict], optima: Optima | None) -> TocRow:
-    """Sec. IV-A: the TOC run beside the paper's numbers and the optimum."""
+    """Sec. IV-A: the TOC run beside the paper's numbers and the optimum.
+
+    Parameters
+    ----------
+    metrics : dict of RunKey to dict
+        Each paper run's metrics (one of the case ``toc-nomoto``).
+    optima : Optima or None
+        The optima (None: without the Nomoto optimum).
+
+    Returns
+    -------
+    TocRow
+        Adjusting time, first reversal with the heading error and yaw rate there, the paper's
+        numbers, the optimum.
+    """
     (toc,) = (m for k, m in metrics.items() if k.scenario == "toc-nomoto")
     p = paper().toc_nomoto
     return TocRow(
@@ -86,7 +113,21 @@ def toc_row(metrics: dict[RunKey, dict], optima: Optima | None) -> TocRow:
 
 def sensitivities(results: dict, base: list[Table8Row]) -> dict[Alternative, Sensitivity]:
     """Table 8 under each alternative (the keys' ``alternative``), and how far it moved from
-    this run's Table 8 (``base``)."""
+    this run's Table 8 (``base``).
+
+    Parameters
+    ----------
+    results : dict
+        RunKey -> Result of Table 8 under the alternatives.
+    base : list of Table8Row
+        This run's Table 8.
+
+    Returns
+    -------
+    dict of Alternative to Sensitivity
+        Each alternative's cells with their change, the largest |change| (None when a cell has
+        no time) and the count of runs without an adjusting time.
+    """
     base_s = {(r.controller, r.volt): r.reproduced_s for r in base}
     cells: dict[Alternative, list[SensitivityCell]] = {}
     for key, res in results.items():
@@ -121,7 +162,22 @@ def register(
     vehicle_file: str,
 ) -> list[Assumption]:
     """The assumptions register: every reading of :mod:`sptoc.readings` and every assumption
-    of the vehicle file, each with Table 8 under its alternatives (when measured)."""
+    of the vehicle file, each with Table 8 under its alternatives (when measured).
+
+    Parameters
+    ----------
+    sens : dict of Alternative to Sensitivity
+        The measured alternatives (:func:`sensitivities`).
+    vehicle_alternatives : list of VehicleAlternative
+        The vehicle file's assumptions.
+    vehicle_file : str
+        The vehicle file, the evidence of its assumptions.
+
+    Returns
+    -------
+    list of Assumption
+        The readings of :data:`sptoc.readings.REGISTER` in order, then the vehicle's.
+    """
 
     def measured(kind, field):
         return [s for s in sens.values() if s.kind == kind and s.field == field]
@@ -155,7 +211,18 @@ def register(
 def parameter_tables(vehicle) -> ParameterTables:
     """Table 3 (rudder coefficients) and Tables 6-7 (the paper's), with the gains (29) and
     r_max (36) each controller actually runs with at the paper's volts (from the generated
-    laws)."""
+    laws).
+
+    Parameters
+    ----------
+    vehicle : sptoc.vehicle.Vehicle
+        The vehicle (WL-3).
+
+    Returns
+    -------
+    ParameterTables
+        Table 3 as used, Tables 6-7, b0 and T0 of (38), and per volt the scaled gains.
+    """
     from sptoc.laws import fuzzy, scaling
     from sptoc.ops import FLOAT
     from sptoc.plants import nominal_nomoto
@@ -185,6 +252,18 @@ def parameter_tables(vehicle) -> ParameterTables:
 
 
 def vehicle_summary(vehicle) -> VehicleSummary:
+    """The vehicle as the report states it.
+
+    Parameters
+    ----------
+    vehicle : sptoc.vehicle.Vehicle
+        The vehicle of the runs.
+
+    Returns
+    -------
+    VehicleSummary
+        Name, coefficients as the laws take them, delta_max (deg), u0 and the propeller table.
+    """
     return VehicleSummary(
         name=vehicle.name,
         coefficients=vehicle.coeffs,

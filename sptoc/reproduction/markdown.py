@@ -43,12 +43,36 @@ def _pct(x):
 
 
 def volts(table8: list[Table8Row]) -> list[float]:
-    """The volts of Table 8's columns, in order."""
+    """The volts of Table 8's columns, in order.
+
+    Parameters
+    ----------
+    table8 : list of Table8Row
+        Table 8's rows.
+
+    Returns
+    -------
+    list of float
+        Each volt once, in the order of first appearance.
+    """
     return list(dict.fromkeys(r.volt for r in table8))
 
 
 def table8_markdown(table8: list[Table8Row]) -> str:
-    """Table 8 with three rows per controller: the paper, this reproduction, the optimum."""
+    """Table 8 with three rows per controller: the paper, this reproduction, the optimum.
+
+    Parameters
+    ----------
+    table8 : list of Table8Row
+        Table 8's rows.
+
+    Returns
+    -------
+    str
+        A Markdown table: per controller the paper's time, the reproduced one (its difference
+        to the paper in brackets) and its ratio to the optimum; last the optimum; no final
+        newline (the README block embeds it).
+    """
     vs = volts(table8)
     lines = [
         "| adjusting time (s) | " + " | ".join(f"{v:g} V" for v in vs) + " |",
@@ -73,6 +97,18 @@ def table8_markdown(table8: list[Table8Row]) -> str:
 
 
 def tables_markdown(t: ParameterTables) -> str:
+    """Tables 3, 6 and 7 as used, b0 and T0, and the gains scaled per volt.
+
+    Parameters
+    ----------
+    t : ParameterTables
+        The tables.
+
+    Returns
+    -------
+    str
+        Markdown lines joined by newlines.
+    """
     t3 = t.table3
     out = [
         "| Table 3 | X'_delta | Y'_delta | N'_delta | delta_max |",
@@ -110,7 +146,18 @@ def _rate(rate) -> str:
 
 
 def degradation_markdown(rr: RealRudder) -> str:
-    """The degradation table: one row per controller and rudder, a column group per noise."""
+    """The degradation table: one row per controller and rudder, a column group per noise.
+
+    Parameters
+    ----------
+    rr : RealRudder
+        The section.
+
+    Returns
+    -------
+    str
+        The Markdown table.
+    """
     lines = [
         "| controller | rudder | "
         + " | ".join(
@@ -137,7 +184,18 @@ def degradation_markdown(rr: RealRudder) -> str:
 
 def real_rudder_markdown(rr: RealRudder) -> list[str]:
     """The section "a real rudder": the optima, the degradation table, the claims under
-    noise, the figures."""
+    noise, the figures.
+
+    Parameters
+    ----------
+    rr : RealRudder
+        The section.
+
+    Returns
+    -------
+    list of str
+        Markdown lines.
+    """
     out = [
         "## A real rudder (beyond the paper)",
         "",
@@ -169,7 +227,20 @@ def real_rudder_markdown(rr: RealRudder) -> list[str]:
 
 
 def claims_markdown(claims, heading: str = "claim") -> list[str]:
-    """The table of measured claims: each claim, whether it holds, its criterion, the numbers."""
+    """The table of measured claims: each claim, whether it holds, its criterion, the numbers.
+
+    Parameters
+    ----------
+    claims : list of Claim
+        The claims.
+    heading : str
+        The first column's heading.
+
+    Returns
+    -------
+    list of str
+        The table's Markdown lines.
+    """
     out = [f"| {heading} | holds | criterion | measured |", "|---|---|---|---|"]
     for c in claims:
         meas = "; ".join(f"{k}: {_measured(v)}" for k, v in c.measured.items())
@@ -183,7 +254,20 @@ def _cell(volt, step) -> str:
 
 def beyond_markdown(bp: BeyondPaper, rr: RealRudder | None) -> list[str]:
     """The section beyond the paper: the map's summary per controller, the model-error corners,
-    the NMPC's cells beside SYTOC, the rate-limit and noise rows of SPTOC and SYTOC."""
+    the NMPC's cells beside SYTOC, the rate-limit and noise rows of SPTOC and SYTOC.
+
+    Parameters
+    ----------
+    bp : BeyondPaper
+        The section.
+    rr : RealRudder or None
+        The real rudder's section (its SPTOC and SYTOC rows), when run.
+
+    Returns
+    -------
+    list of str
+        Markdown lines.
+    """
     steps = ", ".join(f"{s:g}" for s in bp.steps_deg)
     out = [
         "## Beyond the paper: SYTOC beside SPTOC, and the NMPC peer",
@@ -261,7 +345,18 @@ def beyond_markdown(bp: BeyondPaper, rr: RealRudder | None) -> list[str]:
 
 def montecarlo_markdown(mc: MonteCarloSummary) -> list[str]:
     """The Monte-Carlo study: per controller its failures and the median, 95th percentile and
-    worst of its ratio to the optimum and of its overshoot; its figures."""
+    worst of its ratio to the optimum and of its overshoot; its figures.
+
+    Parameters
+    ----------
+    mc : MonteCarloSummary
+        The study's summary.
+
+    Returns
+    -------
+    list of str
+        Markdown lines.
+    """
     out = [
         "",
         f"Robustness by Monte-Carlo ({mc.source}; seed {mc.seed}): b~ and T~ each uniform in "

@@ -71,18 +71,52 @@ def _stated(v: Vehicle, **si: float) -> dict:
 
 
 def fresh_water(v: Vehicle) -> Vehicle:
+    """The vehicle in fresh water (:data:`FRESH_WATER_KG_M3`), the alternative to sea water.
+
+    Parameters
+    ----------
+    v : Vehicle
+        The parsed vehicle.
+
+    Returns
+    -------
+    Vehicle
+        ``v`` with ``rho`` replaced, in its coefficients and its stated entries.
+    """
     rho = FRESH_WATER_KG_M3
     return replace(v, coeffs={**v.coeffs, "rho": rho}, entries=_stated(v, rho=rho))
 
 
 def paper_knot(v: Vehicle) -> float:
-    """The file's knot (m/s): its u0 is the paper's cruising speed "2 kn"."""
+    """The file's knot (m/s): its u0 is the paper's cruising speed "2 kn".
+
+    Parameters
+    ----------
+    v : Vehicle
+        The parsed vehicle.
+
+    Returns
+    -------
+    float
+        u0 / the paper's cruising knots (``paper.toml`` ``[cases] cruise_kn``).
+    """
     return v.u0 / paper().cases.cruise_kn
 
 
 def exact_knot(v: Vehicle) -> Vehicle:
     """u0 = 2 exact knots, and each propeller speed in exact knots: the file's speeds are in
-    its knot (:func:`paper_knot`)."""
+    its knot (:func:`paper_knot`).
+
+    Parameters
+    ----------
+    v : Vehicle
+        The parsed vehicle.
+
+    Returns
+    -------
+    Vehicle
+        ``v`` with u0 and the propeller's speeds rescaled to the exact knot (1852/3600 m/s).
+    """
     kn = paper_knot(v)
     speeds = tuple(s / kn * KNOT_EXACT_M_S for s in v.propeller.speed_m_s)
     u0 = paper().cases.cruise_kn * KNOT_EXACT_M_S
@@ -93,13 +127,36 @@ def exact_knot(v: Vehicle) -> Vehicle:
 
 def power_law(v: Vehicle) -> tuple[float, float]:
     """(p, u(V0)): the power law u ~ V^p through the two stated points of the propeller table
-    (its last two entries, 3 V and 5 V), and the speed it gives at the first entry (1 V)."""
+    (its last two entries, 3 V and 5 V), and the speed it gives at the first entry (1 V).
+
+    Parameters
+    ----------
+    v : Vehicle
+        A vehicle with a three-entry propeller table.
+
+    Returns
+    -------
+    tuple of (float, float)
+        The exponent p and the speed (m/s) at the first voltage.
+    """
     (v0, v1, v2), (_, s1, s2) = v.propeller.volts, v.propeller.speed_m_s
     p = math.log(s2 / s1) / math.log(v2 / v1)
     return p, s1 * (v0 / v1) ** p
 
 
 def power_law_first_speed(v: Vehicle) -> Vehicle:
+    """The vehicle whose propeller's first speed is the power law's (:func:`power_law`).
+
+    Parameters
+    ----------
+    v : Vehicle
+        A vehicle with a three-entry propeller table.
+
+    Returns
+    -------
+    Vehicle
+        ``v`` with the table's first speed replaced.
+    """
     _, u = power_law(v)
     speeds = (u, *v.propeller.speed_m_s[1:])
     return replace(v, propeller=replace(v.propeller, speed_m_s=speeds))
