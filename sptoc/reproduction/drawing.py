@@ -56,7 +56,13 @@ MAX_POINTS = 4000
 
 @contextmanager
 def styled():
-    """:data:`STYLE` for the figures drawn and saved inside the block."""
+    """:data:`STYLE` for the figures drawn and saved inside the block.
+
+    Returns
+    -------
+    contextlib.AbstractContextManager
+        A block inside which matplotlib's rc parameters are :data:`STYLE`.
+    """
     with mpl.rc_context(STYLE):
         yield
 
@@ -80,7 +86,18 @@ def _line(ax, x, y, *args, **kw):
 
 def describe(fig) -> FigureDescription:
     """What a figure shows, for results.json (and the tests): each visible panel's title and
-    axis labels."""
+    axis labels.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        A drawn figure.
+
+    Returns
+    -------
+    FigureDescription
+        Its suptitle and each visible panel's title and axis labels.
+    """
     return FigureDescription(
         title=fig.get_suptitle(),
         panels=[
@@ -93,7 +110,22 @@ def describe(fig) -> FigureDescription:
 
 def save(fig, out_dir: Path, stem: str) -> list[Path]:
     """Write ``stem.png`` (150 dpi) and ``stem.svg`` (call it inside :func:`styled`); returns
-    the paths."""
+    the paths.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    out_dir : Path
+        The folder.
+    stem : str
+        The files' name without extension.
+
+    Returns
+    -------
+    list of Path
+        The PNG and the SVG written.
+    """
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = [out_dir / f"{stem}.png", out_dir / f"{stem}.svg"]
     fig.savefig(paths[0], dpi=DPI, bbox_inches="tight", metadata={"Software": None})
@@ -182,7 +214,22 @@ def _rudder_panel(ax, runs, window, i=1):
 
 
 def fig04_switching_curve(K, T, delta_max, trajectories=()):
-    """Fig. 4: the time-optimal switching curve l_T = l1 + l2 (15) and the regions S+ / S-."""
+    """Fig. 4: the time-optimal switching curve l_T = l1 + l2 (15) and the regions S+ / S-.
+
+    Parameters
+    ----------
+    K, T : float
+        Nomoto gain (1/s) and time constant (s) of (38).
+    delta_max : float
+        Rudder limit (rad).
+    trajectories : mapping, optional
+        Legend -> (psi_e, r) arrays (rad, rad/s) drawn on the phase plane.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (no pyplot state; save it with :func:`save`).
+    """
     from sptoc.laws import toc
 
     a = K * delta_max
@@ -238,6 +285,24 @@ def fig07_rtoc_regions(b, T, delta_max, gamma, unit_scale=1.0):
 
     ``unit_scale`` converts radians to the controller's unit (1 for rad, 180/pi for deg): the
     slab is |gamma (f_s(r) + psi_e)| <= 1 in that unit.
+
+    Parameters
+    ----------
+    b : float
+        b0 = K0/T0 (1/s^2).
+    T : float
+        T0 (s).
+    delta_max : float
+        Rudder limit (rad).
+    gamma : float
+        Table 7's gamma.
+    unit_scale : float
+        Radians to the controller's unit.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (no pyplot state; save it with :func:`save`).
     """
     from sptoc.laws import rtoc
 
@@ -263,7 +328,20 @@ def fig07_rtoc_regions(b, T, delta_max, gamma, unit_scale=1.0):
 
 
 def fig09_10_memberships(peaks_psi, peaks_r, shoulder: bool):
-    """Figs. 9-10: input membership functions of psi_e and r^, and the output singletons."""
+    """Figs. 9-10: input membership functions of psi_e and r^, and the output singletons.
+
+    Parameters
+    ----------
+    peaks_psi, peaks_r : tuple of float
+        The membership peaks (X1, X2) of psi_e and r^ (Sec. III-C).
+    shoulder : bool
+        The outer memberships as shoulders (else triangles).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (no pyplot state; save it with :func:`save`).
+    """
     from sptoc.laws import fuzzy
 
     x = np.linspace(-1, 1, 801)
@@ -295,7 +373,20 @@ def fig09_10_memberships(peaks_psi, peaks_r, shoulder: bool):
 
 
 def fig08_phase_loci(runs, psi_pd=None):
-    """Fig. 8: phase loci (psi_e, r) of ADRC and PTOC with the PD region |psi_e| <= psi_PD."""
+    """Fig. 8: phase loci (psi_e, r) of ADRC and PTOC with the PD region |psi_e| <= psi_PD.
+
+    Parameters
+    ----------
+    runs : dict of str to Result
+        Legend -> run.
+    psi_pd : float, optional
+        The PD region's half-width (rad).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (no pyplot state; save it with :func:`save`).
+    """
     fig, (ax,) = _grid(1, "Fig. 8  Phase loci of MC-ADRC and SPTOC", ncols=1, size=(6.0, 4.2))
     for name, res in runs.items():
         m = res.t >= res.scenario.t_step
@@ -317,7 +408,22 @@ def fig08_phase_loci(runs, psi_pd=None):
 
 def fig11_toc(result, optimum=None, K=None, T=None, delta_max=None):
     """Fig. 11: TOC on the Nomoto model: heading, yaw rate, rudder, phase locus (+ the optimum,
-    a :class:`~sptoc.reproduction.records.Trajectory`)."""
+    a :class:`~sptoc.reproduction.records.Trajectory`).
+
+    Parameters
+    ----------
+    result : Result
+        The TOC run on the Nomoto model.
+    optimum : Trajectory, optional
+        The optimum's trajectory.
+    K, T, delta_max : float, optional
+        Nomoto K (1/s), T (s) and the rudder limit (rad) for the switching curve.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (no pyplot state; save it with :func:`save`).
+    """
     fig, axes = _grid(4, "Fig. 11  TOC on the first-order Nomoto model")
     window = _window(result, before=2.0, after=10.0)
     runs = {"toc": result}
@@ -379,7 +485,18 @@ def fig11_toc(result, optimum=None, K=None, T=None, delta_max=None):
 
 
 def fig12_mcadrc_perturbed(runs):
-    """Fig. 12: MC-ADRC with +-30 % perturbation: heading, rudder, r vs r^, disturbance estimate."""
+    """Fig. 12: MC-ADRC with +-30 % perturbation: heading, rudder, r vs r^, disturbance estimate.
+
+    Parameters
+    ----------
+    runs : dict of str to Result
+        Legend -> run (nominal and perturbed).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (no pyplot state; save it with :func:`save`).
+    """
     fig, axes = _grid(4, "Fig. 12  MC-ADRC with parameter perturbation (3 V)")
     nominal = runs.get("nominal", next(iter(runs.values())))
     window = (nominal.scenario.t_step - 5.0, nominal.scenario.duration)
@@ -422,7 +539,24 @@ def fig12_mcadrc_perturbed(runs):
 
 
 def fig_heading_rudder(runs, title, weights=False, rate=False):
-    """Figs. 13-17: heading and rudder of several runs; optionally yaw rate and fuzzy weights."""
+    """Figs. 13-17: heading and rudder of several runs; optionally yaw rate and fuzzy weights.
+
+    Parameters
+    ----------
+    runs : dict of str to Result
+        Legend -> run.
+    title : str
+        The figure's title.
+    weights : bool
+        Add the fuzzy strength coefficients' panel.
+    rate : bool
+        Add the yaw rate's panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (no pyplot state; save it with :func:`save`).
+    """
     n = 2 + int(rate) + int(weights)
     fig, axes = _grid(n, title)
     first = next(iter(runs.values()))
@@ -466,7 +600,20 @@ REAL_RUDDER_WINDOW_S = 30.0
 def fig_real_rudder(rows, title):
     """A real rudder: one row per rudder rate limit, heading (left) and rudder (right) of the
     rate-limited optimum (black, dashed) beside each controller's run; time from the step.
-    ``rows``: (title, optimum Trajectory or None, {controller: Result})."""
+    ``rows``: (title, optimum Trajectory or None, {controller: Result}).
+
+    Parameters
+    ----------
+    rows : list of tuple
+        (title, optimum Trajectory or None, {controller: Result}) per rate limit.
+    title : str
+        The figure's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (no pyplot state; save it with :func:`save`).
+    """
     fig = Figure(figsize=(9.0, 2.2 * len(rows)), layout="constrained")
     axes = fig.subplots(len(rows), 2, squeeze=False, sharex=True)
     fig.suptitle(title, fontsize=10)
@@ -511,7 +658,18 @@ def _log_ratio_axis(axis, set_scale) -> None:
 def fig_montecarlo_cdf(mc):
     """The Monte-Carlo study (:class:`sptoc.verify.montecarlo.MonteCarlo`): the empirical CDF
     of each controller's adjusting time over the optimum, on one axes (runs that settle; the
-    failure rate in the legend)."""
+    failure rate in the legend).
+
+    Parameters
+    ----------
+    mc : MonteCarlo
+        The study.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (no pyplot state; save it with :func:`save`).
+    """
     fig = Figure(figsize=(6.4, 3.6), layout="constrained")
     ax = fig.subplots()
     for st in mc.stats:
@@ -542,7 +700,18 @@ def fig_montecarlo_cdf(mc):
 
 def fig_montecarlo_model_error(mc):
     """The ratio to the optimum against the controller's model error, one panel per scale
-    (b~ / b0 and T~ / T0), every controller; failed runs at the top as crosses."""
+    (b~ / b0 and T~ / T0), every controller; failed runs at the top as crosses.
+
+    Parameters
+    ----------
+    mc : MonteCarlo
+        The study.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (no pyplot state; save it with :func:`save`).
+    """
     fig, (ax_b, ax_t) = _grid(2, "Monte-Carlo: adjusting time / optimum against the model error")
     top = max((r.ratio for r in mc.runs if r.ratio is not None), default=1.0) * 1.2
     for ax, name, text in ((ax_b, "b_scale", "b~ / b0"), (ax_t, "T_scale", "T~ / T0")):

@@ -33,11 +33,30 @@ class Inputs:
     readings: Readings
 
     def case(self, scenario: str, legend: Callable[[RunKey], str]) -> dict:
-        """The runs of one case, in run order, named by ``legend``."""
+        """The runs of one case, in run order, named by ``legend``.
+
+        Parameters
+        ----------
+        scenario : str
+            The case (the run keys' ``scenario``).
+        legend : callable
+            RunKey -> the run's name in the legend.
+
+        Returns
+        -------
+        dict of str to Result
+            Name -> run.
+        """
         return {legend(k): r for k, r in self.runs.items() if k.scenario == scenario}
 
     def nomoto(self) -> tuple[float, float]:
-        """K0, T0 of (38)."""
+        """K0, T0 of (38).
+
+        Returns
+        -------
+        tuple of (float, float)
+            K0 (1/s) and T0 (s) of the vehicle at u0.
+        """
         return nominal_nomoto(self.vehicle)
 
 
@@ -45,18 +64,66 @@ class Inputs:
 
 
 def by_controller(k: RunKey) -> str:
+    """A run's name in a legend: the controller.
+
+    Parameters
+    ----------
+    k : RunKey
+        The run's key.
+
+    Returns
+    -------
+    str
+        The name.
+    """
     return k.controller
 
 
 def by_volt(k: RunKey) -> str:
+    """A run's name in a legend: the voltage, e.g. ``3 V``.
+
+    Parameters
+    ----------
+    k : RunKey
+        The run's key.
+
+    Returns
+    -------
+    str
+        The name.
+    """
     return f"{k.volt:g} V"
 
 
 def by_label(k: RunKey) -> str:
+    """A run's name in a legend: the run's label.
+
+    Parameters
+    ----------
+    k : RunKey
+        The run's key.
+
+    Returns
+    -------
+    str
+        The name.
+    """
     return k.label
 
 
 def by_perturbation(k: RunKey) -> str:
+    """A run's name in a legend: ``nominal``, or the b~ and T~ scales.
+
+    Parameters
+    ----------
+    k : RunKey
+        The run's key.
+
+    Returns
+    -------
+    str
+        The name.
+    """
     return "nominal" if k.nominal else f"{k.b_scale:g} $b_0$, {k.T_scale:g} $T_0$"
 
 
@@ -69,6 +136,18 @@ def _toc(inp: Inputs):
 
 
 def switching_curve(inp: Inputs):
+    """Fig. 4 from the inputs.
+
+    Parameters
+    ----------
+    inp : Inputs
+        The runs, optima, vehicle and readings.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     K0, T0 = inp.nomoto()
     toc = _toc(inp)
     m = toc.t >= toc.scenario.t_step
@@ -77,27 +156,87 @@ def switching_curve(inp: Inputs):
 
 
 def rtoc_regions(inp: Inputs):
+    """Fig. 7 from the inputs.
+
+    Parameters
+    ----------
+    inp : Inputs
+        The runs, optima, vehicle and readings.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     K0, T0 = inp.nomoto()
     scale = deg(1.0) if inp.readings.controller_units == "deg" else 1.0
     return D.fig07_rtoc_regions(K0 / T0, T0, inp.vehicle.delta_max, paper().table7.gamma, scale)
 
 
 def phase_loci(inp: Inputs):
+    """Fig. 8 from the inputs.
+
+    Parameters
+    ----------
+    inp : Inputs
+        The runs, optima, vehicle and readings.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     return D.fig08_phase_loci(inp.case("sptoc-3v", by_controller))
 
 
 def memberships(inp: Inputs):
+    """Figs. 9-10 from the inputs.
+
+    Parameters
+    ----------
+    inp : Inputs
+        The runs, optima, vehicle and readings.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     fz = paper().fuzzy
     return D.fig09_10_memberships(fz.psi_peaks, fz.r_peaks, inp.readings.outer_mf == "shoulder")
 
 
 def toc_nomoto(inp: Inputs):
+    """Fig. 11 from the inputs.
+
+    Parameters
+    ----------
+    inp : Inputs
+        The runs, optima, vehicle and readings.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     K0, T0 = inp.nomoto()
     optimum = None if inp.optima is None else inp.optima.nomoto.trajectory
     return D.fig11_toc(_toc(inp), optimum, K0, T0, inp.vehicle.delta_max)
 
 
 def mcadrc_perturbed(inp: Inputs):
+    """Fig. 12 from the inputs.
+
+    Parameters
+    ----------
+    inp : Inputs
+        The runs, optima, vehicle and readings.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+    """
     return D.fig12_mcadrc_perturbed(inp.case("mcadrc-perturbed", by_perturbation))
 
 
@@ -121,6 +260,18 @@ class HeadingRudder:
     rate: bool = False
 
     def draw(self, inp: Inputs):
+        """The figure of this case from the inputs.
+
+        Parameters
+        ----------
+        inp : Inputs
+            The runs, optima, vehicle and readings.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure.
+        """
         title = self.title.format(sc=SCENARIOS[self.case])
         runs = inp.case(self.case, self.legend)
         return D.fig_heading_rudder(runs, title, weights=self.weights, rate=self.rate)

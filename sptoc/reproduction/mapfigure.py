@@ -31,19 +31,57 @@ CAP = 2.0
 
 def scale(m) -> Normalize:
     """The colour scale shared by every controller's figure: ratio 1 to the map's largest, at
-    most :data:`CAP` (a few cells far out would flatten every other one)."""
+    most :data:`CAP` (a few cells far out would flatten every other one).
+
+    Parameters
+    ----------
+    m : sptoc.verify.gapmap.GapMap
+        The map.
+
+    Returns
+    -------
+    matplotlib.colors.Normalize
+        From 1 to min(:data:`CAP`, the largest ratio, at least 1.01).
+    """
     ratios = [c.ratio for c in m.cells if c.ratio is not None]
     return Normalize(1.0, min(CAP, max(ratios + [1.01])))
 
 
 def kind(reason: str) -> str:
     """The legend's text for a reason: its first clause, without a closing parenthesis (the
-    cell's own run length)."""
+    cell's own run length).
+
+    Parameters
+    ----------
+    reason : str
+        A cell's reason for having no number.
+
+    Returns
+    -------
+    str
+        The legend's label.
+    """
     return re.sub(r" \([^)]*\)$", "", reason.split(";")[0])
 
 
 def figure(m, controller: str, norm: Normalize) -> Figure:
-    """The heat map of ``controller`` on the map ``m`` (see the module docstring)."""
+    """The heat map of ``controller`` on the map ``m`` (see the module docstring).
+
+    Parameters
+    ----------
+    m : sptoc.verify.gapmap.GapMap
+        The map.
+    controller : str
+        One of its controllers.
+    norm : matplotlib.colors.Normalize
+        The shared colour scale (:func:`scale`).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Steps across, volts up, each cell's ratio written in it; cells without a number
+        hatched by their reason.
+    """
     steps, volts = list(m.steps_deg), list(m.volts)
     cells = {(c.step_deg, c.volt): c for c in m.cells if c.controller == controller}
     size = (max(5.0, 1.0 + 0.62 * len(steps)), max(3.0, 1.6 + 0.5 * len(volts)))
@@ -101,11 +139,38 @@ def figure(m, controller: str, norm: Normalize) -> Figure:
 
 
 def stem(controller: str) -> str:
+    """The heat map's file name without extension.
+
+    Parameters
+    ----------
+    controller : str
+        The controller.
+
+    Returns
+    -------
+    str
+        ``gapmap-<controller>``.
+    """
     return f"gapmap-{controller}"
 
 
 def write(m, out_dir: Path, controllers=None) -> list[Path]:
-    """Every controller's heat map (``gapmap-<controller>.png`` and ``.svg``) in ``out_dir``."""
+    """Every controller's heat map (``gapmap-<controller>.png`` and ``.svg``) in ``out_dir``.
+
+    Parameters
+    ----------
+    m : sptoc.verify.gapmap.GapMap
+        The map.
+    out_dir : Path
+        The folder.
+    controllers : sequence of str, optional
+        The controllers drawn (default: the map's).
+
+    Returns
+    -------
+    list of Path
+        The files written.
+    """
     norm = scale(m)
     paths = []
     with D.styled():
