@@ -70,13 +70,37 @@ class Scenario:
     description: str = ""
 
     def with_(self, **overrides) -> Scenario:
+        """This scenario with some fields replaced.
+
+        Parameters
+        ----------
+        **overrides
+            Field -> value (not checked: :meth:`check`).
+
+        Returns
+        -------
+        Scenario
+            A new scenario.
+
+        Raises
+        ------
+        InputError
+            A name that is not a field of :class:`Scenario`.
+        """
         unknown = sorted(set(overrides) - {f.name for f in fields(self)})
         if unknown:
             raise InputError(f"unknown scenario field {unknown[0]!r}")
         return replace(self, **overrides)
 
     def runs(self) -> list[Scenario]:
-        """The runs of this case: one per sweep entry (``{}`` = this scenario), or just itself."""
+        """The runs of this case: one per sweep entry (``{}`` = this scenario), or just itself.
+
+        Returns
+        -------
+        list of Scenario
+            Each sweep entry's overrides applied, without the sweep, labelled by them
+            (``nominal`` for ``{}``); ``[self]`` without a sweep.
+        """
         if not self.sweep:
             return [self]
         return [self.with_(sweep=(), label=_label(o), **o) for o in self.sweep]
@@ -85,7 +109,19 @@ class Scenario:
         """Raise InputError on values no run can have: every number outside its range of
         :mod:`sptoc.limits`, a run longer than the bound on samples (the plant-dependent checks
         are in :func:`sptoc.runsetup.build`: the propeller's range and Ts against the plant's
-        T)."""
+        T).
+
+        Returns
+        -------
+        Scenario
+            ``self``, unchanged.
+
+        Raises
+        ------
+        InputError
+            The first value out of range (the message names the field, the range and its
+            reason).
+        """
         lookup(PLANTS, "plant", self.plant)
         controller_entry(self.controller)
         for name, key in limits.SCENARIO_FIELDS.items():
@@ -114,7 +150,13 @@ class Scenario:
         return self
 
     def to_dict(self) -> dict:
-        """The run's inputs, JSON-ready (readings as a dict, no sweep)."""
+        """The run's inputs, JSON-ready (readings as a dict, no sweep).
+
+        Returns
+        -------
+        dict
+            Every field but ``sweep``; ``readings`` as a dict of its fields.
+        """
         d = {k: v for k, v in asdict(self).items() if k not in ("sweep", "readings")}
         d["readings"] = asdict(self.readings)
         return d
@@ -223,7 +265,26 @@ _TABLE8_BASE = {SCENARIOS[n].volt: SCENARIOS[n] for n in ("sptoc-1v", "sptoc-3v"
 
 
 def table8_scenario(controller: str, volt: float) -> Scenario:
-    """The Table 8 run: Fig. 14 (3 V, b~ = b0) or Figs. 16-17 (1 V, 5 V, self-tuning)."""
+    """The Table 8 run: Fig. 14 (3 V, b~ = b0) or Figs. 16-17 (1 V, 5 V, self-tuning).
+
+    Parameters
+    ----------
+    controller : str
+        A registered controller name (``sptoc.registry``).
+    volt : float
+        One of Table 8's voltages (1, 3, 5 V).
+
+    Returns
+    -------
+    Scenario
+        The volt's scenario (``sptoc-1v``, ``sptoc-3v``, ``sptoc-5v``) with ``controller``, no
+        sweep, named ``table8-<controller>-<volt>v``.
+
+    Raises
+    ------
+    InputError
+        A voltage Table 8 does not have.
+    """
     base = _TABLE8_BASE.get(float(volt))
     if base is None:
         have = ", ".join(f"{v:g}" for v in sorted(_TABLE8_BASE))
@@ -237,6 +298,23 @@ def table8_scenario(controller: str, volt: float) -> Scenario:
 
 
 def get_scenario(name: str) -> Scenario:
+    """A named scenario of Section IV.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SCENARIOS` (``sptoc simulate --list`` names them).
+
+    Returns
+    -------
+    Scenario
+        The scenario, with its sweep.
+
+    Raises
+    ------
+    InputError
+        An unknown name (the message lists the known ones).
+    """
     try:
         return SCENARIOS[name]
     except KeyError:
