@@ -49,7 +49,7 @@ from string import Template
 
 import numpy as np
 
-from sptoc import fastpath, limits
+from sptoc import ccompiler, fastpath, limits, tracing
 from sptoc import ops as O
 from sptoc.export import export_c
 from sptoc.export.c import prefix_of
@@ -163,7 +163,7 @@ def step_times(su, repeats: int) -> dict:
         "c_step_us": None,
         "c_step_samples": n * C_PASSES,
     }
-    if fastpath.compiler() is None:
+    if ccompiler.compiler() is None:
         return out
     ex = export_c(ctrl, su.vehicle)
     pre = prefix_of(ctrl.name)
@@ -211,7 +211,7 @@ def bench(
     reference_rate = _best_rate(lambda: run_reference(su_ref), n_ref, repeats)
 
     start = time.perf_counter()
-    tr = fastpath.trace(su_fast)
+    tr = tracing.trace(su_fast)
     trace_s = time.perf_counter() - start
     built = fastpath.compiled(tr, jit, fresh=True)
     fast_rate = _best_rate(lambda: fastpath.run_fast(su_fast, jit=jit), n_fast, repeats)
@@ -247,7 +247,7 @@ def bench(
             "nproc": os.cpu_count(),
             "arch": platform.machine(),
             "python": platform.python_version(),
-            "compiler": fastpath.compiler(),
+            "compiler": ccompiler.compiler(),
         },
     }
     if built.jit:

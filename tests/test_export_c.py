@@ -16,13 +16,13 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from sptoc.ccompiler import CFLAGS, compiler
 from sptoc.cli import main
 from sptoc.controllers import SPTOC
 from sptoc.export import design_controller, export_c
 from sptoc.export.c import field_name, prefix_of
-from sptoc.export.native import CFLAGS, NativeStep, build
+from sptoc.export.native import NativeStep, build
 from sptoc.export.step import _ranges, cited_equations, trace_step
-from sptoc.fastpath import compiler
 from sptoc.scenarios import SCENARIOS
 from sptoc.simulation import build as build_setup
 from sptoc.simulation import run_reference

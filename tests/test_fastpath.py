@@ -1,4 +1,5 @@
-"""The compiled path (sptoc.fastpath) against the reference loop, and ``sptoc bench``.
+"""The compiled path (sptoc.fastpath; its trace, C source and cache: sptoc.tracing,
+sptoc.jitsource, sptoc.jitcache) against the reference loop, and ``sptoc bench``.
 
 Both paths run the same per-sample functions (sptoc.sampling) in IEEE double precision; they
 differ only in the order CasADi evaluates a few operations and in its exact algebraic
@@ -17,7 +18,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from sptoc import fastpath
+from sptoc import ccompiler, fastpath, jitcache, jitsource, tracing
 from sptoc.cli import main
 from sptoc.errors import InputError
 from sptoc.scenarios import SCENARIOS
@@ -113,7 +114,7 @@ def test_one_build_serves_a_sweep():
     # controller is another program.
     base = short("sptoc-3v", after=1.0)
     keys = {
-        fastpath.trace(build(base.with_(**o))).key
+        tracing.trace(build(base.with_(**o))).key
         for o in (
             {},
             {"volt": 5.0},
@@ -124,7 +125,7 @@ def test_one_build_serves_a_sweep():
     }
     assert len(keys) == 1
     other = {
-        fastpath.trace(build(base.with_(**o))).key
+        tracing.trace(build(base.with_(**o))).key
         for o in ({"controller": "mc-adrc"}, {"readings": base.readings.with_(fuzzy_and="product")})
     }
     assert len(other) == 2 and not other & keys
@@ -148,31 +149,31 @@ def test_bad_input_is_an_input_error_on_the_fast_path():
 def test_jit_falls_back_to_the_vm_without_a_compiler(monkeypatch):
     monkeypatch.setattr(fastpath, "_CACHE", {})
     monkeypatch.setattr(fastpath, "_WARNED", set())
-    monkeypatch.setattr(fastpath, "compiler", lambda: None)
-    tr = fastpath.trace(build(short("mcadrc-3v", after=1.0)))
+    monkeypatch.setattr(ccompiler, "compiler", lambda: None)
+    tr = tracing.trace(build(short("mcadrc-3v", after=1.0)))
     with pytest.warns(RuntimeWarning, match="CasADi VM"):
         built = fastpath.compiled(tr, jit=True)
     assert built.jit is False
     # another program in the same process: the VM again, without a second warning
-    other = fastpath.trace(build(short("sptoc-3v", after=1.0)))
+    other = tracing.trace(build(short("sptoc-3v", after=1.0)))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         assert fastpath.compiled(other, jit=True).jit is False
 
 
-@pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
+@pytest.mark.skipif(ccompiler.compiler() is None, reason="no C compiler on PATH")
 def test_jit_agrees_with_the_reference():
     sc = short("sptoc-3v")
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # a failed compilation would warn and run the VM
         fast, ref = both(sc, jit=True)
-    assert fastpath.compiled(fastpath.trace(build(sc)), jit=True).jit is True
+    assert fastpath.compiled(tracing.trace(build(sc)), jit=True).jit is True
     assert_agree(fast, ref)
 
 
-@pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
+@pytest.mark.skipif(ccompiler.compiler() is None, reason="no C compiler on PATH")
 def test_the_inlined_min_and_max_are_the_c_librarys_bit_for_bit(tmp_path):
-    """The JIT's casadi_fmin/fmax (:data:`fastpath.EXACT_MINMAX`) against the C library's
+    """The JIT's casadi_fmin/fmax (:data:`jitsource.EXACT_MINMAX`) against the C library's
     fmin/fmax called through ctypes (the functions CasADi's helpers call, and its VM): equal
     bits on every pair of signed zeros, infinities, NaN and ordinary numbers."""
     import ctypes
@@ -188,9 +189,9 @@ def test_the_inlined_min_and_max_are_the_c_librarys_bit_for_bit(tmp_path):
     fn = ca.Function("minmax", [x, y], [ca.fmin(x, y), ca.fmax(x, y)])
     cg = ca.CodeGenerator("m.c", {"with_header": False})
     cg.add(fn)
-    source = fastpath.inline_minmax(cg.dump())
-    assert all(body in source for body in fastpath.EXACT_MINMAX.values())
-    jit = ca.external(fn.name(), str(fastpath._library(source, tmp_path, disk=False)))
+    source = jitsource.inline_minmax(cg.dump())
+    assert all(body in source for body in jitsource.EXACT_MINMAX.values())
+    jit = ca.external(fn.name(), str(jitcache.library(source, tmp_path, disk=False)))
     values = [0.0, -0.0, 1.5, -2.0, math.inf, -math.inf, math.nan, 5e-324]
     for a in values:
         for b in values:
@@ -199,7 +200,31 @@ def test_the_inlined_min_and_max_are_the_c_librarys_bit_for_bit(tmp_path):
             assert [v.hex() for v in got] == [v.hex() for v in want], (a, b)
 
 
-@pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
+@pytest.mark.skipif(ccompiler.compiler() is None, reason="no C compiler on PATH")
+def test_the_jit_calls_the_c_librarys_math_as_the_vm_does(tmp_path):
+    """The JIT's calls of the C library's math (compiled with :data:`ccompiler.CFLAGS`, loaded
+    into this process) against CasADi's VM, which calls the same functions: equal bits on
+    signed zeros, infinities, NaN, negative and huge arguments. The logarithm of a negative
+    number tells the C library's symbol versions apart (GLIBC_2.29's log gives -NaN, the
+    VM's +NaN): the library must bind the ones the VM binds."""
+    import casadi as ca
+
+    x, y = ca.SX.sym("x"), ca.SX.sym("y")
+    outs = [ca.log(x), ca.exp(x), ca.power(x, y), ca.sqrt(x), ca.atan2(x, y), ca.sin(x)]
+    fn = ca.Function("libm", [x, y], outs)
+    lib = jitcache.library(jitsource.generated_c(fn), tmp_path, disk=False)
+    jit = ca.external(fn.name(), str(lib))
+    values = [0.0, -0.0, 1.5, -2.0, 1e308, -1e308, math.inf, -math.inf, math.nan, 5e-324]
+
+    def bits(outputs):  # the IEEE bits, the sign of a NaN included (float.hex drops it)
+        return np.array([float(v) for v in outputs]).view(np.uint64).tolist()
+
+    for a in values:
+        for b in values:
+            assert bits(jit(a, b)) == bits(fn(a, b)), (a, b)
+
+
+@pytest.mark.skipif(ccompiler.compiler() is None, reason="no C compiler on PATH")
 def test_the_jit_runs_the_vms_bits_with_servo_and_sensors():
     """The compiled C and the CasADi VM run the same program: bit-equal logs, on a run whose
     noise flips the controller's and the servo's branches and min/max every few samples."""
@@ -212,7 +237,7 @@ def test_the_jit_runs_the_vms_bits_with_servo_and_sensors():
         delay_samples=3,
     )
     su = build(sc)
-    tr = fastpath.trace(su)
+    tr = tracing.trace(su)
     jit, vm = fastpath.compiled(tr, jit=True), fastpath.compiled(tr, jit=False)
     assert jit.jit
     assert (
@@ -221,9 +246,9 @@ def test_the_jit_runs_the_vms_bits_with_servo_and_sensors():
     )
 
 
-@pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
+@pytest.mark.skipif(ccompiler.compiler() is None, reason="no C compiler on PATH")
 def test_the_compiled_loop_runs_the_vms_bits_in_chunks_and_through_nan():
-    """The JIT's C loop (:data:`fastpath.LOOP`) called once and CHUNK samples at a time (with a
+    """The JIT's C loop (:data:`jitsource.LOOP`) called once and CHUNK samples at a time (with a
     progress callback) gives the VM's bits; so it does when NaN or infinity enters the run: a
     NaN initial heading (the run diverged from its start), noise that turns NaN or infinite
     at sample 1500 (the observer's estimates NaN from the sample that measures it, 1500 + the
@@ -234,9 +259,9 @@ def test_the_compiled_loop_runs_the_vms_bits_in_chunks_and_through_nan():
         rudder_rate_max_deg_s=30.0, heading_noise_deg=0.1, quantisation_deg=0.01, delay_samples=2
     )
     su = build(sc)
-    tr = fastpath.trace(su)
+    tr = tracing.trace(su)
     jit, vm = fastpath.compiled(tr, jit=True), fastpath.compiled(tr, jit=False)
-    assert jit.jit and isinstance(jit.roll, fastpath.Loop)
+    assert jit.jit and isinstance(jit.roll, jitsource.Loop)
     heading = su.plant.HEADING
     late = np.arange(tr.noise.shape[0])[:, None] >= 1500
     runs = [
@@ -271,9 +296,9 @@ def test_the_compiled_loop_runs_the_vms_bits_in_chunks_and_through_nan():
         assert np.isfinite(log[:, : len(ROWS)]).all()
 
 
-@pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
+@pytest.mark.skipif(ccompiler.compiler() is None, reason="no C compiler on PATH")
 def test_the_loop_calls_the_sample_without_its_null_tests(tmp_path):
-    """:func:`fastpath.without_null_tests` drops every ``arg[i] ?`` and ``res[i]!=0`` test of
+    """:func:`jitsource.without_null_tests` drops every ``arg[i] ?`` and ``res[i]!=0`` test of
     CasADi's generated sample, and the loop built on it rolls out a sample whose log is known
     in closed form: z_k+1 = z_k q0 + w_k (z0 = 1, q0 = 2, w_k = k), logged as (z_k, w_k - z_k)."""
     import casadi as ca
@@ -282,23 +307,23 @@ def test_the_loop_calls_the_sample_without_its_null_tests(tmp_path):
     fn = ca.Function("tiny", [z, q, w], [z * q + w, ca.vertcat(z, w - z)])
     cg = ca.CodeGenerator("tiny.c", {"with_header": False})
     cg.add(fn)
-    source, dropped = fastpath.without_null_tests(cg.dump())
+    source, dropped = jitsource.without_null_tests(cg.dump())
     assert dropped == 3 + 3  # three inputs read, three outputs written
     assert "]? arg[" not in source and "!=0) res[" not in source
-    loop = fastpath.Loop.load(fastpath._library(fastpath.loop_source(fn), tmp_path, False), fn)
+    loop = jitsource.Loop.load(jitcache.library(jitsource.loop_source(fn), tmp_path, False), fn)
     n = 20
     zs = [1.0]
     for k in range(n - 1):
         zs.append(zs[-1] * 2.0 + k)
     noise = np.arange(n, dtype=float).reshape(n, 1)
-    tr = fastpath.Traced(fn, np.array([2.0]), np.array([1.0]), "tiny", noise)
+    tr = tracing.Traced(fn, np.array([2.0]), np.array([1.0]), "tiny", noise)
     compiled = fastpath.Compiled(ca.Function("h", [q], [q]), fn, loop, True, 0.0)
     log = fastpath.rollout(tr, compiled, n)
     assert log.shape == (n, 2)
     assert log[:, 0].tolist() == zs and log[:, 1].tolist() == [k - zk for k, zk in enumerate(zs)]
 
 
-@pytest.mark.skipif(fastpath.compiler() is None, reason="no C compiler on PATH")
+@pytest.mark.skipif(ccompiler.compiler() is None, reason="no C compiler on PATH")
 def test_a_new_process_loads_the_compiled_program_from_the_disk_cache(tmp_path, monkeypatch):
     """The first build compiles and keeps the library; a process without it in memory (the
     process cache emptied) loads it without running the compiler, and runs the same bits;
@@ -308,7 +333,7 @@ def test_a_new_process_loads_the_compiled_program_from_the_disk_cache(tmp_path, 
     monkeypatch.setenv("SPTOC_CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(fastpath, "_CACHE", {})
     su = build(short("sptoc-3v"))
-    tr = fastpath.trace(su)
+    tr = tracing.trace(su)
     first = fastpath.rollout(tr, fastpath.compiled(tr), su.n + 1)
     (kept,) = tmp_path.glob("sptoc_roll_*.so")
     calls = []
@@ -389,20 +414,20 @@ def test_bench_rejects_bad_counts(capsys):
 def test_structure_lists_the_traced_parameters(over):
     # the cheap walk finds the very numbers the trace lifts, in its order
     su = build(short("sptoc-3v", after=1.0).with_(**over))
-    assert fastpath.structure(su)[1] == list(fastpath.trace(su).p)
+    assert tracing.structure(su)[1] == list(tracing.trace(su).p)
 
 
 def test_a_cached_trace_runs_other_numbers_as_a_fresh_trace(monkeypatch):
     # a sweep traces once per structure: the second run reuses the first run's sample with
     # its own parameters, and gets exactly what its own trace gives
-    monkeypatch.setattr(fastpath, "_TRACES", {})
+    monkeypatch.setattr(tracing, "_TRACES", {})
     base = short("sptoc-3v", after=1.0)
     first, second = build(base), build(base.with_(volt=5.0, step_deg=-70.0, b_scale=0.8))
     fastpath.run_fast(first)
-    assert fastpath.structure(first)[0] == fastpath.structure(second)[0]
-    assert len(fastpath._TRACES) == 1
-    fresh = fastpath.trace(second)
+    assert tracing.structure(first)[0] == tracing.structure(second)[0]
+    assert len(tracing._TRACES) == 1
+    fresh = tracing.trace(second)
     log = fastpath.rollout(fresh, fastpath.compiled(fresh), second.n + 1)
     assert np.array_equal(fastpath.run_fast(second).psi, log[:, 0])
     other = build(base.with_(readings=base.readings.with_(fuzzy_and="product")))
-    assert fastpath.structure(other)[0] != fastpath.structure(first)[0]
+    assert tracing.structure(other)[0] != tracing.structure(first)[0]

@@ -10,35 +10,46 @@ controller. Its state crosses as the same tuple the Python controller carries.
 from __future__ import annotations
 
 import ctypes
-import subprocess
 from pathlib import Path
 
+from sptoc.ccompiler import compile_shared
 from sptoc.export.c import field_name, prefix_of
 from sptoc.export.step import INPUTS, TracedStep
-from sptoc.fastpath import compiler
-
-#: The strict C99 flags the export is checked against (warning-free), and the optimisation.
-STRICT = ("-std=c99", "-Wall", "-Wextra", "-pedantic")
-CFLAGS = (*STRICT, "-O2", "-fPIC", "-shared")
 
 
 def build(files: dict[str, str], workdir: Path, name: str = "step") -> tuple[Path, str]:
-    """Write ``files`` (name -> text) into ``workdir`` and compile their C sources into the shared
-    library ``workdir/<name>.so`` with :data:`CFLAGS`: (library, the compiler's diagnostics,
-    empty when warning-free). RuntimeError without a compiler or when compiling fails."""
-    cc = compiler()
-    if cc is None:
-        raise RuntimeError("no C compiler (cc or gcc) on PATH")
+    """Write files and compile their C sources into one shared library.
+
+    The flags are the suite's one set, :data:`sptoc.ccompiler.CFLAGS` (strict C99, warnings
+    on, -O2).
+
+    Parameters
+    ----------
+    files : dict of str to str
+        File name -> text (the exported header and source, any extra C source such as
+        ``sptoc bench``'s timing loop); written into ``workdir``.
+    workdir : Path
+        An existing folder.
+    name : str
+        The library's stem: ``workdir/<name>.so``.
+
+    Returns
+    -------
+    library : Path
+        The compiled library.
+    diagnostics : str
+        The compiler's warnings, empty when warning-free.
+
+    Raises
+    ------
+    RuntimeError
+        Without a C compiler on PATH, or when compiling fails.
+    """
     for fname, text in files.items():
         (workdir / fname).write_text(text, encoding="utf-8")
-    sources = [str(workdir / f) for f in files if f.endswith(".c")]
     lib = workdir / f"{name}.so"
-    proc = subprocess.run(
-        [cc, *CFLAGS, *sources, "-o", str(lib), "-lm"], capture_output=True, text=True
-    )
-    if proc.returncode != 0:
-        raise RuntimeError(f"{cc} failed: {proc.stderr.strip()[:2000]}")
-    return lib, proc.stderr
+    diagnostics = compile_shared([workdir / f for f in files if f.endswith(".c")], lib)
+    return lib, diagnostics
 
 
 class NativeStep:
