@@ -2,7 +2,7 @@
 
 The closed loop is a scenario's first run (default ``sptoc-3v``: SPTOC on WL-3 at 3 V). The
 reference path runs a shorter run (default 20 000 samples) and the compiled path the full one
-(default 250 000 samples, the 250 s run at Ts = 1 ms of the issue); a run shorter than the
+(default 250 000 samples, a 250 s run at Ts = 1 ms); a run shorter than the
 scenario's step time has its step moved to the middle of the run, so that both runs contain a
 step response. The per-sample work of both paths does not depend on the state (neither branches
 in Python on a signal value), so the two rates compare the same work.
@@ -17,11 +17,12 @@ short run.
 The controller's step alone, per sample, in Python and as exported C (:mod:`sptoc.export`),
 side by side: the inputs the controller received in the short reference run are recorded, then
 replayed, from its initial state, through the Python step (a Python loop) and through the C step
-(a C loop calling ``<prefix>_step``, compiled with -O2 beside the exported files, called once
-through ctypes per pass). Each time is the best of ``repeats``; the C loop replays the inputs
-:data:`C_PASSES` times per call, re-initialising the state at each pass, and its last pass's
-rudder commands are compared with Python's (``c_step_max_rudder_diff_rad``). Without a C
-compiler the C step is not measured (``c_step_us`` null).
+(a C loop calling ``<prefix>_step``, compiled beside the exported files with the suite's one
+flag set, :data:`sptoc.ccompiler.CFLAGS`, called once through ctypes per pass). Each time is
+the best of ``repeats``; the C loop replays the inputs :data:`C_PASSES` times per call,
+re-initialising the state at each pass, and its last pass's rudder commands are compared with
+Python's (``c_step_max_rudder_diff_rad``). Without a C compiler the C step is not measured
+(``c_step_us`` null).
 
 The real rudder and sensors (:data:`REAL_RUDDER`: a rate-limited, lagging servo as a plant
 state, heading and yaw-rate noise, the heading quantised, a measurement delay) on the same run of
@@ -30,9 +31,7 @@ and its ratio to ``fast_steps_per_s`` (the target: at least :data:`REAL_RUDDER_T
 first run, outside the timing, builds its program and draws its noise, which the timed runs
 find kept (:func:`sptoc.sensors.unit_noise`, as a sweep's runs with one seed do). Each part of
 it on its own (:data:`REAL_RUDDER_PARTS`) is timed the same way, ``real_rudder_parts``: where
-the cost is. Measured: the heading noise is most of it, and not as simulation work: the noisy
-heading keeps the observer's error above its fal threshold, so the controller calls pow every
-sample where the ideal run takes the linear branch.
+the cost is (measured: docs/performance.md, "The compiled closed loop").
 """
 
 from __future__ import annotations
@@ -144,7 +143,22 @@ def _best_rate(fn, samples: int, repeats: int) -> float:
 
 
 def step_times(su, repeats: int) -> dict:
-    """The controller's step per sample in Python and in exported C, on the same inputs."""
+    """The controller's step per sample in Python and in exported C, on the same inputs.
+
+    Parameters
+    ----------
+    su : Setup
+        The run whose controller is timed; its reference run records the step's inputs.
+    repeats : int
+        Timed replays per path; the best is reported.
+
+    Returns
+    -------
+    dict
+        ``python_step_us``, ``c_step_us`` (None without a C compiler), ``c_step_samples`` and,
+        with a compiler, ``c_step_ratio`` and ``c_step_max_rudder_diff_rad`` (the largest
+        |C - Python| rudder command of the last pass).
+    """
     rec = _Recorder(su.controller)
     run_reference(replace(su, controller=rec))
     inputs = np.ascontiguousarray(rec.inputs, dtype=float)
@@ -200,7 +214,32 @@ def bench(
     repeats: int = 3,
     jit: bool = True,
 ) -> dict:
-    """Measure both paths; the keys are those of ``sptoc bench --json`` (see the module doc)."""
+    """Measure both paths, and the controller's step alone.
+
+    Parameters
+    ----------
+    scenario : str
+        The named scenario whose first run is timed.
+    steps : int
+        Samples of the compiled path's run.
+    reference_steps : int
+        Samples of the reference path's run.
+    repeats : int
+        Runs per path; the best is reported.
+    jit : bool
+        Time the compiled C (True) or the CasADi VM.
+
+    Returns
+    -------
+    dict
+        The keys of ``sptoc bench --json`` (see the module doc).
+
+    Raises
+    ------
+    InputError
+        When ``steps``, ``reference_steps`` or ``repeats`` is outside its range
+        (:mod:`sptoc.limits`) or the scenario is unknown.
+    """
     limits.check("bench_samples", steps, "steps")
     limits.check("bench_samples", reference_steps, "reference_steps")
     limits.check("repeats", repeats, "repeats")
@@ -270,7 +309,18 @@ def bench(
 
 
 def table(res: dict) -> str:
-    """The measurement as a small human-readable table."""
+    """The measurement as a small human-readable table.
+
+    Parameters
+    ----------
+    res : dict
+        The result of :func:`bench`.
+
+    Returns
+    -------
+    str
+        The table's lines (no trailing newline).
+    """
     rows = [
         ("reference (Python floats)", f"{res['reference_steps']:,}", res["reference_steps_per_s"]),
         (
@@ -340,9 +390,23 @@ SWEEP_TARGET = {
 
 
 def python_rk4_loop(samples: int, ts: float = 0.001) -> float:
-    """Seconds for ``samples`` RK4 steps of the WL-3 model (3) in plain Python on floats: the
-    generated law :func:`sptoc.laws.wl3_model.wl3_rhs` bound to WL-3's coefficients (no
-    re-typed equation), a held rudder of 5 deg, the straight-line thrust at u0."""
+    """Time RK4 steps of the WL-3 model (3) in plain Python on floats.
+
+    The generated law :func:`sptoc.laws.wl3_model.wl3_rhs` bound to WL-3's coefficients (no
+    re-typed equation), a held rudder of 5 deg, the straight-line thrust at u0.
+
+    Parameters
+    ----------
+    samples : int
+        RK4 steps.
+    ts : float
+        Step size (s).
+
+    Returns
+    -------
+    float
+        Wall seconds of the loop.
+    """
     from sptoc import ops as O
     from sptoc.binding import bind
     from sptoc.laws import wl3_model
@@ -372,8 +436,23 @@ def python_rk4_loop(samples: int, ts: float = 0.001) -> float:
 
 
 def cli_run_s(duration: float = 250.0) -> float:
-    """Wall seconds of ``sptoc simulate --scenario sptoc-3v --duration D`` as a user starts it
-    (a new process: imports, build, run, JSON)."""
+    """Time ``sptoc simulate --scenario sptoc-3v --duration D`` as a user starts it.
+
+    Parameters
+    ----------
+    duration : float
+        The run's duration D (s).
+
+    Returns
+    -------
+    float
+        Wall seconds of the new process: imports, build, run, JSON.
+
+    Raises
+    ------
+    subprocess.CalledProcessError
+        When the command fails.
+    """
     import subprocess
     import sys
     import tempfile
@@ -405,7 +484,23 @@ def bench_sweep(runs: int = 400, jobs: int | None = None, duration: float = 30.0
     The rate per core is the closed-loop steps over the wall time over ``jobs``, and over the
     CPU seconds the sweep used (this process and its workers: what it would be on idle cores
     when the machine is shared). The peak resident memory of this process and of its largest
-    worker is :func:`sptoc.executor.peak_rss_mb` after the pool has closed."""
+    worker is :func:`sptoc.executor.peak_rss_mb` after the pool has closed.
+
+    Parameters
+    ----------
+    runs : int
+        Runs of the sweep (steps drawn uniformly from 5 to 90 deg, sptoc-3v otherwise).
+    jobs : int, optional
+        Worker processes (default: every core).
+    duration : float
+        Each run's duration (s).
+
+    Returns
+    -------
+    dict
+        The keys of ``sptoc bench --sweep --json``: runs, jobs, the rates, peak_rss_mb, the CLI
+        and RK4 loop times, the loads, target and target_met.
+    """
     from sptoc.executor import open_executor, peak_rss_mb
     from sptoc.sweep import SweepSpec, Uniform, run_sweep
 
@@ -454,6 +549,18 @@ def bench_sweep(runs: int = 400, jobs: int | None = None, duration: float = 30.0
 
 
 def sweep_table(res: dict) -> str:
+    """The sweep bench as a small human-readable table.
+
+    Parameters
+    ----------
+    res : dict
+        The result of :func:`bench_sweep`.
+
+    Returns
+    -------
+    str
+        The table's lines (no trailing newline).
+    """
     t, rss = res["target"], res["peak_rss_mb"]
     return "\n".join(
         [
@@ -484,9 +591,34 @@ def controller_costs(
     repeats: int = 3,
     jit: bool = True,
 ) -> dict:
-    """The compiled closed loop of ``scenario`` with each controller of ``names`` in turn (same
-    plant, same run), best of ``repeats``: steps/s, ns per step and the cost per step over
-    SPTOC's (measured in the same process; SPTOC is added when not named)."""
+    """The compiled closed loop of a scenario with each named controller in turn.
+
+    Same plant, same run, measured in the same process; SPTOC is added when not named.
+
+    Parameters
+    ----------
+    names : tuple of str
+        Registered controller names.
+    scenario : str
+        The named scenario whose first run is timed.
+    steps : int
+        Samples of each run.
+    repeats : int
+        Runs per controller; the best is reported.
+    jit : bool
+        Time the compiled C (True) or the CasADi VM.
+
+    Returns
+    -------
+    dict
+        scenario, steps, jit, cost_target and rows: name -> fast_steps_per_s, ns_per_step,
+        cost_vs_sptoc (its cost per step over SPTOC's), within_target.
+
+    Raises
+    ------
+    InputError
+        For an unknown controller, or ``steps`` or ``repeats`` outside its range.
+    """
     from sptoc.registry import CONTROLLERS, lookup
 
     for name in names:
@@ -519,6 +651,18 @@ def controller_costs(
 
 
 def costs_table(res: dict) -> str:
+    """The controllers' costs as a small human-readable table.
+
+    Parameters
+    ----------
+    res : dict
+        The result of :func:`controller_costs`.
+
+    Returns
+    -------
+    str
+        The table's lines (no trailing newline).
+    """
     lines = [
         f"sptoc bench --controllers: {res['scenario']}, compiled "
         f"({'JIT, C' if res['jit'] else 'CasADi VM'}), {res['steps']:,} samples",

@@ -4,7 +4,7 @@ Why CasADi's code generator and not SymPy's C printer: the laws are written once
 reach the runtime as generated, ops-generic Python (:mod:`sptoc.laws`); a controller's step
 composes them (the observer, the soft switch, the units, the wrap of the heading error) in
 ops-generic Python too, and that composition exists nowhere in SymPy. Tracing the runtime step
-on CasADi SX, as the compiled closed loop already does (:mod:`sptoc.fastpath`, with the same
+on CasADi SX, as the compiled closed loop already does (:mod:`sptoc.tracing`, with the same
 lifting of the numbers, :mod:`sptoc.lifting`), keeps the laws and their composition the single
 source, and prints C with the one C printer the project uses, CasADi's ``CodeGenerator``. SymPy's
 printer would need the composition re-typed in SymPy (a second source) and would be a second C
@@ -12,7 +12,8 @@ printer.
 
 - :mod:`sptoc.export.step`: the traced init and step (:func:`trace_step`);
 - :mod:`sptoc.export.c`: the header and source text;
-- :mod:`sptoc.export.native`: compile with the system C compiler, call through ctypes.
+- :mod:`sptoc.export.native`: compile (:mod:`sptoc.ccompiler`, the flags of the compiled
+  closed loop), call through ctypes.
 
 :func:`design_controller` builds a controller for a vehicle as a simulation would (its Nomoto
 K0, T0 (38) at the vehicle's u0, its rudder limit, Ts); :func:`export_c` gives its files' texts.
@@ -36,7 +37,31 @@ LANGUAGES = ("c",)
 def design_controller(
     name: str, vehicle: str, ts: float = 1e-3, self_tuning: bool = False
 ) -> tuple[Controller, Vehicle]:
-    """The controller ``name`` designed for ``vehicle`` (bundled name or file) at its u0."""
+    """A controller designed for a vehicle at its cruising speed, as a simulation designs it.
+
+    Parameters
+    ----------
+    name : str
+        A registered controller name.
+    vehicle : str
+        A bundled vehicle name or the path of a vehicle TOML file.
+    ts : float
+        The sample time (s).
+    self_tuning : bool
+        Schedule b~, T~, kp, kd (29) and r_max (36) on the measured surge speed.
+
+    Returns
+    -------
+    controller : Controller
+        Designed with the vehicle's Nomoto K0, T0 (38) at its u0, its rudder limit and ``ts``.
+    vehicle : Vehicle
+        The loaded vehicle.
+
+    Raises
+    ------
+    InputError
+        For an unknown controller or vehicle, or a sample time out of range.
+    """
     veh = load_vehicle(vehicle)
     sc = Scenario(
         name=f"export-{name}",
@@ -52,7 +77,20 @@ def design_controller(
 
 
 def about(controller: Controller, vehicle: Vehicle) -> list[str]:
-    """The head comment's lines: what the step was designed for."""
+    """The lines of the exported files' head comment: what the step was designed for.
+
+    Parameters
+    ----------
+    controller : Controller
+        The designed controller (its ``design``).
+    vehicle : Vehicle
+        The vehicle it was designed for.
+
+    Returns
+    -------
+    list of str
+        The vehicle, u0, K0, T0 (38), delta_max, Ts, self-tuning and the controller's units.
+    """
     d = controller.design
     where = f" ({vehicle.path})" if vehicle.path else ""
     return [
@@ -73,7 +111,21 @@ class CExport:
 
 
 def export_c(controller: Controller, vehicle: Vehicle) -> CExport:
-    """``<prefix>.h`` and ``<prefix>.c`` of the controller's step (texts; the caller writes)."""
+    """The C export of a controller's step.
+
+    Parameters
+    ----------
+    controller : Controller
+        The designed controller (:func:`design_controller`).
+    vehicle : Vehicle
+        The vehicle it was designed for (named in the head comment).
+
+    Returns
+    -------
+    CExport
+        The traced step and the texts of ``<prefix>.h`` and ``<prefix>.c`` (the caller writes
+        them).
+    """
     tr = trace_step(controller)
     return CExport(tr, c_sources(tr, about(controller, vehicle)))
 

@@ -188,9 +188,24 @@ def field_name(path: str) -> str:
 
 
 def c_sources(tr: TracedStep, about: list[str]) -> dict[str, str]:
-    """``{"<prefix>.h": text, "<prefix>.c": text}`` of the traced step.
+    """The header and source text of a traced step.
 
-    ``about``: lines for the files' head comment (what was designed, for which vehicle).
+    Parameters
+    ----------
+    tr : TracedStep
+        The traced init and step (:func:`sptoc.export.step.trace_step`).
+    about : list of str
+        Lines for the files' head comment (what was designed, for which vehicle).
+
+    Returns
+    -------
+    dict of str to str
+        ``{"<prefix>.h": text, "<prefix>.c": text}``.
+
+    Raises
+    ------
+    ValueError
+        When the parameters' C fields are empty or not unique (a bug of the naming).
     """
     import casadi as ca
 

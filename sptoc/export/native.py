@@ -53,7 +53,19 @@ def build(files: dict[str, str], workdir: Path, name: str = "step") -> tuple[Pat
 
 
 class NativeStep:
-    """The compiled step of :class:`TracedStep` ``tr`` behind the controller interface."""
+    """The compiled step of a :class:`~sptoc.export.step.TracedStep` behind the controller
+    interface.
+
+    Parameters
+    ----------
+    lib_path : Path
+        The library :func:`build` compiled from the export of ``tr``.
+    tr : TracedStep
+        The traced step (its state, signal and parameter names lay out the structs).
+
+    ``params`` holds the parameter struct, set to the designed values; a field changed there is
+    read by the next step.
+    """
 
     def __init__(self, lib_path: Path, tr: TracedStep):
         pre = prefix_of(tr.controller.name)
@@ -82,6 +94,7 @@ class NativeStep:
         self._signals = (d * max(1, len(self.signal_names)))()
 
     def initial_state(self, psi0: float) -> tuple[float, ...]:
+        """The state at heading ``psi0`` (rad), as ``Controller.initial_state``."""
         s = self.State()
         self._init(ctypes.byref(s), ctypes.byref(self.params), psi0)
         return tuple(getattr(s, n) for n in self.state_names)

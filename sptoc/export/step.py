@@ -55,7 +55,24 @@ class TracedStep:
 
 
 def trace_step(controller: Controller) -> TracedStep:
-    """The controller's ``initial_state`` and ``step`` as CasADi functions of its numbers."""
+    """A controller's ``initial_state`` and ``step`` as CasADi functions of its numbers.
+
+    Parameters
+    ----------
+    controller : Controller
+        A designed controller with an ops-generic step.
+
+    Returns
+    -------
+    TracedStep
+        ``init(psi0, p) -> x0`` and ``step(x, m, p) -> (x_next, delta, signals)``, with the
+        names and values of the parameters they read, and the equations the controller cites.
+
+    Raises
+    ------
+    RuntimeError
+        When the traced state or signals do not match the controller's names (a bug).
+    """
     import casadi as ca
 
     C = O.casadi_ops()
@@ -91,8 +108,20 @@ def trace_step(controller: Controller) -> TracedStep:
 
 
 def cited_equations(cls) -> str:
-    """The equation numbers ``(n)`` and ranges ``(n)-(m)`` cited by the docstrings of a controller
-    class and its modules, up to :class:`Controller` (excluded), as one compact list."""
+    """The equations a controller class cites.
+
+    Parameters
+    ----------
+    cls : type
+        A :class:`Controller` subclass.
+
+    Returns
+    -------
+    str
+        The numbers ``(n)`` and ranges ``(n)-(m)`` cited by the docstrings of ``cls``, its bases
+        up to :class:`Controller` (excluded) and their modules, as one compact list (three in a
+        row make a range), e.g. ``"(6), (17), (39)"``.
+    """
     texts = []
     for c in inspect.getmro(cls):
         if not issubclass(c, Controller) or c is Controller:
