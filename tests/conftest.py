@@ -26,7 +26,7 @@ import pytest
 
 
 def pytest_sessionstart(session):
-    """The compiled programs' disk cache (sptoc.fastpath.cache_dir) of the tests, not the user's
+    """The compiled programs' disk cache (sptoc.jitcache.cache_dir) of the tests, not the user's
     ~/.cache; the CLI's subprocesses inherit it. Kept in pytest's cache folder
     (.pytest_cache/d/sptoc-programs, emptied by ``pytest --cache-clear``), so the next session
     loads the programs this one compiled (each under the sha256 of its C source, compiler and
