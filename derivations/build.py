@@ -17,6 +17,7 @@ import sympy as sp
 
 from sptoc.derivations.codegen import render_module
 from sptoc.derivations.record import Section
+from sptoc.errors import BrokenModule
 
 #: Derivation modules, in the order of the paper.
 MODULES = (
@@ -49,15 +50,30 @@ REPO = _root()
 SOURCE_TREE = (REPO / "pyproject.toml").is_file()
 
 
+def _derivation(name: str):
+    """The derivation module ``name`` (BrokenModule naming it when it does not import)."""
+    module = f"sptoc.derivations.{name}"
+    try:
+        return importlib.import_module(module)
+    except Exception as exc:  # any error of the module's code, reported as one line
+        raise BrokenModule(module, exc) from exc
+
+
 def sections() -> list[Section]:
+    """The :class:`Section` of every module of :data:`MODULES`, in that order; every module is
+    imported before the first is built.
+
+    Raises
+    ------
+    BrokenModule
+        When a module does not import (missing, a syntax error, an error in its code): every
+        module is a section of docs/derivations.md, so none is skipped.
+    ValueError
+        When a module's ``build()`` returns the Section of another module.
+    """
+    mods = {name: _derivation(name) for name in MODULES}
     out = []
-    for name in MODULES:
-        try:
-            mod = importlib.import_module(f"sptoc.derivations.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name == f"sptoc.derivations.{name}":
-                continue  # module not written yet
-            raise
+    for name, mod in mods.items():
         sec = mod.build()
         if sec.module != name:
             raise ValueError(f"derivations/{name}.py returned a Section for {sec.module!r}")

@@ -4,9 +4,10 @@ A generated law of :mod:`sptoc.laws` takes ``ops``, then its inputs (state, rudd
 then the vehicle coefficients it needs, each named as in the vehicle file (``L``, ``Iz``,
 ``N_r``...). :func:`bind` checks that the law's inputs are the ones the caller will pass, fills
 every other argument from the vehicle by its name, once, and returns the law with them bound:
-``bind(law, vehicle, "u")(ops, u)``. A coefficient the vehicle lacks (other than a
-higher-order term of :data:`sptoc.vehicle.HIGHER_ORDER`, zero when a file does not state it), or
-one that is not finite, is an :class:`~sptoc.errors.InputError` naming it and the law.
+``bind(law, vehicle, "u")(ops, u)``. A coefficient the vehicle lacks, or one that is not finite,
+is an :class:`~sptoc.errors.InputError` naming it and the law; what the vehicle has is what its
+``coeffs`` answer (:class:`sptoc.vehicle.Coefficients` reads a higher-order term the file does
+not state as zero: that rule is the vehicle's, not repeated here).
 
 The bound values are a tuple of floats (:attr:`Bound.values`), so the compiled simulation path
 lifts them to parameters of its traced sample like every other number a plant holds.
@@ -21,7 +22,6 @@ from dataclasses import dataclass
 from functools import cache
 
 from sptoc.errors import InputError
-from sptoc.vehicle import HIGHER_ORDER
 
 
 @dataclass(frozen=True)
@@ -53,13 +53,12 @@ def bind(law: Callable, vehicle, *inputs: str) -> Bound:
     if params[:1] != ("ops",) or lead != inputs:
         raise RuntimeError(f"{law.__name__} takes the inputs {lead}, not {inputs}")
     names = params[1 + len(inputs) :]
-    coeffs = vehicle.coeffs
-    missing = [n for n in names if n not in coeffs and n not in HIGHER_ORDER]
-    if missing:
+    try:
+        values = tuple(float(vehicle.coeffs[n]) for n in names)
+    except KeyError as exc:
         raise InputError(
-            f"vehicle {vehicle.name!r} has no coefficient {missing[0]} (needed by {law.__name__})"
-        )
-    values = tuple(float(coeffs[n]) for n in names)
+            f"vehicle {vehicle.name!r} has no coefficient {exc.args[0]} (needed by {law.__name__})"
+        ) from None
     for n, x in zip(names, values, strict=True):
         if not math.isfinite(x):
             raise InputError(f"vehicle {vehicle.name!r}: coefficient {n} is not finite ({x!r})")

@@ -7,7 +7,9 @@ Two models (see docs/derivations.md, section "Nomoto models"):
   with its first-order reduction T = T1 + T2 - T3 (Nomoto (4)-(5)).
 
 Every formula is in :mod:`sptoc.laws.nomoto`; this module only feeds it a vehicle's
-coefficients (:func:`sptoc.binding.bind`) and checks the input and the result.
+coefficients (:func:`sptoc.binding.bind`) and checks the input and the result. Each public
+function checks its speed once, on entry (:func:`_speed`: the physical range of
+:mod:`sptoc.limits`, then the vehicle's propeller range), and then only evaluates.
 """
 
 from __future__ import annotations
@@ -45,13 +47,23 @@ def check_speed(u) -> float:
     return float(limits.check("speed_m_s", u, "surge speed"))
 
 
+def _speed(vehicle, u) -> float:
+    """``u`` checked against the physical range, then against the vehicle's propeller."""
+    return vehicle.check_speed(check_speed(u))
+
+
 def nomoto_params(vehicle, u: float) -> dict[str, float]:
     """Nomoto K (1/s) and T, T1, T2, T3 (s) of ``vehicle`` at surge speed ``u`` (m/s).
 
     Keys: u_m_s, K_simplified, T_simplified (yaw-only (38)), K_sway_yaw, T1, T2, T3 and
-    T_sway_yaw = T1 + T2 - T3 (sway-yaw linearisation of (3)).
+    T_sway_yaw = T1 + T2 - T3 (sway-yaw linearisation of (3)). InputError for a speed out of
+    range or a degenerate or non-finite result.
     """
-    u = vehicle.check_speed(check_speed(u))
+    return _params(vehicle, _speed(vehicle, u))
+
+
+def _params(vehicle, u: float) -> dict[str, float]:
+    """:func:`nomoto_params` at a speed already checked."""
     K_s, T_s = _evaluate(laws.nomoto_simplified, vehicle, u, "N'_r = 0: the yaw has no damping")
     K, T1, T2, T3, T = _evaluate(
         laws.nomoto_sway_yaw, vehicle, u, "C_H = 0 or C_N = 0 in (5): no static yaw-rate gain"
@@ -125,7 +137,7 @@ def check_vehicle(vehicle, u: float | None = None) -> VehicleCheck:
     Warned (handled: the controllers are designed on (38), which stays stable; the closed loop
     has to hold the vehicle): a straight-line unstable sway-yaw linearisation (a pole > 0).
     """
-    u = vehicle.check_speed(check_speed(vehicle.u0 if u is None else u))
+    u = _speed(vehicle, vehicle.u0 if u is None else u)
     K0, T0 = _evaluate(laws.nomoto_simplified, vehicle, u, "N'_r = 0: the yaw has no damping")
     where = f"vehicle {vehicle.name!r} at u = {u:g} m/s"
     if T0 <= 0:
@@ -141,7 +153,7 @@ def check_vehicle(vehicle, u: float | None = None) -> VehicleCheck:
             "but the controllers assume it turns to starboard (r > 0); " + _flip_hint(vehicle)
         )
     try:
-        p = nomoto_params(vehicle, u)
+        p = _params(vehicle, u)
     except InputError as exc:  # complex sway-yaw poles: oscillatory, T1 and T2 not real
         return VehicleCheck(vehicle.name, u, None, None, None, (f"{where}: {exc}",))
     poles = sway_yaw_poles(p)

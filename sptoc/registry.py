@@ -2,8 +2,16 @@
 
 A scenario names its plant and its controller (``Scenario.plant``, ``Scenario.controller``);
 the simulation builds them from here (:func:`make_plant`, :func:`make_controller`), the
-scenario's check, the CLI and the optimality gap list the names from here. Adding a plant or a
-controller is one line below: its class (with its ``name``) and a one-line description.
+scenario's check, the CLI, the optimality gap, the Monte-Carlo study and the C export list the
+names from here. Adding a plant or a controller is one line below: its name, the module and the
+class that implement it, and a one-line description.
+
+Every entry names its class by (module path, class name) and imports it on first use
+(:attr:`Entry.cls`), so the set of names is the same wherever it is read, whatever has been
+imported before, and listing the names imports no controller: nothing registers itself by
+being imported. The peers (:data:`PEERS`) live in a higher layer (the NMPC peer needs the OCP
+code of :mod:`sptoc.verify`); naming them here is the one reference from this layer to a higher
+one, and it is loaded only when a run builds the peer.
 
 Every plant is built by ``cls.from_vehicle(vehicle, volt, readings, speed)``, every controller
 by ``cls(design)`` (:class:`sptoc.controllers.Design`).
@@ -11,69 +19,127 @@ by ``cls(design)`` (:class:`sptoc.controllers.Design`).
 
 from __future__ import annotations
 
+import functools
+import importlib
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-from sptoc.controllers import MCADRC, RTOC, SPTOC, SYTOC, TOC, Controller, Design
 from sptoc.errors import InputError
-from sptoc.plants import NomotoPlant, Plant, WL3Plant
 from sptoc.readings import PAPER, Readings
+
+if TYPE_CHECKING:
+    from sptoc.controllers import Controller, Design
+    from sptoc.plants import Plant
+
+
+@functools.cache
+def _load(module: str, attr: str) -> type:
+    return getattr(importlib.import_module(module), attr)
 
 
 @dataclass(frozen=True)
 class Entry:
-    """A registered plant or controller: its name (the class's ``name``), class, description."""
+    """A registered plant or controller: its name (the class's ``name``), where its class is
+    (``module``, ``attr``) and its one-line description."""
 
     name: str
-    cls: type
+    module: str
+    attr: str
     description: str
 
     @property
+    def cls(self) -> type:
+        """The class, imported on first use (an import error propagates: never skipped)."""
+        return _load(self.module, self.attr)
+
+    @property
     def title(self) -> str:
-        """How the reports name it: the class's ``title`` if it has one, else the name in
-        capitals (the paper's acronyms: TOC, RTOC, MC-ADRC, SPTOC; SYTOC, NMPC beyond it)."""
-        return getattr(self.cls, "title", self.name.upper())
+        """How the reports name it: the name in capitals (the paper's acronyms: TOC, RTOC,
+        MC-ADRC, SPTOC; SYTOC, NMPC beyond it)."""
+        return self.name.upper()
 
 
-def _entries(*pairs: tuple[type, str]) -> dict[str, Entry]:
-    return {cls.name: Entry(cls.name, cls, text) for cls, text in pairs}
+def _entries(*rows: tuple[str, str, str, str]) -> dict[str, Entry]:
+    return {name: Entry(name, module, attr, text) for name, module, attr, text in rows}
 
 
 PLANTS: dict[str, Entry] = _entries(
-    (NomotoPlant, "first-order Nomoto model (4), K and T from (38) at the run's speed"),
-    (WL3Plant, "WL-3 3-DOF nonlinear model (3), driven by the propeller at the run's voltage"),
+    (
+        "nomoto",
+        "sptoc.plants",
+        "NomotoPlant",
+        "first-order Nomoto model (4), K and T from (38) at the run's speed",
+    ),
+    (
+        "wl3",
+        "sptoc.plants",
+        "WL3Plant",
+        "WL-3 3-DOF nonlinear model (3), driven by the propeller at the run's voltage",
+    ),
 )
+#: the controllers every loop over "all the controllers" runs (the gap, the Monte-Carlo study,
+#: the export, the tests), on the compiled path
 CONTROLLERS: dict[str, Entry] = _entries(
-    (TOC, "time-optimal bang-bang control (17) with the relaxed stop (39), on the true state"),
-    (RTOC, "RTOC (30), (31), (33): TOC with an unsaturated slab, on MC-RESO (22) estimates"),
-    (MCADRC, "MC-ADRC (23)-(25): compensated PD on MC-RESO (22) estimates"),
-    (SPTOC, "SPTOC (34)-(37): the T-S soft switch between the PD and RTOC"),
-    (SYTOC, "beyond the paper: TOC on the braking curve of model (3), aimed inside the band"),
+    (
+        "toc",
+        "sptoc.controllers.toc",
+        "TOC",
+        "time-optimal bang-bang control (17) with the relaxed stop (39), on the true state",
+    ),
+    (
+        "rtoc",
+        "sptoc.controllers.rtoc",
+        "RTOC",
+        "RTOC (30), (31), (33): TOC with an unsaturated slab, on MC-RESO (22) estimates",
+    ),
+    (
+        "mc-adrc",
+        "sptoc.controllers.mcadrc",
+        "MCADRC",
+        "MC-ADRC (23)-(25): compensated PD on MC-RESO (22) estimates",
+    ),
+    (
+        "sptoc",
+        "sptoc.controllers.sptoc",
+        "SPTOC",
+        "SPTOC (34)-(37): the T-S soft switch between the PD and RTOC",
+    ),
+    (
+        "sytoc",
+        "sptoc.controllers.sytoc",
+        "SYTOC",
+        "beyond the paper: TOC on the braking curve of model (3), aimed inside the band",
+    ),
 )
-
-
-#: controllers of a higher layer that run on the reference path only (the NMPC peer of
-#: :mod:`sptoc.verify.nmpc`, which needs the OCP code): they register themselves when their
-#: module is imported, and are kept apart from CONTROLLERS, the ones every loop over "all the
-#: controllers" (the gap, the export, the tests) runs on the compiled path
-PEERS: dict[str, Entry] = {}
-
-
-def register(cls: type, description: str) -> None:
-    """Add a reference-path-only controller to :data:`PEERS`."""
-    PEERS[cls.name] = Entry(cls.name, cls, description)
+#: controllers of a higher layer that run on the reference path only (``traceable = False``):
+#: a scenario may name them, the loops over :data:`CONTROLLERS` leave them out
+PEERS: dict[str, Entry] = _entries(
+    (
+        "nmpc",
+        "sptoc.verify.nmpc",
+        "NMPC",
+        "minimum-time NMPC: the adjusting-time OCP on (3) re-solved online (reference path)",
+    ),
+)
+#: every name a scenario may give as its controller
+ALL_CONTROLLERS: dict[str, Entry] = {**CONTROLLERS, **PEERS}
 
 
 def controller_entry(name: str) -> Entry:
-    """The entry of the controller ``name``: registered here or a registered peer."""
-    if name in PEERS and name not in CONTROLLERS:
-        return PEERS[name]
-    return lookup({**CONTROLLERS, **PEERS}, "controller", name)
+    """The entry of the controller ``name`` (:data:`CONTROLLERS` or :data:`PEERS`).
+
+    Raises
+    ------
+    InputError
+        When no controller has that name (the message lists the known ones).
+    """
+    return lookup(ALL_CONTROLLERS, "controller", name)
 
 
 def title(name: str) -> str:
     """The display name of the controller ``name`` (:attr:`Entry.title`); a name that is not
-    registered (a peer whose module is not loaded) in capitals as well."""
-    entry = {**CONTROLLERS, **PEERS}.get(name)
+    registered in capitals as well."""
+    entry = ALL_CONTROLLERS.get(name)
     return name.upper() if entry is None else entry.title
 
 

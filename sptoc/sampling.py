@@ -16,14 +16,16 @@ At sample k (t_k = k Ts):
 - :func:`sample`: the controller's step on the measurements, the saturation of its command to
   +-delta_max (generated ``scaling.sat``), then ``substeps`` classical RK4 steps of the plant
   over [t_k, t_k+1) with the command and the disturbance held (``plant.hold_at`` forms the
-  plant's inputs once per sample, ``plant.f`` is evaluated by RK4). A plant with a rudder servo
-  (:class:`sptoc.actuator.ServoPlant`) moves its rudder state towards the command.
+  plant's inputs once per sample, ``plant.f`` is evaluated by :func:`sptoc.integrator.rk4`).
+  A plant with a rudder servo (:class:`sptoc.actuator.ServoPlant`) moves its rudder state
+  towards the command.
 """
 
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from sptoc.integrator import rk4
 from sptoc.laws import scaling
 from sptoc.laws.rudder_rate import quantise
 
@@ -55,22 +57,6 @@ def measure(ops, plant, x, noise, resolution, buffer):
     if not buffer:
         return (psi, u, r), buffer
     return tuple(buffer[:3]), (*buffer[3:], psi, u, r)
-
-
-def rk4(ops, f, x, held, h):
-    """One classical RK4 step of x' = f(ops, x, held) with the plant's inputs ``held``."""
-    hh = 0.5 * h
-    k1 = f(ops, x, held)
-    k2 = f(ops, [a + hh * b for a, b in zip(x, k1, strict=True)], held)
-    k3 = f(ops, [a + hh * b for a, b in zip(x, k2, strict=True)], held)
-    k4 = f(ops, [a + h * b for a, b in zip(x, k3, strict=True)], held)
-    h6 = h / 6.0
-    return tuple(
-        [
-            a + h6 * (b1 + 2.0 * (b2 + b3) + b4)
-            for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4, strict=True)
-        ]
-    )
 
 
 def sample(ops, plant, controller, x, cs, meas, t, psi_d, psi_s0, dist, h, substeps):

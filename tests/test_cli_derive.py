@@ -92,3 +92,41 @@ def test_json_record_has_every_equation(fast_build, tmp_path):
         assert set(e) >= {"equation", "verdict", "printed", "derived", "note"}
         assert e["verdict"] in ("confirmed", "erratum", "ambiguous")
         assert e["printed"] and e["derived"] and e["note"]
+
+
+@pytest.mark.parametrize(
+    "name, source, error",
+    [
+        (
+            "not_written",
+            None,
+            "ModuleNotFoundError: No module named 'sptoc.derivations.not_written'",
+        ),
+        ("broken", "import math\nimport sptoc.derivations.no_such_helper\n", "broken.py:2)"),
+    ],
+)
+@pytest.mark.parametrize("check", [False, True])
+def test_a_derivation_module_that_does_not_import_is_an_error(
+    monkeypatch, tmp_path, capsys, name, source, error, check
+):
+    """A module of MODULES that is missing, or whose code fails (here: an import inside it, on
+    its line 2), stops `derive` and `derive --check` with one line naming it, exit 1, before
+    any section is built or any file written: no section is dropped."""
+    import sptoc.derivations
+    from sptoc.derivations import kinematics
+
+    if source is not None:  # a module of the package, from a folder added to its path
+        (tmp_path / f"{name}.py").write_text(source)
+        monkeypatch.setattr(
+            sptoc.derivations, "__path__", [*sptoc.derivations.__path__, str(tmp_path)]
+        )
+    monkeypatch.setattr(build, "MODULES", ("kinematics", name))  # after a module that imports
+    monkeypatch.setattr(kinematics, "build", lambda: pytest.fail("built before the check"))
+    monkeypatch.setattr(build, "write", lambda files: pytest.fail("wrote with a module missing"))
+    assert main(["derive", *(["--check"] if check else [])]) == 1
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1, err
+    assert err[0].startswith(
+        f"sptoc derive: error: module sptoc.derivations.{name} does not import"
+    )
+    assert error in err[0]

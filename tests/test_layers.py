@@ -7,7 +7,8 @@ Layers, top to bottom (a module may import its own layer and the layers below it
 
 and ``sptoc.derivations`` (SymPy, run by ``sptoc derive``, never at simulation time) may read the
 data layer only. Every import in every module counts, also those inside functions: the CLI's
-lazy imports are still arrows of the graph.
+lazy imports are still arrows of the graph. The same graph, with the classes the registry loads
+by name, has no cycle (:func:`test_no_import_cycle`).
 """
 
 from __future__ import annotations
@@ -42,6 +43,7 @@ LAYERS = (
             "sptoc.units",
             "sptoc.limits",
             "sptoc.errors",
+            "sptoc.integrator",
             "sptoc.__init__",
         ),
     ),
@@ -101,6 +103,86 @@ def _existing(mods: dict[str, Path], target: str) -> str | None:
     while target and target not in mods:
         target = target.rpartition(".")[0]
     return target or None
+
+
+def graph() -> dict[str, set[str]]:
+    """Module -> the modules it imports: every import statement at any depth of its file
+    (module level, inside functions, under ``TYPE_CHECKING``), and for :mod:`sptoc.registry`
+    the module of every entry it loads by name on first use.
+
+    A package's ``__init__`` runs before its submodules, so a submodule does not import its
+    package by being one (``sptoc.controllers.toc`` -> ``sptoc.controllers`` is no arrow); a
+    submodule that names its package (``from sptoc.controllers import X``) does, and counts."""
+    from sptoc import registry
+
+    mods = modules()
+    out = {}
+    for name, path in mods.items():
+        targets = {_existing(mods, t) for t in imports(name, path)}
+        out[name] = {t for t in targets if t is not None and t != name}
+    entries = (*registry.PLANTS.values(), *registry.ALL_CONTROLLERS.values())
+    out["sptoc.registry"] |= {e.module for e in entries}
+    return out
+
+
+def cycles(g: dict[str, set[str]]) -> list[list[str]]:
+    """One cycle of every strongly connected component of ``g`` with more than one node, as the
+    path ``[a, b, ..., a]`` (Tarjan's components, then a shortest way back to the first node)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    components = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in sorted(g.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while not comp or comp[-1] != v:
+                comp.append(stack.pop())
+            if len(comp) > 1:
+                components.append(set(comp))
+
+    for v in sorted(g):
+        if v not in index:
+            visit(v)
+    found = []
+    for comp in components:
+        start = min(comp)
+        back = {start: None}  # breadth first from start inside the component, back to start
+        queue = [start]
+        while queue:
+            v = queue.pop(0)
+            nxt = sorted(w for w in g[v] if w in comp)
+            if start in nxt:
+                path = [v]
+                while back[path[-1]] is not None:
+                    path.append(back[path[-1]])
+                found.append([*reversed(path), start])
+                break
+            for w in nxt:
+                if w not in back:
+                    back[w] = v
+                    queue.append(w)
+    return sorted(found)
+
+
+def test_the_cycle_finder_names_a_cycle():
+    # a -> b -> c -> a is a cycle (d hangs off it); e -> f is not
+    g = {"a": {"b"}, "b": {"c", "d"}, "c": {"a"}, "d": set(), "e": {"f"}, "f": set()}
+    assert cycles(g) == [["a", "b", "c", "a"]]
+    assert cycles({"a": {"b"}, "b": set()}) == []
+
+
+def test_no_import_cycle():
+    found = cycles(graph())
+    assert not found, "import cycles:\n" + "\n".join(" -> ".join(c) for c in found)
 
 
 def test_every_import_respects_the_layers():

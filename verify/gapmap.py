@@ -34,7 +34,6 @@ import sys
 import time
 from dataclasses import asdict, dataclass, field
 
-import sptoc.verify.nmpc  # noqa: F401  (registers the NMPC peer: --controllers may name it)
 from sptoc.errors import InputError, SolverFailed
 from sptoc.verify.gap import (
     CONTROLLERS,

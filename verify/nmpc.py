@@ -30,7 +30,8 @@ Signals: SYTOC's ``r_hat``, ``v_hat``, ``d_hat``, ``phase``, then ``t_a_plan`` (
 time left in the plan in force, s) and ``solve_s`` (the wall time of the solve made at that
 sample, 0 without one): the computing time per solve and per step come from them.
 
-Importing this module registers the controller as ``nmpc`` (:func:`sptoc.registry.register`).
+The controller is registered by name as ``nmpc`` in :data:`sptoc.registry.PEERS` (loaded from
+there on first use).
 """
 
 from __future__ import annotations
@@ -40,7 +41,6 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from sptoc import registry
 from sptoc.controllers.sytoc import ACCEL, AIM_FRACTION, AIM_MAX_DEG, BRAKE, HOLD, SYTOC
 from sptoc.errors import InputError, SolverFailed
 from sptoc.metrics import BAND
@@ -169,9 +169,5 @@ class NMPC(SYTOC):
             return plan, time.perf_counter() - start
         return Plan(model, traj, t, plan.scaling), time.perf_counter() - start
 
-
-registry.register(
-    NMPC, "minimum-time NMPC: the adjusting-time OCP on (3) re-solved online (reference path)"
-)
 
 __all__ = ["INTERVALS", "NMPC", "Plan", "RESOLVE"]

@@ -2,9 +2,11 @@
 
 Each subcommand lives in its own module here (``sptoc/cli/<name>.py``) with ``add_arguments``
 and ``run``; this package is the one place that reaches ``derivations`` and ``verify``, and it
-imports them lazily inside the subcommand. Exit codes: 0 ok, 1 a check failed, 2 bad usage or
-bad input (including an optimisation that did not converge: its status is printed), 130
-interrupted (Ctrl-C). Every error is one line on stderr, never a traceback. Options are checked
+imports them lazily inside the subcommand. Exit codes: 0 ok, 1 a check failed (also: a module of
+the suite does not import, :class:`sptoc.errors.BrokenModule`: a command module at start, a
+derivation module in ``derive``), 2 bad usage or bad input (including an optimisation that did
+not converge: its status is printed), 130 interrupted (Ctrl-C). Every error is one line on
+stderr, never a traceback. Options are checked
 when they are parsed (ranges: :mod:`sptoc.limits`; output paths: :mod:`sptoc.cli.outputs`), so
 bad input fails before any work starts.
 """
@@ -15,6 +17,8 @@ import argparse
 import importlib
 import re
 import sys
+
+from sptoc.errors import BrokenModule
 
 #: subcommand -> one-line help. Each has a module sptoc/cli/<name>.py.
 COMMANDS = {
@@ -46,7 +50,7 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
 
-def _parser(available: dict) -> argparse.ArgumentParser:
+def _parser(commands: dict) -> argparse.ArgumentParser:
     parser = _Parser(
         prog="sptoc",
         description="Derive, simulate and verify the SPTOC heading controller of the WL-3 AUV "
@@ -59,7 +63,7 @@ def _parser(available: dict) -> argparse.ArgumentParser:
         "--version", action="version", version=f"sptoc {__import__('sptoc').__version__}"
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name, mod in available.items():
+    for name, mod in commands.items():
         p = sub.add_parser(
             name,
             help=COMMANDS[name],
@@ -71,14 +75,16 @@ def _parser(available: dict) -> argparse.ArgumentParser:
     return parser
 
 
-def _available() -> dict:
+def _commands() -> dict:
+    """The module of every command of :data:`COMMANDS`, by name (BrokenModule naming the first
+    that does not import: a command is never dropped from the CLI)."""
     out = {}
     for name in COMMANDS:
+        module = f"sptoc.cli.{name}"
         try:
-            out[name] = importlib.import_module(f"sptoc.cli.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name != f"sptoc.cli.{name}":
-                raise
+            out[name] = importlib.import_module(module)
+        except Exception as exc:  # any error of the module's code, reported as one line
+            raise BrokenModule(module, exc) from exc
     return out
 
 
@@ -95,7 +101,12 @@ def _main(argv: list[str] | None) -> int:
     from sptoc.errors import InputError, SolverFailed
 
     try:
-        args = _parser(_available()).parse_args(argv)
+        commands = _commands()
+    except BrokenModule as exc:
+        print(f"sptoc: error: {exc}", file=sys.stderr)
+        return 1
+    try:
+        args = _parser(commands).parse_args(argv)
     except SystemExit as exc:  # --help, --version, or a usage error already printed
         return int(exc.code or 0)
     try:
@@ -104,6 +115,9 @@ def _main(argv: list[str] | None) -> int:
     except (InputError, SolverFailed) as exc:
         print(f"sptoc {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenModule as exc:
+        print(f"sptoc {args.command}: error: {exc}", file=sys.stderr)
+        return 1
     except BrokenPipeError:
         return 0
     except KeyboardInterrupt:

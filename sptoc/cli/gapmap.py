@@ -46,7 +46,6 @@ def _numbers(text: str | None, option: str, default) -> tuple[float, ...]:
 def map_inputs(args):
     """(plant, controllers, steps, volts) checked before any work: names in the registry, every
     voltage inside the plant's propeller table."""
-    import sptoc.verify.nmpc  # noqa: F401  (registers the NMPC peer)
     from sptoc import registry
     from sptoc.runsetup import build
     from sptoc.verify.gap import CONTROLLERS, Case

@@ -267,13 +267,13 @@ def _progress(label: str, quiet: bool):
 
 def list_names(scenarios) -> None:
     """The registered plants and controllers and the named scenarios, one per line."""
-    from sptoc.registry import CONTROLLERS, PEERS, PLANTS
+    from sptoc.registry import ALL_CONTROLLERS, PLANTS
 
     for title, rows in (
         ("plants (--plant)", {n: e.description for n, e in PLANTS.items()}),
         (
             "controllers (--controller)",
-            {n: e.description for n, e in {**CONTROLLERS, **PEERS}.items()},
+            {n: e.description for n, e in ALL_CONTROLLERS.items()},
         ),
         ("scenarios (--scenario)", {n: sc.description for n, sc in scenarios.items()}),
     ):
@@ -283,13 +283,13 @@ def list_names(scenarios) -> None:
 
 
 def run(args) -> int:
-    import sptoc.verify.nmpc  # noqa: F401  (registers the NMPC peer, which needs sptoc.verify)
     from sptoc.scenarios import SCENARIOS
-    from sptoc.simulation import PATHS, build, simulate
 
-    if args.list:
+    if args.list:  # before the simulation (and CasADi) is imported
         list_names(SCENARIOS)
         return 0
+    from sptoc.simulation import PATHS, build, simulate
+
     if args.path not in PATHS:
         raise InputError(f"unknown --path {args.path!r}; choose one of: {', '.join(PATHS)}")
     outputs.one_stdout(args.json, args.csv)

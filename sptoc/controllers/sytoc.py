@@ -47,11 +47,11 @@ from typing import NamedTuple
 from sptoc.binding import bind
 from sptoc.controllers.base import Controller, Design
 from sptoc.errors import InputError
+from sptoc.integrator import rk4
 from sptoc.laws import scaling
 from sptoc.laws import sytoc as laws
 from sptoc.metrics import BAND
 from sptoc.plants import nominal_nomoto
-from sptoc.sampling import rk4
 from sptoc.units import rad, wrap
 
 #: ESO bandwidth omega_o = OBSERVER_RATE u/l (8.2 rad/s at 2 kn on the WL-3), at most

@@ -23,8 +23,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from sptoc.controllers import Controller
+from sptoc.errors import InputError
 from sptoc.export.c import c_sources, prefix_of
 from sptoc.export.step import TracedStep, trace_step
+from sptoc.registry import CONTROLLERS, PEERS
 from sptoc.runsetup import build
 from sptoc.scenarios import Scenario
 from sptoc.units import deg
@@ -36,7 +38,15 @@ LANGUAGES = ("c",)
 def design_controller(
     name: str, vehicle: str, ts: float = 1e-3, self_tuning: bool = False
 ) -> tuple[Controller, Vehicle]:
-    """The controller ``name`` designed for ``vehicle`` (bundled name or file) at its u0."""
+    """The controller ``name`` designed for ``vehicle`` (bundled name or file) at its u0.
+
+    A peer of :data:`sptoc.registry.PEERS` (the NMPC) calls an optimiser from Python each
+    sample, so it has no step to export: InputError, before any work, as for an unknown name."""
+    if name in PEERS:
+        raise InputError(
+            f"controller {name!r} runs on the reference path only (an optimiser called from "
+            f"Python): it has no step to export; choose one of: {', '.join(CONTROLLERS)}"
+        )
     veh = load_vehicle(vehicle)
     sc = Scenario(
         name=f"export-{name}",

@@ -99,7 +99,6 @@ def nmpc_row(m, volt: float, step_deg: float) -> NmpcRow:
     """The NMPC on one cell (reference path): its ratio to the map's optimum, its solves."""
     import warnings
 
-    import sptoc.verify.nmpc  # noqa: F401  (registers the peer)
     from sptoc.simulation import simulate
     from sptoc.verify.gap import Case, horizon_s
 
