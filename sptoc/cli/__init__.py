@@ -6,9 +6,9 @@ imports them lazily inside the subcommand. Exit codes: 0 ok, 1 a check failed (a
 the suite does not import, :class:`sptoc.errors.BrokenModule`: a command module at start, a
 derivation module in ``derive``), 2 bad usage or bad input (including an optimisation that did
 not converge: its status is printed), 130 interrupted (Ctrl-C). Every error is one line on
-stderr, never a traceback. Options are checked
-when they are parsed (ranges: :mod:`sptoc.limits`; output paths: :mod:`sptoc.cli.outputs`), so
-bad input fails before any work starts.
+stderr, never a traceback. Options are checked when they are parsed (ranges:
+:mod:`sptoc.limits`; output paths: :mod:`sptoc.cli.outputs`), so bad input fails before any
+work starts.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import importlib
 import re
 import sys
 
-from sptoc.errors import BrokenModule
+from sptoc.errors import BrokenModule, InputError, SolverFailed
 
 #: subcommand -> one-line help. Each has a module sptoc/cli/<name>.py.
 COMMANDS = {
@@ -98,7 +98,6 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv: list[str] | None) -> int:
     from sptoc.cli.interrupt import guarded
-    from sptoc.errors import InputError, SolverFailed
 
     try:
         commands = _commands()
