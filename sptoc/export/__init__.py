@@ -24,8 +24,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from sptoc.controllers import Controller
+from sptoc.errors import InputError
 from sptoc.export.c import c_sources, prefix_of
 from sptoc.export.step import TracedStep, trace_step
+from sptoc.registry import CONTROLLERS, PEERS
 from sptoc.runsetup import build
 from sptoc.scenarios import Scenario
 from sptoc.units import deg
@@ -60,8 +62,15 @@ def design_controller(
     Raises
     ------
     InputError
-        For an unknown controller or vehicle, or a sample time out of range.
+        For an unknown controller or vehicle, a sample time out of range, or a peer of
+        :data:`sptoc.registry.PEERS` (the NMPC calls an optimiser from Python each sample: it has
+        no step to export), before any work.
     """
+    if name in PEERS:
+        raise InputError(
+            f"controller {name!r} runs on the reference path only (an optimiser called from "
+            f"Python): it has no step to export; choose one of: {', '.join(CONTROLLERS)}"
+        )
     veh = load_vehicle(vehicle)
     sc = Scenario(
         name=f"export-{name}",

@@ -155,7 +155,6 @@ def nmpc_row(m, volt: float, step_deg: float) -> NmpcRow:
     """
     import warnings
 
-    import sptoc.verify.nmpc  # noqa: F401  (registers the peer)
     from sptoc.simulation import simulate
     from sptoc.verify.gap import Case, horizon_s
 
