@@ -10,7 +10,8 @@
 
 # %%
 from sptoc.scenarios import Scenario
-from sptoc.verify.optimum import model_from_scenario, solve_optimum
+from sptoc.verify.optimum import solve_optimum
+from sptoc.verify.scenario import model_from_scenario
 
 for plant, metric in (("nomoto", "rest"), ("wl3", "adjusting")):
     scenario = Scenario(plant=plant, step_deg=30.0, volt=3.0)

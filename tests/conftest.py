@@ -54,7 +54,8 @@ def derivation_sections() -> tuple:
 @functools.cache
 def _optimum(plant, volt, step_deg, metric, n, bang_intervals):
     from sptoc.verify.gap import Case
-    from sptoc.verify.optimum import model_from_scenario, solve_optimum
+    from sptoc.verify.optimum import solve_optimum
+    from sptoc.verify.scenario import model_from_scenario
 
     model = model_from_scenario(Case(plant, volt, step_deg).scenario())
     return solve_optimum(model, metric, n=n, bang_intervals=bang_intervals)

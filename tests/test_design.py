@@ -213,7 +213,7 @@ def test_a_course_unstable_vehicle_gets_a_certified_optimum():
     rudder amidships drifts into a turn, and 4 RK4 steps per interval (0.83 s) diverge on it (the
     NaN guess gave NaN bounds, an IPOPT error; the test ran at N = 100 then). The guess is now
     integrated again with steps of at most T/5 (the refinement's rule, verify/ocp.py)."""
-    from sptoc.verify.model import bang_bang
+    from sptoc.verify.guesses import bang_bang
     from sptoc.verify.ocp import _band_entry, band_phases
 
     d = design("remus100", n=N)

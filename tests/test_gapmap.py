@@ -19,8 +19,8 @@ from sptoc import registry
 from sptoc.verify.adjusting import adjusting
 from sptoc.verify.gap import Case
 from sptoc.verify.gapmap import SETTINGS, gap_map, map_cell, solve_cell
-from sptoc.verify.optimum import model_from_scenario
 from sptoc.verify.phases import Settings
+from sptoc.verify.scenario import model_from_scenario
 
 N = 100
 

@@ -18,7 +18,7 @@ from sptoc.units import rad
 from sptoc.verify import phases
 from sptoc.verify.gap import RATIO_TOL, Case
 from sptoc.verify.ocp import band_phases, solve_direct
-from sptoc.verify.optimum import model_from_scenario
+from sptoc.verify.scenario import model_from_scenario
 
 
 def test_registered_and_reference_path_only():

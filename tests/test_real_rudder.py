@@ -181,7 +181,8 @@ def test_the_plant_s_rudder_is_the_rate_limited_ocp_s():
     # optimum's rudder rate (held over each of its intervals), reproduces the optimum's states
     # at its nodes: the same equations. Their gap is the OCP's own RK4 error (~1e-8 here); a
     # rudder held instead of ramped over an interval would miss by ~1e-3 rad.
-    from sptoc.verify.optimum import model_from_scenario, solve_optimum
+    from sptoc.verify.optimum import solve_optimum
+    from sptoc.verify.scenario import model_from_scenario
 
     sc = table8_scenario("sptoc", 3.0).with_(rudder_rate_max_deg_s=30.0, disturbance=False)
     su = build(sc)

@@ -38,14 +38,11 @@ from sptoc.scenarios import Scenario
 from sptoc.verify import adjusting
 from sptoc.verify.model import lagged
 from sptoc.verify.ocp import solve_direct
-from sptoc.verify.optimum import (
-    arc_label,
-    lag_convergence,
-    model_from_scenario,
-    simulator_replay,
-    solve_optimum,
-)
+from sptoc.verify.optimum import arc_label, solve_optimum
 from sptoc.verify.phases import Guess, Settings, solve
+from sptoc.verify.replay import simulator_replay
+from sptoc.verify.scenario import model_from_scenario
+from sptoc.verify.studies import lag_convergence
 
 N = 50
 

@@ -17,10 +17,11 @@ from scipy.optimize import brentq
 from sptoc.errors import InputError, SolverFailed
 from sptoc.ops import FLOAT
 from sptoc.scenarios import Scenario
-from sptoc.verify.model import bang_bang
+from sptoc.verify.guesses import bang_bang
 from sptoc.verify.ocp import solve_direct
-from sptoc.verify.optimum import model_from_scenario, solve_optimum
+from sptoc.verify.optimum import solve_optimum
 from sptoc.verify.phases import Guess, Phase, Settings, solve
+from sptoc.verify.scenario import model_from_scenario
 
 STEP = 30.0
 

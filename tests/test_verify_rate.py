@@ -30,10 +30,12 @@ from sptoc.laws.rudder_rate import nomoto_rate_arc, rate_limit_cost
 from sptoc.ops import FLOAT
 from sptoc.scenarios import Scenario
 from sptoc.verify import adjusting
-from sptoc.verify.model import ramped_bang_bang, rate_limited
+from sptoc.verify.guesses import ramped_bang_bang
+from sptoc.verify.model import rate_limited
 from sptoc.verify.ocp import solve_direct
-from sptoc.verify.optimum import arc_label, model_from_scenario, solve_optimum
+from sptoc.verify.optimum import arc_label, solve_optimum
 from sptoc.verify.phases import Guess, Settings, solve
+from sptoc.verify.scenario import model_from_scenario
 
 N = 50
 

@@ -32,10 +32,11 @@ import pytest
 from sptoc.cli import main
 from sptoc.scenarios import Scenario
 from sptoc.verify import adjusting
-from sptoc.verify.model import RampedBangBang, ramped_bang_bang
+from sptoc.verify.guesses import RampedBangBang, ramped_bang_bang
 from sptoc.verify.multiphase import Arc, bounded_ramps
 from sptoc.verify.ocp import solve_direct
-from sptoc.verify.optimum import arc_label, model_from_scenario, solve_optimum
+from sptoc.verify.optimum import arc_label, solve_optimum
+from sptoc.verify.scenario import model_from_scenario
 
 N = 50
 CASES = [(5.0, 30.0), (2.0, 10.0)]  # (step deg, rudder rate deg/s)

@@ -16,7 +16,8 @@ from sptoc.cli import main
 from sptoc.readings import PAPER
 from sptoc.scenarios import Scenario, table8_scenario
 from sptoc.simulation import simulate
-from sptoc.verify.optimum import model_from_scenario, solve_optimum
+from sptoc.verify.optimum import solve_optimum
+from sptoc.verify.scenario import model_from_scenario
 
 
 @pytest.fixture(scope="module")

@@ -289,7 +289,7 @@ def hold_entry_densities(model: HeadingModel, traj: Trajectory) -> list[float]:
     """The multiplier density eta = -s lambda . df/ddelta of the state constraint at the first
     node of each bound arc of a rate-limited (unlagged) model's counted phases, in order: the
     cost of the rudder area lost at the arc's entry, per unit area (the maximum principle's
-    sensitivity; ``sptoc.verify.optimum.lag_convergence`` prices the lag's lost area with it)."""
+    sensitivity; ``sptoc.verify.studies.lag_convergence`` prices the lag's lost area with it)."""
     ev = Evaluated(model, traj)
     n = len(traj.u)
     lam_nodes = np.hstack([traj.lam[:, :1], traj.lam])

@@ -1,7 +1,7 @@
 """The optimality gap: each controller's time over the optimum of the same metric, same plant.
 
 For one case (plant, propeller voltage, heading step) the two optima are solved once, on the
-plant the simulator builds for the case (:func:`sptoc.verify.optimum.model_from_scenario`, the very
+plant the simulator builds for the case (:func:`sptoc.verify.scenario.model_from_scenario`, the very
 ``Plant.rhs``, propeller and readings; disturbance off), and each controller is simulated on it
 (the Table 8 set-up: step at 100 s, Ts = 1 ms, self-tuning (29), (36) away from the design
 voltage of 3 V as in Sec. IV-C case 2; no disturbance, run long enough to settle). Two rows per
@@ -36,7 +36,8 @@ from sptoc import metrics as M
 from sptoc import registry
 from sptoc.scenarios import CASE1_VOLT, CASES, table8_scenario
 from sptoc.units import deg
-from sptoc.verify.optimum import Optimum, model_from_scenario, solve_optimum
+from sptoc.verify.optimum import Optimum, solve_optimum
+from sptoc.verify.scenario import model_from_scenario
 
 #: every registered controller and plant (sptoc.registry), in its order (the reference-path
 #: peers, registry.PEERS, are measured apart)

@@ -45,8 +45,9 @@ from sptoc.verify.gap import (
     ratio_ok,
     run_controller,
 )
-from sptoc.verify.optimum import Optimum, model_from_scenario, solve_optimum
+from sptoc.verify.optimum import Optimum, solve_optimum
 from sptoc.verify.phases import Settings
+from sptoc.verify.scenario import model_from_scenario
 
 STEPS_DEG = (2.0, 5.0, 10.0, 15.0, 20.0, 30.0, 45.0, 60.0, 90.0, 120.0, 150.0, 180.0)
 VOLTS = (1.0, 2.0, 3.0, 4.0, 5.0)

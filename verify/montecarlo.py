@@ -6,7 +6,7 @@ random numbers) of its model's error b~ = b_scale b0, T~ = T_scale T0 (each unif
 +-30 %), of the heading step (whole degrees, uniform in 5..90) and of the disturbance's onset.
 The plant is the nominal one in every run, so the optimum of a run is that of its heading change
 on the nominal plant (:func:`sptoc.verify.optimum.solve_optimum` of
-:func:`~sptoc.verify.optimum.model_from_scenario` with the controller's side of the scenario at
+:func:`sptoc.verify.scenario.model_from_scenario` with the controller's side of the scenario at
 its defaults, metric ``adjusting``, its NLPs built as MX like the gap map's,
 :data:`sptoc.verify.gapmap.SETTINGS`): one certified solve per distinct change (at most 86 with
 the step on whole degrees), shared by every run and controller with that change. A run whose
@@ -43,7 +43,8 @@ from sptoc.scenarios import Scenario
 from sptoc.sweep import SweepSpec, run_sweep, spec_from_toml, tasks
 from sptoc.verify.gap import RATIO_TOL
 from sptoc.verify.gapmap import SETTINGS
-from sptoc.verify.optimum import model_from_scenario, solve_optimum
+from sptoc.verify.optimum import solve_optimum
+from sptoc.verify.scenario import model_from_scenario
 
 #: the bundled spec of the study
 SPEC = "montecarlo"

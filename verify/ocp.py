@@ -40,8 +40,8 @@ rudder moves towards w's side). A ramp is exact on the grid then; the exponentia
 the command bound is the implicit Euler step of the lag.
 
 Initial guess: the one-switch bang-bang manoeuvre of the plant
-(:func:`sptoc.verify.model.bang_bang`; with a rate-limited rudder its trapezoid,
-:func:`sptoc.verify.model.ramped_bang_bang`), then the rudder amidships for phase 2 (with a lag
+(:func:`sptoc.verify.guesses.bang_bang`; with a rate-limited rudder its trapezoid,
+:func:`sptoc.verify.guesses.ramped_bang_bang`), then the rudder amidships for phase 2 (with a lag
 the same command, the lag without a rate limit, or the trapezoid's rudder rates as offsets),
 integrated on the grid with :data:`GUESS_SUBSTEPS` RK4 steps per interval (at least, with a lag:
 enough to resolve it); if that diverges, again with steps of at most T/5 (T the plant's Nomoto
@@ -54,7 +54,7 @@ still not finite raises SolverFailed("Invalid_Guess") with the hint to raise N. 
 finite with 4 steps is the same as before: the fallback changes no solve that worked.)
 
 The trapezoid's fit can stall on a plateau where its rudder never reverses past amidships
-(:func:`sptoc.verify.model.ramped_bang_bang`): a manoeuvre that never brakes, so on a small step
+(:func:`sptoc.verify.guesses.ramped_bang_bang`): a manoeuvre that never brakes, so on a small step
 with a slow rudder (5 deg at 30 deg/s on WL-3) it never entered the band, the band entry read
 t_a = 0, a phase of zero duration and a NaN guess. When the direct solve from it fails (any
 SolverFailed: such a guess, or IPOPT's status), it is solved again from the fit that always
@@ -79,7 +79,8 @@ import math
 import numpy as np
 
 from sptoc.errors import InputError, SolverFailed
-from sptoc.verify.model import HeadingModel, bang_bang, ramped_bang_bang
+from sptoc.verify.guesses import bang_bang, ramped_bang_bang
+from sptoc.verify.model import HeadingModel
 from sptoc.verify.phases import DEFAULT, Guess, Phase, Settings, Trajectory, solve
 
 METRICS = ("rest", "adjusting", "settle")

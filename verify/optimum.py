@@ -67,11 +67,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sptoc.errors import InputError, SolverFailed
-from sptoc.units import deg, rad
+from sptoc.errors import SolverFailed
+from sptoc.units import deg
 from sptoc.verify import adjusting as closed
-from sptoc.verify.certificate import Check, certify, hold_entry_densities
-from sptoc.verify.model import HeadingModel, lagged, nomoto_model, plant_model, rate_limited
+from sptoc.verify.certificate import Check, certify
+from sptoc.verify.model import HeadingModel
 from sptoc.verify.multiphase import (
     Arc,
     arcs,
@@ -297,7 +297,7 @@ def solve_optimum(
     if model.smoothed is None:
         twin, certified = model, refined
     else:
-        twin = _twin(model, refined)
+        twin = certificate_twin(model, refined)
         certified = resolve(twin, refined, settings)
     checks = certify(twin, certified)
     tf = float(refined.cost)
@@ -370,231 +370,7 @@ def _other_readings(
     raise failed
 
 
-def _twin(model: HeadingModel, refined: Trajectory) -> HeadingModel:
+def certificate_twin(model: HeadingModel, refined: Trajectory) -> HeadingModel:
     """The certificate's twin of a model with |.|: |x_i| smoothed at :data:`SMOOTHING` times the
     largest |x_i| of the refined optimum."""
     return model.smoothed(SMOOTHING * np.maximum(np.max(np.abs(refined.x), axis=1), 1e-9))
-
-
-def convergence(
-    model: HeadingModel,
-    ns=(25, 50, 100, 200, 400),
-    metric: str = "rest",
-    reference: float | None = None,
-) -> list[dict]:
-    """t_f of the direct method against N, and its error against ``reference`` (default: the
-    closed form on the Nomoto plant, else the refined optimum at the largest N)."""
-    rows = []
-    for n in ns:
-        t0 = time.perf_counter()
-        d = solve_direct(model, n, metric)
-        rows.append(
-            {
-                "n": n,
-                "tf_s": float(d.cost),
-                "ipopt_status": d.status,
-                "solve_s": time.perf_counter() - t0,
-            }
-        )
-    if reference is None:
-        cf = closed_form(model, metric)
-        reference = cf[1] if cf is not None else solve_optimum(model, metric, max(ns)).tf
-    for row in rows:
-        row["error_rel"] = (row["tf_s"] - reference) / reference
-    return rows
-
-
-#: The rudder rates (deg/s) of the convergence study, slow ship steering gear to fast servos.
-RATES = (2.5, 10.0, 30.0, 60.0, 200.0, 1000.0)
-
-
-def rate_convergence(model: HeadingModel, rates=RATES, metric: str = "rest", n: int = 100) -> dict:
-    """The optimum of ``metric`` with the rudder rate-limited at each of ``rates`` (deg/s)
-    against the ideal rudder's: t_f, its excess over the ideal one, that excess in units of
-    tau = delta_max / R (the time from amidships to full rudder), and the first-order excess
-    derived on the Nomoto plant (generated ``rate_limit_cost``: tau rest-to-rest, tau / 2 for
-    the adjusting time entered under full rudder; for other metrics and plants only a
-    comparison)."""
-    from sptoc.laws.rudder_rate import rate_limit_cost
-    from sptoc.ops import FLOAT
-
-    ideal = solve_optimum(model, metric, n)
-    rows = []
-    for rate in rates:
-        opt = solve_optimum(rate_limited(model, rad(rate)), metric, n)
-        tau = model.delta_max / rad(rate)
-        first_order = rate_limit_cost(FLOAT, model.delta_max, rad(rate))
-        excess = opt.tf - ideal.tf
-        rows.append(
-            {
-                "rate_deg_s": float(rate),
-                "tf_s": opt.tf,
-                "excess_s": excess,
-                "excess_over_tau": excess / tau,
-                "first_order_s": float(first_order[0 if metric == "rest" else 1]),
-                "arcs": " ".join(arc_label(a) for a in opt.arcs),
-                "certificate_ok": opt.ok,
-                "solve_s": opt.elapsed_s,
-            }
-        )
-    return {"metric": metric, "ideal_tf_s": ideal.tf, "rows": rows}
-
-
-#: The servo lags (s) of the lag's convergence study (:func:`lag_convergence`).
-LAGS = (0.1, 0.05, 0.025, 0.0125)
-
-
-def lag_convergence(
-    model: HeadingModel,
-    lags=LAGS,
-    rate: float | None = None,
-    metric: str = "rest",
-    n: int = 100,
-) -> dict:
-    """The optimum of ``metric`` with the servo lag T_s at each of ``lags`` (s) against the
-    lagless one's (``model``, the ideal rudder, or with ``rate`` (deg/s) rate-limited): t_f,
-    the excess over the lagless t_f, that excess over T_s and over T_s^2. Without a rate limit
-    the excess is first order, c T_s with the constant derived on the Nomoto plant (generated
-    ``lag_cost``: 2 ln 2 rest-to-rest, 1 for the adjusting time entered under full command;
-    ``first_order_s``); with a rate limit the lag only changes how the rudder meets the bound
-    and the excess is O(T_s^2) (``derivations/rudder_rate.py``, ``lag_rate_order``): to
-    leading order the rudder area lost at each hold's entry (generated ``lag_rate_area``, R
-    T_s^2 / 2) times the lagless optimum's multiplier density there
-    (:func:`sptoc.verify.certificate.hold_entry_densities`; ``second_order_s``)."""
-    from sptoc.laws.rudder_rate import lag_cost, lag_rate_area
-    from sptoc.ops import FLOAT
-
-    R = None if rate is None else rad(rate)
-    base = model if R is None else rate_limited(model, R)
-    lagless = solve_optimum(base, metric, n)
-    if R is not None:
-        twin = base if lagless.certified is lagless.refined else _twin(base, lagless.refined)
-        density = sum(hold_entry_densities(twin, lagless.certified))
-    rows = []
-    for lag in lags:
-        opt = solve_optimum(lagged(model, lag, R), metric, n)
-        excess = opt.tf - lagless.tf
-        row = {
-            "lag_s": float(lag),
-            "tf_s": opt.tf,
-            "excess_s": excess,
-            "excess_over_lag": excess / lag,
-            "excess_over_lag2": excess / lag**2,
-            "arcs": " ".join(arc_label(a) for a in opt.arcs),
-            "certificate_ok": opt.ok,
-            "solve_s": opt.elapsed_s,
-        }
-        if R is None:
-            row["first_order_s"] = float(lag_cost(FLOAT, lag)[0 if metric == "rest" else 1])
-        else:
-            row["second_order_s"] = density * float(lag_rate_area(FLOAT, R, lag))
-        rows.append(row)
-    return {
-        "metric": metric,
-        "rudder_rate_max_deg_s": rate,
-        "lagless_tf_s": lagless.tf,
-        "order": 1 if R is None else 2,
-        "rows": rows,
-    }
-
-
-def simulator_replay(opt: Optimum, scenario) -> float:
-    """The largest deviation of the simulator's plant (``sptoc.runsetup.build``'s ServoPlant,
-    its generated ``servo_rate``/``servo_lag`` and its RK4, ``sptoc.sampling.rk4``) driven open
-    loop with the optimum's command from the optimum's states at its nodes, over the counted
-    phases, each state over its largest magnitude (the heading as psi_e).
-
-    The command is held over each interval of the optimum's grid, as the simulator holds it
-    over a sample: the command itself where the optimum holds it (a lag without a rate limit;
-    a command arc), and on a ramp the bound +-delta_max of its side: the simulator saturates
-    the servo's rate inside RK4, so a command farther than R T_s is approached at exactly R,
-    which is the ramp (it ends where the command arc begins, |delta| = delta_max - R T_s, at a
-    node). Each interval takes enough RK4 steps to resolve the lag
-    (:attr:`HeadingModel.lag_step`)."""
-    from sptoc.ops import FLOAT
-    from sptoc.runsetup import build
-    from sptoc.sampling import rk4
-
-    model, traj = opt.model, opt.refined
-    if model.servo_lag is None:
-        raise InputError("the simulator replay is for an optimum with a servo lag")
-    su = build(scenario.with_(sweep=()))
-    plant = su.plant
-    counted = np.array([traj.phases[p].counted for p in traj.phase_of])
-    end = int(np.flatnonzero(counted)[-1]) + 1
-    commanded = model.commanded(traj.phases, traj.phase_of)
-    x = list(plant.initial_state(su.psi0, su.r0))
-    names = plant.state_names
-    worst = 0.0
-    scale = np.maximum(np.max(np.abs(traj.x), axis=1), 1e-9)
-    for k in range(end):
-        u = float(traj.u[k])
-        if model.rudder_rate is None or commanded[k]:
-            command = u
-        else:
-            command = math.copysign(model.delta_max, u)
-        held = plant.hold_at(FLOAT, x, command, 0.0)
-        steps = max(1, math.ceil(traj.h[k] / model.lag_step))
-        for _ in range(steps):
-            x = list(rk4(FLOAT, plant.f, x, held, traj.h[k] / steps))
-        for i, name in enumerate(model.state_names):
-            if i == model.heading:
-                got = model.psi_e(traj.x[:, k + 1])
-                sim = (su.psi0 + su.step) - x[plant.HEADING]
-            else:
-                got, sim = traj.x[i, k + 1], x[names.index(name)]
-            worst = max(worst, abs(sim - got) / scale[i])
-    return worst
-
-
-def model_from_scenario(scenario) -> HeadingModel:
-    """The OCP of a scenario's heading change, on the very plant its simulation builds; with
-    the scenario's rudder rate limit (``rudder_rate_max_deg_s``) the rudder is a state
-    (:func:`sptoc.verify.model.rate_limited`), with its servo lag (``servo_lag_s``) the rudder
-    follows the command (:func:`sptoc.verify.model.lagged`, rate-limited or not). The servo is
-    checked as the simulator checks it (``sptoc.actuator.check_servo``: InputError on a lag
-    beyond 10 T or shorter than the integration step)."""
-    sc = scenario.check()
-    rate = sc.rudder_rate_max_deg_s
-    lag = sc.servo_lag_s
-    model = _ideal_rudder_model(scenario)
-    if lag > 0.0:
-        return lagged(model, lag, None if rate is None else rad(rate))
-    return model if rate is None else rate_limited(model, rad(rate))
-
-
-def _ideal_rudder_model(scenario) -> HeadingModel:
-    from sptoc.actuator import check_servo
-    from sptoc.runsetup import build
-
-    su = build(scenario.with_(sweep=(), rudder_rate_max_deg_s=None, servo_lag_s=0.0))
-    sc = scenario.check()
-    rate = sc.rudder_rate_max_deg_s
-    # the servo the simulator would accept (InputError otherwise: a lag beyond 10 T, or
-    # shorter than the integration step)
-    check_servo(su.plant, None if rate is None else rad(rate), sc.servo_lag_s, sc.ts / sc.substeps)
-    plant = su.plant
-    common = {
-        "volt": float(scenario.volt),
-        "speed_m_s": float(plant.speed),
-        "delta_max_deg": deg(plant.delta_max),
-        "readings": scenario.to_dict()["readings"],
-    }
-    if scenario.plant == "nomoto":
-        return nomoto_model(
-            plant.K,
-            plant.T,
-            plant.delta_max,
-            su.step,
-            r0=su.r0,
-            params={"K": plant.K, "T": plant.T, **common},
-        )
-    x0 = np.asarray(plant.initial_state(su.psi0, su.r0), dtype=float)
-    params = {
-        "u0_m_s": float(plant.speed),
-        "tau_u_N": float(plant.tau_u),
-        "K_guess": plant.K,
-        "T_guess": plant.T,
-        **common,
-    }
-    return plant_model(plant, su.step, (plant.K, plant.T), params, x0=x0)

@@ -13,7 +13,9 @@
 from __future__ import annotations
 
 from sptoc.verify.gap import Case, gap
-from sptoc.verify.optimum import convergence, model_from_scenario, solve_optimum
+from sptoc.verify.optimum import solve_optimum
+from sptoc.verify.scenario import model_from_scenario
+from sptoc.verify.studies import convergence
 
 
 def verify(cases, n: int = 100, quick: bool = False, progress=None) -> dict:

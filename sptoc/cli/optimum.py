@@ -98,7 +98,9 @@ def add_arguments(p):
 def run(args) -> int:
     from sptoc.cli.simulate import scenario_from_args
     from sptoc.units import deg
-    from sptoc.verify.optimum import convergence, model_from_scenario, solve_optimum
+    from sptoc.verify.optimum import solve_optimum
+    from sptoc.verify.scenario import model_from_scenario
+    from sptoc.verify.studies import convergence
 
     scenario = scenario_from_args(args)
     model = model_from_scenario(scenario)

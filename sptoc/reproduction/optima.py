@@ -19,7 +19,8 @@ import numpy as np
 from sptoc.paper import paper
 from sptoc.reproduction.records import IpoptStatus, Optima, Optimum, Trajectory
 from sptoc.scenarios import SCENARIOS, table8_scenario
-from sptoc.verify.optimum import model_from_scenario, solve_optimum
+from sptoc.verify.optimum import solve_optimum
+from sptoc.verify.scenario import model_from_scenario
 
 METRICS = ("adjusting", "rest")
 

@@ -104,7 +104,8 @@ def runs(study: Study = STUDY) -> dict:
 
 
 def _solve(rate: float | None) -> RateOptimum:
-    from sptoc.verify.optimum import model_from_scenario, solve_optimum
+    from sptoc.verify.optimum import solve_optimum
+    from sptoc.verify.scenario import model_from_scenario
 
     opt = solve_optimum(model_from_scenario(scenario("sptoc", rate, STUDY.noise[0])), "adjusting")
     tr, model = opt.refined, opt.model
@@ -265,14 +266,11 @@ def lag_optimum(real: RealRudder | None, case: tuple[float, float] = LAG_CASE) -
     """The section's case with the rudder rate-limited and lagged (``case``), its optimum
     (:func:`sptoc.verify.model.lagged`: the simulator's servo in the OCP), against the section's
     lagless optimum at that rate (solved here when the section has none), and the simulator
-    driven open loop with its command (:func:`sptoc.verify.optimum.simulator_replay`). One WL-3
+    driven open loop with its command (:func:`sptoc.verify.replay.simulator_replay`). One WL-3
     solve, about 5 s; a solve that does not converge raises SolverFailed: never a number."""
-    from sptoc.verify.optimum import (
-        arc_label,
-        model_from_scenario,
-        simulator_replay,
-        solve_optimum,
-    )
+    from sptoc.verify.optimum import arc_label, solve_optimum
+    from sptoc.verify.replay import simulator_replay
+    from sptoc.verify.scenario import model_from_scenario
 
     rate, lag = case
     sc = scenario("sptoc", rate, STUDY.noise[0]).with_(servo_lag_s=lag)
