@@ -88,7 +88,7 @@ def test_lag_and_rate_rest_agrees_with_the_closed_form_shooting():
     assert opt.switch_times == pytest.approx(corners, rel=0, abs=1e-6 * t_f)
     assert labels(opt) == "+ =+ - +" and len(seq) == 4
     # the first ramp ends where the command meets its bound: delta_max - R T_s, at rate R
-    R, dm = model.rudder_rate, model.delta_max
+    R, dm = model.steering.rate, model.delta_max
     assert corners[0] == pytest.approx((dm - R * 0.05) / R, rel=1e-9)
     assert opt.ok, {k: v for k, v in opt.certificate.items() if not v.ok}
 

@@ -35,6 +35,7 @@ from sptoc.verify.model import rate_limited
 from sptoc.verify.ocp import solve_direct
 from sptoc.verify.optimum import arc_label, solve_optimum
 from sptoc.verify.phases import Guess, Settings, solve
+from sptoc.verify.rudders.ideal import IDEAL
 from sptoc.verify.scenario import model_from_scenario
 
 N = 50
@@ -79,8 +80,8 @@ def test_convergence_to_the_ideal_rudder(ideal, metric, const, rates):
         model = nomoto(rate)
         opt = solve_optimum(model, metric, n=N)
         assert opt.ok, (rate, opt.certificate)
-        tau = model.delta_max / model.rudder_rate
-        first = rate_limit_cost(FLOAT, model.delta_max, model.rudder_rate)
+        tau = model.delta_max / model.steering.rate
+        first = rate_limit_cost(FLOAT, model.delta_max, model.steering.rate)
         assert first[0 if metric == "rest" else 1] == pytest.approx(const * tau, rel=1e-15)
         excess.append(opt.tf - ideal[metric].tf)
         distance.append(abs(excess[-1] / tau - const))
@@ -159,7 +160,7 @@ def test_the_arc_law_against_a_numerical_integration():
 
 def test_without_a_rate_nothing_changes():
     model = nomoto()
-    assert model.rudder_rate is None and model.state_names == ("psi_e", "r")
+    assert model.steering is IDEAL and model.state_names == ("psi_e", "r")
     assert model.u_max == model.delta_max
 
 

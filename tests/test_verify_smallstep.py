@@ -33,9 +33,10 @@ from sptoc.cli import main
 from sptoc.scenarios import Scenario
 from sptoc.verify import adjusting
 from sptoc.verify.guesses import RampedBangBang, ramped_bang_bang
-from sptoc.verify.multiphase import Arc, bounded_ramps
+from sptoc.verify.multiphase import Arc
 from sptoc.verify.ocp import solve_direct
 from sptoc.verify.optimum import arc_label, solve_optimum
+from sptoc.verify.rudders.rate import bounded_ramps
 from sptoc.verify.scenario import model_from_scenario
 
 N = 50
@@ -57,7 +58,7 @@ def test_the_plateau_of_the_first_fit():
     # WL-3 5 deg at 30 deg/s: two reversals that end before the rudder crosses amidships
     # (0.2 s and 0.5 s of -delta_max command) reach the same end state
     m = model("wl3", 5.0, 30.0)
-    dm, R = m.delta_max, m.rudder_rate
+    dm, R = m.delta_max, m.steering.rate
     t_s = 1.2  # past delta_max / R = 0.8 s: the rudder held at delta_max from 0.8 s
     a, b = (RampedBangBang(1.0, t_s, t_s + d, dm, R) for d in (0.2, 0.5))  # both < 0.8 s
     assert a.t_f == b.t_f
@@ -128,7 +129,7 @@ def test_a_direct_adjusting_guess_is_never_nan():
 
 def test_bounded_ramps_cuts_a_ramp_at_the_bound():
     m = model("wl3", 10.0, 10.0)
-    tau = m.ramp_time
+    tau = m.steering.ramp_time(m)
     found = [Arc(1.0, 0.0, 2.4136), Arc(-1.0, 2.4136, 6.1518), Arc(1.0, 6.1518, 7.9)]
     out = bounded_ramps(m, found)
     assert [arc_label(a) for a in out] == ["+", "=+", "-", "+"]

@@ -24,12 +24,16 @@ target c that reverses exactly at psi_e = b. The roots r* and c are the only num
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from scipy.optimize import brentq
 
 from sptoc.errors import InputError, SolverFailed
 from sptoc.ops import FLOAT
-from sptoc.verify.model import HeadingModel
+
+if TYPE_CHECKING:
+    from sptoc.verify.model import HeadingModel
 
 
 def rest_to_rest(model: HeadingModel) -> tuple[float, float]:
@@ -106,13 +110,13 @@ def rate_limited_rest(model: HeadingModel) -> tuple[list[float], float, tuple[in
     the ramp meets the command bound, |delta| = delta_max - R T_s."""
     from scipy.optimize import least_squares
 
-    from sptoc.laws.rudder_rate import nomoto_lag_arc, nomoto_rate_arc
+    from sptoc.laws.rudder_rate import nomoto_rate_arc
     from sptoc.laws.toc import toc_times
 
     K, T = _nomoto(model)
-    dm, R, step = model.delta_max, model.rudder_rate, abs(model.step)
-    lag = model.servo_lag
-    entry = dm if lag is None else model.command_entry  # |delta| where a hold begins
+    steering = model.steering
+    dm, R, step = model.delta_max, steering.rate, abs(model.step)
+    entry = steering.hold_entry(model)  # |delta| where a hold begins
     tau = dm / R
     unit = min(tau, (step / (2.0 * K * R)) ** (1.0 / 3.0))
     t_s, t_f = (float(v) for v in toc_times(FLOAT, step, K, T, dm))
@@ -125,10 +129,9 @@ def rate_limited_rest(model: HeadingModel) -> tuple[list[float], float, tuple[in
             """The states at the arc junctions and the rudder at each hold's start."""
             x, at_bound, xs = (step, 0.0, 0.0), [], []
             for rate, bound, dur in zip(seq, held, d, strict=True):
-                if bound:
+                if bound:  # a hold: the rudder (with a lag, the command) held at the bound
                     at_bound.append(x[2] - bound * entry)
-                if bound and lag is not None:  # the command held at the bound, the rudder lags
-                    x = nomoto_lag_arc(FLOAT, *x, bound * dm, dur, K, T, lag)
+                    x = steering.nomoto_hold(model, x, bound, dur, K, T)
                 else:
                     x = nomoto_rate_arc(FLOAT, *x, rate * R, dur, K, T)
                 xs.append(x)
@@ -167,7 +170,7 @@ def lagged_rest(model: HeadingModel) -> tuple[list[float], float, tuple[int, ...
     from sptoc.laws.toc import toc_times
 
     K, T = _nomoto(model)
-    dm, lag, step = model.delta_max, model.servo_lag, abs(model.step)
+    dm, lag, step = model.delta_max, model.steering.lag, abs(model.step)
     t_s, t_f = (float(v) for v in toc_times(FLOAT, step, K, T, dm))
     seq = (1, -1, 1)
 
@@ -193,7 +196,7 @@ def rate_limited_entry(model: HeadingModel) -> float:
     from sptoc.laws.rudder_rate import nomoto_rate_arc
 
     K, T = _nomoto(model)
-    dm, R, b, s = model.delta_max, model.rudder_rate, model.band, abs(model.step)
+    dm, R, b, s = model.delta_max, model.steering.rate, model.band, abs(model.step)
     tau = dm / R
 
     def excess(t):
@@ -216,11 +219,12 @@ def rate_limited_band_cut(model: HeadingModel) -> float:
     from dataclasses import replace
 
     from sptoc.laws.rudder_rate import nomoto_rate_arc
+    from sptoc.verify.rudders.rate import RateLimited
 
     K, T = _nomoto(model)
-    if model.rudder_rate is None or model.servo_lag is not None:
+    if type(model.steering) is not RateLimited:
         raise InputError("the band cut is the rate-limited rudder's (no servo lag)")
-    b, s, R = model.band, abs(model.step), model.rudder_rate
+    b, s, R = model.band, abs(model.step), model.steering.rate
     far = replace(model, x0=np.array([s + b, 0.0, 0.0]), band_of=None)
     corners, t_f, seq = rate_limited_rest(far)
     durations = np.diff([0.0, *corners, t_f])

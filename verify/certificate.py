@@ -4,9 +4,9 @@ With H = c + lambda . f(x, u) (c = 1 on the counted phases: min t_f is min integ
 the maximum principle for the free-final-time, autonomous problem says: the costate obeys
 lambda' = -dH/dx, the control minimises H over [-u_max, u_max] at every instant, and H
 is constant and equal to zero. The costates are the NLP multipliers (see
-:mod:`sptoc.verify.phases`). The control u is the rudder delta, or on a rate-limited model
-(:func:`sptoc.verify.model.rate_limited`: the state augmented by delta) the rudder rate
-delta_dot, whose switching function sigma = dH/d delta_dot is the costate of delta.
+:mod:`sptoc.verify.phases`). The control u is the rudder model's (the rudder, its rate, or a
+lag's command); the switching function is sigma = lambda . df/du (with the rudder a state, the
+costate of delta, over T_s on a lag).
 Each check is a number with a tolerance and a verdict:
 
 - ``hamiltonian_zero``: |mean H| on the counted phases. Stationarity of the NLP in each arc
@@ -19,10 +19,11 @@ Each check is a number with a tolerance and a verdict:
 - ``switching_sign`` (12): fraction of bang intervals away from the switches on which
   sign(u) = -sign(sigma), sigma = lambda . df/du (= lambda2 K/T on Nomoto; the costate of delta
   with a rate-limited rudder). It must be 1 (tolerance 0 on the shortfall).
-- ``switching_function_at_switches``: |sigma| at each sharp switch over max |sigma| (away from
-  bound arcs; a lag's command arcs count, sigma does not vanish there): sigma vanishes where
-  the control switches (the rudder reverses; with a rate-limited rudder also where it reaches
-  or leaves +-delta_max, H being continuous there).
+- ``switching_function_at_switches``: |sigma| at each sharp switch (where the rudder's
+  ``switch_signal`` changes between fixed arcs) over max |sigma| on the rudder's
+  ``switching_scope`` (away from the holds of a rate-limited rudder, where sigma vanishes):
+  sigma vanishes where the control switches (the rudder reverses; with a rate-limited rudder
+  also where it reaches or leaves +-delta_max, H being continuous there).
   Tolerance :data:`SWITCH_TOL` (fourth-order costates, IPOPT 1e-10).
 - ``minimum_principle`` (interior arcs only): max |u - argmin H| / u_max at the
   interval midpoints, argmin over a fine grid refined by a parabola. O(h^2); tolerance 1e-2.
@@ -34,48 +35,10 @@ Each check is a number with a tolerance and a verdict:
   ``toc.costates`` (the rudder state and its constraint do not enter (10)). Fourth-order
   costates; tolerance 1e-5.
 
-On a rate-limited model with arcs on which the rudder is held at a bound (the state constraint
-S = s delta - delta_max <= 0 active, s = +-1; first order: dS/dt = s delta_dot holds the
-control), the maximum principle with the constraint adjoined directly (H + eta S, eta >= 0)
-has, on the arc, delta_dot = 0 minimising H, so the costate of delta vanishes there, and
-0 = d lambda_delta/dt = -lambda . df/d delta - s eta: the multiplier density is
-eta = -s lambda . df/d delta (the switching function of the ideal rudder, (12), must call for
-more rudder than the bound allows). The NLP (see :mod:`sptoc.verify.phases`) pins delta at the
-arc's first node and lets the costate of delta run free along the arc; its multiplier of the pin,
-nu, is the constraint's multiplier lumped over the arc, s nu = integral of eta dt:
-
-- ``state_constraint_sign``: fraction of the inner nodes of the bound arcs with eta > 0. Must
-  be 1. (At the arc's ends eta may vanish: where the counted phase of the adjusting time ends
-  on a bound arc the band takes over, lambda_r = 0 there.)
-- ``state_constraint_multiplier``: max over the bound arcs of |s nu - integral of eta dt| over
-  max |sigma| (Simpson's rule on the arc's nodes); fails also when s nu <= 0 on any arc. With
-  lambda_delta' = -lambda.df/ddelta along the arc and the pin's jump nu at its start,
-  s nu - integral of eta dt = s (lambda_delta(entry-) - lambda_delta(exit)): the switching
-  function at the arc's two junctions, each within :data:`SWITCH_TOL` max |sigma| by
-  ``switching_function_at_switches``; tolerance 2 :data:`SWITCH_TOL`. The check ties the NLP's
-  multiplier of the state constraint to the density computed from the costates. An arc that
-  ends the counted phase of the adjusting time has no exit junction (the band takes over, the
-  costate of delta need not vanish there): only its sign is checked.
-On a lagged model (:func:`sptoc.verify.model.lagged`: the control the command delta_c, the
-rudder following it, T_s delta_dot = delta_c - delta) sigma = lambda . df/du is the switching
-function lambda_delta / T_s (the control's offset from the rudder, on a rate-limited lag, has
-the same derivative). The minimum of H over the feasible interval [max(-delta_max, delta -
-R T_s), min(delta_max, delta + R T_s)] is its end of side -sign(sigma); where the command sits
-at an end, the multiplier of the active bound (the command bound on a command arc, the mixed
-constraint |delta_c - delta| <= R T_s on a ramp) is -side sigma, which must be positive; sigma
-vanishes where the command changes sides (``switching_function_at_switches``), not at a ramp's
-junction with the command arc of its side. The state-constraint checks above do not apply (the
-rudder reaches delta_max only asymptotically):
-
-- ``command_side``: fraction of the arcs' intervals away from the switches with -side sigma > 0.
-  Must be 1.
-- ``command_at_bound``: max over the arcs' nodes of |delta_c - the end of the feasible interval
-  of its side| / delta_max (generated ``servo_command_bounds``): the command is where the arc
-  says (a ramp's command delta +- R T_s never beyond +-delta_max, a command arc within R T_s of
-  the rudder). Tolerance 1e-7 (IPOPT relaxes bounds by 1e-8 relative).
-- ``mixed_constraint_sign`` (with a rate limit): the same sign on the ramps, where the mixed
-  constraint is the active one. Must be 1.
-
+- the rudder model's own checks (its ``checks``, :mod:`sptoc.verify.rudders`): the state
+  constraint's multiplier on the holds of a rate-limited rudder (``state_constraint_sign``,
+  ``state_constraint_multiplier``), the command's side on a lag's arcs (``command_side``,
+  ``command_at_bound``, ``mixed_constraint_sign`` with a rate limit).
 - ``integration``: max over states of |x(RK4 at 10x the substeps) - x| / scale at the end of
   the counted phases: the transcription's integration error on the solution's own rudder over
   the time that is the cost (:func:`integration_error`). Tolerance 1e-6.
@@ -84,13 +47,16 @@ rudder reaches delta_max only asymptotically):
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
 
 from sptoc.ops import NUMPY
-from sptoc.verify.model import HeadingModel
-from sptoc.verify.phases import Trajectory
+
+if TYPE_CHECKING:
+    from sptoc.verify.model import HeadingModel
+    from sptoc.verify.phases import Trajectory
 
 #: Tolerance of ``switching_function_at_switches`` (|sigma| at a switch over max |sigma|).
 SWITCH_TOL = 1e-4
@@ -112,7 +78,8 @@ class Check:
         }
 
 
-def _at_most(value: float, tolerance: float, note: str) -> Check:
+def at_most(value: float, tolerance: float, note: str) -> Check:
+    """The check value <= tolerance."""
     return Check(float(value), float(tolerance), bool(value <= tolerance), note)
 
 
@@ -127,17 +94,13 @@ class Evaluated:
         self.H_of = ca.Function("H", [x, d, lam], [ca.dot(lam, f)])
         df_dd = ca.substitute(ca.jacobian(f, d), d, 0)
         sigma = ca.Function("sigma", [x, lam], [ca.dot(lam, df_dd)])
-        if model.rudder_rate is not None and model.servo_lag is None:
-            df_dr = ca.jacobian(f, x)[:, model.rudder]
-            s = ca.sign(x[model.rudder])
-            self.eta_of = ca.Function("eta", [x, d, lam], [-s * ca.dot(lam, df_dr)])
         counted = np.array([traj.phases[p].counted for p in traj.phase_of], dtype=float)
         right = traj.x[:, 1:]
         self.lam_f = np.asarray(self.H_of.map(n)(right, traj.u, traj.lam)).ravel()
         self.commanded = model.commanded(traj.phases, traj.phase_of)
         if self.commanded.any():  # the command arcs of a lagged, rate-limited model
             k = np.flatnonzero(self.commanded)
-            H_cmd = ca.Function("H", [x, d, lam], [ca.dot(lam, model.f_command(x, d))])
+            H_cmd = ca.Function("H", [x, d, lam], [ca.dot(lam, model.steering.f_command(x, d))])
             self.lam_f[k] = np.asarray(
                 H_cmd.map(k.size)(right[:, k], traj.u[k], traj.lam[:, k])
             ).ravel()
@@ -159,9 +122,7 @@ class Evaluated:
     def switch_nodes(self) -> list[int]:
         """Right-node indices (interval index) of the sharp switches: between intervals of
         different fixed controls (bang to opposite bang; bang to bound arc and back)."""
-        u = self.traj.u
-        if self.model.servo_lag is not None:  # a lag: where the command changes sides
-            u = np.sign(u)
+        u = self.model.steering.switch_signal(self.traj.u)
         return [
             i for i in range(len(u) - 1) if self.fixed[i] and self.fixed[i + 1] and u[i] != u[i + 1]
         ]
@@ -195,14 +156,14 @@ def certify(model: HeadingModel, traj: Trajectory) -> dict[str, Check]:
     c = ev.counted
     w = traj.h * c
     mean_H = float(np.sum(ev.H * w) / np.sum(w))
-    checks["hamiltonian_zero"] = _at_most(
+    checks["hamiltonian_zero"] = at_most(
         abs(mean_H), 1e-6, "|mean H| on the counted phases (H = 1 + lambda.f)"
     )
     sel = c & ev.away
     tf = float(np.sum(traj.durations))
     h = float(np.max(traj.h[c]))
     scale = max(1.0, float(np.max(np.abs(ev.lam_f[c]))))
-    checks["hamiltonian_constant"] = _at_most(
+    checks["hamiltonian_constant"] = at_most(
         float(np.max(np.abs(ev.H[sel] - mean_H))),
         100.0 * (h / tf) ** 2 * scale,
         "max |H - mean H| away from the switches; tolerance 100 (h/t_f)^2 max(1, |lambda.f|)",
@@ -218,10 +179,9 @@ def certify(model: HeadingModel, traj: Trajectory) -> dict[str, Check]:
     )
     sw = ev.switch_nodes()
     if sw:
-        # sigma vanishes on a rate-limited rudder's holds, not on a lag's command arcs
-        on = c if model.servo_lag is not None else c & ~ev.hold
+        on = model.steering.switching_scope(ev)
         smax = float(np.max(np.abs(ev.sigma[on])))
-        checks["switching_function_at_switches"] = _at_most(
+        checks["switching_function_at_switches"] = at_most(
             float(np.max(np.abs(ev.sigma[sw]))) / smax,
             SWITCH_TOL,
             "|sigma| at the sharp switches / max |sigma|",
@@ -236,15 +196,12 @@ def certify(model: HeadingModel, traj: Trajectory) -> dict[str, Check]:
         ).T
         lam_mid = (traj.lam[:, interior - 1] + traj.lam[:, interior]) / 2
         best = ev.argmin_H(x_mid, lam_mid)
-        checks["minimum_principle"] = _at_most(
+        checks["minimum_principle"] = at_most(
             float(np.max(np.abs(traj.u[interior] - best))) / model.u_max,
             1e-2,
             "max |u - argmin H| / u_max on the interior arcs (interval midpoints)",
         )
-    if ev.hold.any() and model.servo_lag is None:
-        checks.update(state_constraint(ev))
-    if model.servo_lag is not None:
-        checks.update(command_side(ev))
+    checks.update(model.steering.checks(ev))
     order = len(model.rest) + 1
     n_sw = n_switches(traj, model.u_max)
     checks["n_switches"] = Check(
@@ -254,10 +211,10 @@ def certify(model: HeadingModel, traj: Trajectory) -> dict[str, Check]:
         f"rudder reversals; Feldbaum's bound n - 1 for n = {order} (real poles)",
     )
     if model.plant == "nomoto":
-        checks["costates_11"] = _at_most(
+        checks["costates_11"] = at_most(
             costate_fit(model, traj)[2], 1e-5, "max |lambda - (11) fitted| / max |lambda|"
         )
-    checks["integration"] = _at_most(
+    checks["integration"] = at_most(
         integration_error(model, traj),
         1e-6,
         "state at the end of the counted phases, RK4 at 10x the substeps vs the transcription, "
@@ -283,117 +240,6 @@ def integration_error(model: HeadingModel, traj: Trajectory) -> float:
     fine = model.simulate(traj.u[:end], traj.h[:end], substeps=sub, command=command)[:, -1]
     xs = np.maximum(np.max(np.abs(traj.x), axis=1), 1e-3)
     return float(np.max(np.abs(fine - traj.x[:, end]) / xs))
-
-
-def hold_entry_densities(model: HeadingModel, traj: Trajectory) -> list[float]:
-    """The multiplier density eta = -s lambda . df/ddelta of the state constraint at the first
-    node of each bound arc of a rate-limited (unlagged) model's counted phases, in order: the
-    cost of the rudder area lost at the arc's entry, per unit area (the maximum principle's
-    sensitivity; ``sptoc.verify.studies.lag_convergence`` prices the lag's lost area with it)."""
-    ev = Evaluated(model, traj)
-    n = len(traj.u)
-    lam_nodes = np.hstack([traj.lam[:, :1], traj.lam])
-    eta = np.asarray(ev.eta_of.map(n + 1)(traj.x, np.append(traj.u, 0.0), lam_nodes)).ravel()
-    first = np.concatenate([[0], np.cumsum([ph.intervals for ph in traj.phases])])
-    return [
-        float(eta[first[p]])
-        for p, ph in enumerate(traj.phases)
-        if ph.hold is not None and ph.counted
-    ]
-
-
-def state_constraint(ev: Evaluated) -> dict[str, Check]:
-    """The two checks of the bound arcs (module docstring)."""
-    from scipy.integrate import simpson
-
-    traj, model = ev.traj, ev.model
-    n = len(traj.u)
-    lam_nodes = np.hstack([traj.lam[:, :1], traj.lam])  # lambda at every node (x part continuous)
-    eta = np.asarray(ev.eta_of.map(n + 1)(traj.x, np.append(traj.u, 0.0), lam_nodes)).ravel()
-    smax = float(np.max(np.abs(ev.sigma[ev.counted & ~ev.hold])))
-    right, mismatch, signs = [], [], []
-    first = np.concatenate([[0], np.cumsum([ph.intervals for ph in traj.phases])])
-    for p, ph in enumerate(traj.phases):
-        if ph.hold is None:
-            continue
-        nodes = np.arange(first[p], first[p + 1] + 1)
-        right.append(eta[nodes[1:-1]] > 0.0)
-        integral = float(simpson(eta[nodes], dx=traj.durations[p] / ph.intervals))
-        lumped = float(np.sign(ph.hold) * traj.nu[model.rudder, first[p]])
-        signs.append(lumped > 0.0)
-        after = traj.phases[p + 1] if p + 1 < len(traj.phases) else None
-        if after is not None and after.counted and after.control is not None:
-            mismatch.append(abs(lumped - integral) / smax)  # an exit junction to a ramp
-    frac = float(np.mean(np.concatenate(right)))
-    worst = float(max(mismatch, default=0.0))
-    return {
-        "state_constraint_sign": Check(
-            frac,
-            0.0,
-            frac >= 1.0,
-            "fraction of the inner nodes of the delta = +-delta_max arcs with the multiplier "
-            "density eta = -sign(delta) lambda.df/ddelta > 0",
-        ),
-        "state_constraint_multiplier": Check(
-            worst,
-            2 * SWITCH_TOL,
-            bool(all(signs) and worst <= 2 * SWITCH_TOL),
-            "max over the bound arcs of |s nu - integral eta dt| / max |sigma| (nu: the NLP "
-            "multiplier of the pin delta = s delta_max, s nu > 0 required)",
-        ),
-    }
-
-
-def command_side(ev: Evaluated) -> dict[str, Check]:
-    """The checks of a lagged model's arcs (module docstring): ``command_side``,
-    ``command_at_bound`` and, with a rate limit, ``mixed_constraint_sign``."""
-    from sptoc.laws.rudder_rate import servo_command_bounds
-
-    traj, model = ev.traj, ev.model
-    rate = np.inf if model.rudder_rate is None else model.rudder_rate
-    fixed = ev.counted & ev.fixed
-    side = np.sign(traj.u)  # the end of the feasible interval the arc's command sits at
-    mu = -side * ev.sigma  # the multiplier (density) of the bound the command sits at
-    sel = fixed & ev.away
-    frac = float(np.mean(mu[sel] > 0.0)) if sel.any() else 1.0
-    out = {
-        "command_side": Check(
-            frac,
-            0.0,
-            frac >= 1.0,
-            "fraction of the arcs' intervals (away from the switches) on which the command sits "
-            "at the end of its feasible interval that minimises H: side = -sign(lambda_delta / "
-            "T_s), the multiplier of the active bound -side lambda_delta / T_s > 0",
-        )
-    }
-    worst = 0.0
-    k = np.flatnonzero(fixed)
-    for nodes in (k, k + 1):  # both ends of each interval
-        d = traj.x[model.rudder, nodes]
-        lo, hi = servo_command_bounds(NUMPY, d, model.servo_lag, model.delta_max, rate)
-        if model.rudder_rate is None:
-            command = traj.u[k]
-        else:
-            command = np.where(ev.commanded[k], traj.u[k], d + traj.u[k])
-        end = np.where(side[k] > 0, hi, lo)
-        worst = max(worst, float(np.max(np.abs(command - end), initial=0.0)) / model.delta_max)
-    out["command_at_bound"] = _at_most(
-        worst,
-        1e-7,
-        "max |delta_c - end of [max(-delta_max, delta - R T_s), min(delta_max, delta + R T_s)]| "
-        "/ delta_max at the nodes of the arcs (IPOPT's bound relaxation 1e-8 relative)",
-    )
-    if model.rudder_rate is not None:
-        ramp = sel & ~ev.hold
-        frac = float(np.mean(mu[ramp] > 0.0)) if ramp.any() else 1.0
-        out["mixed_constraint_sign"] = Check(
-            frac,
-            0.0,
-            frac >= 1.0,
-            "fraction of the ramps' intervals (the rate bound |delta_c - delta| <= R T_s "
-            "active) with its multiplier -side lambda_delta / T_s > 0",
-        )
-    return out
 
 
 def n_switches(traj: Trajectory, u_max: float) -> int:

@@ -10,12 +10,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from sptoc.errors import SolverFailed
 from sptoc.ops import FLOAT
-from sptoc.verify.model import HeadingModel
+
+if TYPE_CHECKING:
+    from sptoc.verify.model import HeadingModel
 
 
 @dataclass(frozen=True)
@@ -131,14 +134,15 @@ class RampedBangBang:
 
 
 def ramped_bang_bang(model: HeadingModel, crossing: bool = False) -> RampedBangBang:
-    """The initial guess of a rate-limited model: the :class:`RampedBangBang` whose command times
-    (t_s, t_c) bring psi_e and the yaw rate to zero when the rudder is back at zero, by bounded
-    least squares on the model itself (on the Nomoto plant this is the trapezoid of the
-    optimum). Starts from the ideal rudder's closed form ``toc_times``, the reversal delayed by
-    half the time the rudder takes to reach delta_max (the first-order effect of the first ramp).
-    It is only a guess: the best fit is taken as it is. Other rest states (sway) are left as they
-    fall. On a lagged model the control is the command's offset T_s times the rate (the
-    trapezoid may leave the command bound near +-delta_max: the NLP corrects that).
+    """The initial guess of a rate-limited model (``model.steering.rate``, the rate limit R):
+    the :class:`RampedBangBang` whose command times (t_s, t_c) bring psi_e and the yaw rate to
+    zero when the rudder is back at zero, by bounded least squares on the model itself (on the
+    Nomoto plant this is the trapezoid of the optimum). Starts from the ideal rudder's closed
+    form ``toc_times``, the reversal delayed by half the time the rudder takes to reach
+    delta_max (the first-order effect of the first ramp). It is only a guess: the best fit is
+    taken as it is. Other rest states (sway) are left as they fall. The control is the rudder's
+    ``control_per_rate`` times the rate (1; T_s, the command's offset, on a rate-limited lag,
+    where the trapezoid may leave the command bound near +-delta_max: the NLP corrects that).
 
     The unknowns (t_s, t_c - t_s) have a plateau: while the reversal ends before the rudder
     crosses amidships (t_c - t_s < |a1| / R, a1 the rudder at t_s), the command 0 after t_c
@@ -155,13 +159,13 @@ def ramped_bang_bang(model: HeadingModel, crossing: bool = False) -> RampedBangB
     from sptoc.laws.toc import toc_times
 
     K, T = model.nomoto_KT
-    s, dm, R = math.copysign(1.0, model.step), model.delta_max, model.rudder_rate
+    s, dm, R = math.copysign(1.0, model.step), model.delta_max, model.steering.rate
     t_s0, t_f0 = (float(v) for v in toc_times(FLOAT, abs(model.step), K, T, dm))
     steps = 2000
     roll = model.rk4(1).mapaccum(steps)
     scale = np.array([abs(model.step), abs(model.step) / T])
 
-    per_rate = 1.0 if model.servo_lag is None else model.servo_lag
+    per_rate = model.steering.control_per_rate
     tau = dm / R
 
     def guess(p):  # p = (t_s, t_c - t_s), or with crossing (t_s, q)

@@ -1,28 +1,21 @@
-"""A plant posed for the minimum-time heading OCP.
+"""A plant posed for the minimum-time heading OCP: :class:`HeadingModel` and its builders.
 
-A :class:`HeadingModel` holds the dynamics as a CasADi function ``f(x, delta)`` built by
-evaluating a generated law (or ``Plant.rhs``) on CasADi symbols with :func:`sptoc.ops.casadi_ops`,
-so that no equation is typed here. It also holds the initial state, how the heading error
-``psi_e`` reads off the state, which states must vanish at the end ("at rest") and the rudder
-bound.
+A :class:`HeadingModel` holds the dynamics as a CasADi function ``f(x, u)`` built by evaluating
+a generated law (or ``Plant.rhs``) on CasADi symbols with :func:`sptoc.ops.casadi_ops`, so that
+no equation is typed here; the initial state; how the heading error ``psi_e`` reads off the
+state; which states vanish at the end ("at rest"); the rudder bound delta_max; and its rudder
+model, ``steering`` (:mod:`sptoc.verify.rudders`), which decides what the control u is and what
+its bound :attr:`HeadingModel.u_max` is.
 
 - :func:`nomoto_model`: problem (8) on the first-order Nomoto model (4), state
-  ``x = (psi_e, r)`` from ``(step, r0)`` to the origin, with :func:`sptoc.laws.toc.nomoto_rhs`.
+  ``x = (psi_e, r)`` from ``(step, r0)`` to the origin, with :func:`sptoc.laws.toc.nomoto_rhs`;
+  the ideal rudder.
 - :func:`plant_model`: any :class:`sptoc.plants.Plant` (the WL-3 model (3) in particular), with
   exactly the right-hand side the controllers are simulated on. States that no derivative
-  depends on and that carry no end condition (the position x, y) are dropped.
-- :func:`rate_limited`: either of them with a rate-limited rudder: the rudder angle delta becomes
-  the last state, the control is its rate delta_dot, |delta_dot| <= rate, |delta| <= delta_max,
-  and delta = 0 at the start and at the end.
-- :func:`lagged`: either of them with the simulator's servo lag (and optionally its rate limit):
-  the rudder is the last state, following the command delta_c, T_s delta_dot = delta_c - delta
-  (generated ``servo_lag``), |delta_c| <= delta_max, and with a rate limit the mixed constraint
-  |delta_c - delta| <= R T_s (exact: ``derivations/rudder_rate.py``, ``command_interval``).
-
-The *control* of a model is the rudder delta (bound ``delta_max``), on a rate-limited model the
-rudder rate delta_dot (bound ``rudder_rate``), on a lagged model the command delta_c (bound
-``delta_max``), held by the transcription as its offset from the rudder, delta_c - delta (bound
-R T_s), when the lag is rate-limited: :attr:`HeadingModel.u_max` is its bound.
+  depends on and that carry no end condition (the position x, y) are dropped; the ideal rudder.
+- :func:`rate_limited` (:mod:`sptoc.verify.rudders.rate`) and :func:`lagged`
+  (:mod:`sptoc.verify.rudders.lag`): either of them with the rudder a state, rate-limited or
+  following the simulator's servo.
 """
 
 from __future__ import annotations
@@ -38,7 +31,20 @@ import numpy as np
 from sptoc.errors import InputError
 from sptoc.metrics import BAND
 from sptoc.ops import casadi_ops
-from sptoc.verify.ops import smoothed_ops, unclipped_ops
+from sptoc.verify.ops import smoothed_ops
+from sptoc.verify.rudders.base import Rudder
+from sptoc.verify.rudders.ideal import IDEAL
+from sptoc.verify.rudders.lag import lagged
+from sptoc.verify.rudders.rate import rate_limited
+
+__all__ = [
+    "ADJUSTING_BAND",
+    "HeadingModel",
+    "lagged",
+    "nomoto_model",
+    "plant_model",
+    "rate_limited",
+]
 
 #: Fraction of the step that defines the paper's adjusting time (2 % error bound), the one the
 #: simulator's metrics use.
@@ -47,7 +53,7 @@ ADJUSTING_BAND = BAND
 
 @dataclass(frozen=True)
 class HeadingModel:
-    """Dynamics ``dx/dt = f(x, delta)`` (SI units, radians) and the heading change to make."""
+    """Dynamics ``dx/dt = f(x, u)`` (SI units, radians) and the heading change to make."""
 
     plant: str
     state_names: tuple[str, ...]
@@ -68,9 +74,6 @@ class HeadingModel:
     params: dict = field(default_factory=dict)
     #: when f has |x|: widths (one per state, SI) -> the same model with |x| smoothed
     smoothed: Callable[[np.ndarray], HeadingModel] | None = None
-    #: the rudder rate limit (rad/s) of a rate-limited model (see :func:`rate_limited`), or None
-    #: when the control is the rudder itself (the paper's ideal rudder)
-    rudder_rate: float | None = None
     #: CasADi ops -> f evaluated with them (a plant's right-hand side), or None when f is final
     f_of: Callable[[SimpleNamespace], ca.Function] | None = None
     #: the heading change whose 2 % band the adjusting time uses (rad; default: the initial
@@ -79,12 +82,8 @@ class HeadingModel:
     #: how far past the target the band phase may go (rad; default: the band): a planner that
     #: limits its overshoot (sptoc.verify.nmpc) sets it below the band
     overshoot: float | None = None
-    #: the servo lag T_s (s) of a lagged model (see :func:`lagged`), or None
-    servo_lag: float | None = None
-    #: on a lagged, rate-limited model: the dynamics under the command itself, f_command(x,
-    #: delta_c), for the arcs on which the command is held at +-delta_max (``f`` takes the
-    #: command's offset from the rudder); None otherwise
-    f_command: ca.Function | None = None
+    #: the rudder model (:mod:`sptoc.verify.rudders`): the paper's ideal rudder by default
+    steering: Rudder = IDEAL
 
     @property
     def nx(self) -> int:
@@ -92,30 +91,13 @@ class HeadingModel:
 
     @property
     def u_max(self) -> float:
-        """Bound of the control: the rudder rate limit, delta_max when the control is the
-        rudder or the command of a lag, R T_s when it is the command's offset from the rudder
-        (a lag with a rate limit)."""
-        if self.servo_lag is not None:
-            return self.delta_max if self.rudder_rate is None else self.rudder_rate * self.servo_lag
-        return self.delta_max if self.rudder_rate is None else self.rudder_rate
+        """Bound of the control (the rudder's :meth:`~sptoc.verify.rudders.base.Rudder.u_max`)."""
+        return self.steering.u_max(self)
 
     @property
     def rudder(self) -> int | None:
-        """Index of the rudder state (the last one) of a rate-limited or lagged model, else
-        None."""
-        return None if self.rudder_rate is None and self.servo_lag is None else self.nx - 1
-
-    @property
-    def ramp_time(self) -> float:
-        """The time the rate-limited rudder takes from amidships to delta_max, delta_max / R."""
-        return self.delta_max / self.rudder_rate
-
-    @property
-    def command_entry(self) -> float:
-        """On a lagged, rate-limited model: the rudder |delta| = delta_max - R T_s at which a
-        ramp meets the command bound (where the feasible interval's end delta + R T_s, generated
-        ``servo_command_bounds``, reaches delta_max) and the command arc begins."""
-        return self.delta_max - self.rudder_rate * self.servo_lag
+        """Index of the rudder state (the last one) when the rudder is a state, else None."""
+        return self.nx - 1 if self.steering.has_state else None
 
     @property
     def max_step(self) -> float:
@@ -124,19 +106,13 @@ class HeadingModel:
 
     @property
     def lag_step(self) -> float:
-        """The largest RK4 step where the rudder follows a held command (the lag's pole -1/T_s
-        resolved): T_s / :data:`LAG_STEPS`, at most :attr:`max_step`; :attr:`max_step` on a
-        model without a lag."""
-        if self.servo_lag is None:
-            return self.max_step
-        return min(self.max_step, self.servo_lag / LAG_STEPS)
+        """The largest RK4 step where the rudder follows a held command (s; :attr:`max_step`
+        without a lag)."""
+        return self.steering.lag_step(self)
 
     def commanded(self, phases, phase_of) -> np.ndarray:
-        """Per interval: whether it integrates ``f_command`` (a command arc of a lagged,
-        rate-limited model)."""
-        if self.f_command is None:
-            return np.zeros(len(phase_of), dtype=bool)
-        return np.array([phases[p].hold is not None for p in phase_of], dtype=bool)
+        """Per interval: whether it integrates the rudder's ``f_command`` (a command arc)."""
+        return self.steering.commanded(phases, phase_of)
 
     def rudder_at_nodes(self, x: np.ndarray, u: np.ndarray) -> np.ndarray:
         """The rudder angle at the nodes of a trajectory (states x at the nodes, control u on
@@ -197,8 +173,8 @@ class HeadingModel:
 
     def rk4(self, substeps: int = 1, command: bool = False) -> ca.Function:
         """``F(x, u, h)``: ``substeps`` classical RK4 steps of length h/substeps, the control u
-        held (``command``: ``f_command``'s, the command itself)."""
-        f = self.f_command if command else self.f
+        held (``command``: the rudder's ``f_command``, the control the command itself)."""
+        f = self.steering.f_command if command else self.f
         x = ca.SX.sym("x", self.nx)
         d = ca.SX.sym("delta")
         h = ca.SX.sym("h")
@@ -220,7 +196,8 @@ class HeadingModel:
         command: np.ndarray | None = None,
     ) -> np.ndarray:
         """States at the nodes of a piecewise-constant control, shape (nx, len(control) + 1);
-        ``command``: per interval, whether the control is the command itself (``f_command``)."""
+        ``command``: per interval, whether the control is the command itself (the rudder's
+        ``f_command``)."""
         steps = [self.rk4(substeps)]
         if command is not None and np.any(command):
             steps.append(self.rk4(substeps, command=True))
@@ -340,136 +317,6 @@ def plant_model(
         return replace(model, f=f_smooth(casadi_ops()), smoothed=None, f_of=f_smooth)
 
     return replace(model, smoothed=smoothed)
-
-
-#: The slowest rudder :func:`rate_limited` accepts: from amidships to delta_max in this many
-#: Nomoto time constants T (beyond, the manoeuvre's horizon is so long in T that the guess's
-#: fixed-step integration, T / 5 at most, would need far more steps than it takes).
-SLOWEST_RUDDER = 1000.0
-
-
-def rate_limited(model: HeadingModel, rate: float) -> HeadingModel:
-    """``model`` with a rate-limited rudder: state (x, delta), control delta_dot.
-
-    dx/dt = f(x, delta), d delta/dt = delta_dot, |delta_dot| <= rate (rad/s), |delta| <=
-    delta_max; delta = 0 at the start (the vehicle at rest with the rudder amidships) and at the
-    end (it is one of the rest states: with the rudder still deflected the vehicle would turn
-    on). The smoothed twin, when ``model`` has one, is the rate-limited twin of its twin.
-
-    A plant clips the rudder to +-delta_max (``Plant.rhs``); here the OCP bounds the rudder
-    state itself, so that clip is the identity on every admissible state, but its kink sits
-    exactly on the arcs where the rudder is held at its bound (there CasADi differentiates it as
-    1/2, or 0 a rounding error beyond). So the plant is evaluated without it
-    (:func:`unclipped_ops`).
-    """
-    _check_rate(model, rate)
-    _check(model.rudder_rate is None, "the model's rudder is rate-limited already")
-    n = model.nx
-    x, u = ca.SX.sym("x", n + 1), ca.SX.sym("delta_dot")
-    plant_f = model.f if model.f_of is None else model.f_of(unclipped_ops(model.delta_max))
-    f = ca.Function("f", [x, u], [ca.vertcat(plant_f(x[:n], x[n]), u)])
-    return _with_rudder(
-        model,
-        f,
-        lambda twin: rate_limited(twin, rate),
-        {"rudder_rate_max_deg_s": math.degrees(rate)},
-        rudder_rate=float(rate),
-    )
-
-
-def _check_rate(model: HeadingModel, rate) -> None:
-    """InputError unless ``rate`` (rad/s) is a rudder rate limit the OCP can solve with."""
-    _check(
-        isinstance(rate, (int, float)) and math.isfinite(rate) and rate > 0,
-        f"the rudder rate limit must be a positive, finite number (got {rate!r} rad/s)",
-    )
-    T = model.nomoto_KT[1]
-    _check(
-        model.delta_max / rate <= SLOWEST_RUDDER * T,
-        f"the rudder rate limit {math.degrees(rate):g} deg/s is too slow for the OCP: the rudder "
-        f"must reach delta_max within {SLOWEST_RUDDER:g} Nomoto time constants "
-        f"(at least {math.degrees(model.delta_max / (SLOWEST_RUDDER * T)):.3g} deg/s)",
-    )
-
-
-def _with_rudder(model: HeadingModel, f, twin, params: dict, **fields) -> HeadingModel:
-    """``model`` with the rudder delta as its last state: right-hand side ``f`` of (x, delta),
-    delta = 0 at the start and among the rest states, ``params`` added to its parameters, the
-    smoothed twin ``twin(model's twin)`` when ``model`` has one, and the other ``fields``."""
-    n = model.nx
-    smoothed = None
-    if model.smoothed is not None:
-
-        def smoothed(widths: np.ndarray) -> HeadingModel:
-            return twin(model.smoothed(np.asarray(widths)[:n]))
-
-    return replace(
-        model,
-        state_names=(*model.state_names, "delta"),
-        f=f,
-        x0=np.append(model.x0, 0.0),
-        rest=(*model.rest, n),
-        params={**model.params, **params},
-        smoothed=smoothed,
-        f_of=None,
-        **fields,
-    )
-
-
-#: RK4 steps per servo lag T_s where the rudder follows a held command (see
-#: :attr:`HeadingModel.lag_step`): the amplification of RK4 at h / T_s = 1/8 matches e^(-1/8)
-#: to 2.8e-7 relative (1e-5 at 1/4), and the transient it errs on decays within a few T_s.
-LAG_STEPS = 8
-
-
-def lagged(model: HeadingModel, lag: float, rate: float | None = None) -> HeadingModel:
-    """``model`` (the ideal rudder) with the simulator's servo: state (x, delta), the rudder
-    following the command delta_c, T_s delta_dot = delta_c - delta (generated ``servo_lag``),
-    |delta_c| <= delta_max; delta = 0 at the start and at the end (a rest state).
-
-    Without a rate limit the control is the command. With the rate limit ``rate`` (rad/s) the
-    command is also bound by |delta_c - delta| <= R T_s (the saturated servo's rates exactly,
-    ``derivations/rudder_rate.py``), and the transcription holds the command as its offset from
-    the rudder, w = delta_c - delta, |w| <= R T_s (the rudder then ramps at w / T_s; a ramp at
-    the rate limit is w = +-R T_s), with |delta + w| <= delta_max the mixed constraint; on an arc
-    where the command sits at +-delta_max it holds the command itself (``f_command``). The
-    smoothed twin, when ``model`` has one, is the lagged twin of its twin. The plant is
-    evaluated without its rudder clip, as in :func:`rate_limited` (the rudder stays within
-    +-delta_max by itself)."""
-    _check(
-        isinstance(lag, (int, float)) and math.isfinite(lag) and lag > 0,
-        f"the servo lag must be a positive, finite number (got {lag!r} s)",
-    )
-    _check(model.rudder is None, "the model's rudder is rate-limited or lagged already")
-    if rate is not None:
-        _check_rate(model, rate)
-    from sptoc.laws.rudder_rate import servo_lag
-
-    n = model.nx
-    ops = casadi_ops()
-    x, u = ca.SX.sym("x", n + 1), ca.SX.sym("u")
-    plant_f = model.f if model.f_of is None else model.f_of(unclipped_ops(model.delta_max))
-
-    def rhs(command):
-        return ca.vertcat(plant_f(x[:n], x[n]), servo_lag(ops, command, x[n], float(lag)))
-
-    if rate is None:
-        f, f_command = ca.Function("f", [x, u], [rhs(u)]), None
-    else:
-        f = ca.Function("f", [x, u], [rhs(x[n] + u)])
-        f_command = ca.Function("f_command", [x, u], [rhs(u)])
-    extra = {"servo_lag_s": float(lag)}
-    if rate is not None:
-        extra["rudder_rate_max_deg_s"] = math.degrees(rate)
-    return _with_rudder(
-        model,
-        f,
-        lambda twin: lagged(twin, lag, rate),
-        extra,
-        rudder_rate=None if rate is None else float(rate),
-        servo_lag=float(lag),
-        f_command=f_command,
-    )
 
 
 def _needed_states(x: ca.SX, dx: ca.SX, required: set[int]) -> list[int]:

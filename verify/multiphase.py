@@ -3,24 +3,18 @@
 A uniform grid cannot put the rudder reversal where it belongs, so the direct method's error
 decays slowly in N. Here the arcs and their signs are read from a direct solution
 (:func:`arcs`), and the problem is solved again with one phase per arc, each of free duration:
-a bang arc has the fixed control +-u_max (the rudder +-delta_max, or on a rate-limited model the
-rudder rate +-rate), an interior arc (a smooth reversal, where the Hamiltonian is not linear in
-the control) a free control on its own grid, and on a rate-limited model a bound arc holds the
-rudder at +-delta_max (the state-constrained arc: delta_dot = 0, delta pinned to the bound at
-its start). Each is integrated by RK4 on its own uniform grid. The switch times are the partial
-sums of the arc durations, so they are placed exactly; what is left is RK4's fourth-order error
-in the arc step. On the Nomoto plant this reproduces the closed form ``toc_times`` (tests: 1e-8
-relative), and with a rate-limited rudder the closed-form-in-arcs trapezoid
-(:func:`sptoc.verify.adjusting.rate_limited_rest`).
-
-On a lagged model (:func:`sptoc.verify.model.lagged`) without a rate limit the control is the
-command and the arcs are bang arcs of the command (+-delta_max); with a rate limit the bang arcs
-are the ramps (the command's offset from the rudder +-R T_s) and the bound arcs are command arcs,
-read where the direct solution's command delta + w sits at +-delta_max, refined with the command
-held there (see :mod:`sptoc.verify.phases`).
+a bang arc has the fixed control +-u_max, an interior arc (a smooth reversal, where the
+Hamiltonian is not linear in the control) a free control on its own grid, and a bound arc holds
++-delta_max as the rudder model says (:mod:`sptoc.verify.rudders`: the rate-limited rudder held
+at its bound, a rate-limited lag's command held there; the ideal rudder and the lag without a
+rate limit have none). Each is integrated by RK4 on its own uniform grid, its step at most the
+rudder's ``interval_step``. The switch times are the partial sums of the arc durations, so they
+are placed exactly; what is left is RK4's fourth-order error in the arc step. On the Nomoto plant
+this reproduces the closed forms (``toc_times``; the rudder's ``closed_form``) to 1e-8
+relative (tests).
 
 For the adjusting-time (and settle) problem only phase 1 (the counted one) is split into arcs;
-phase 2, which keeps the heading in the band, stays a free-rudder phase as in the direct
+phase 2, which keeps the heading in the band, stays a free-control phase as in the direct
 solution.
 """
 
@@ -28,21 +22,24 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from sptoc.verify.model import HeadingModel
 from sptoc.verify.phases import DEFAULT, Guess, Phase, Settings, Trajectory, solve
 
-#: An interval is on a bang arc when |control| >= SATURATED * u_max (IPOPT's tolerance); on a
-#: bound arc when the rudder state is at |delta| >= SATURATED * delta_max at both its nodes.
+if TYPE_CHECKING:
+    from sptoc.verify.model import HeadingModel
+
+#: An interval is on a bang arc when |control| >= SATURATED * u_max (IPOPT's tolerance); the
+#: rudder models read their bound arcs with the same fraction of delta_max.
 SATURATED = 0.999
 
 
 @dataclass(frozen=True)
 class Arc:
     """One arc: bang (``sign`` = +-1, control sign * u_max), interior (``sign`` = 0), or, with
-    ``bound``, the rudder held at sign * delta_max (control 0) on a rate-limited model."""
+    ``bound``, sign * delta_max held as the rudder model says (its ``hold_control``)."""
 
     sign: float
     start: float
@@ -57,37 +54,30 @@ class Arc:
 def arcs(traj: Trajectory, model: HeadingModel, phase: int = 0) -> list[Arc]:
     """The arcs of one phase of a direct solution, with estimated switch times.
 
-    Runs of saturated intervals of one sign are bang arcs; on a rate-limited model, runs of
-    intervals with the rudder at one bound are bound arcs. The grid smears a sharp switch over
-    the interval that holds it (sometimes two); a longer run of unsaturated intervals is an
-    interior arc, a smooth reversal (or a singular arc). When the dynamics are affine in the
-    control the Hamiltonian is linear in it and switches are sharp, so a run of up to two
-    intervals is a switch; otherwise (WL-3 with the even rudder drag of ``Readings.rudder_surge
-    = "delta-squared"``: H is quadratic in the rudder and reverses it smoothly) only a single
-    interval is. A switch from control level a to b (over u_max: +-1 on bang arcs, 0 on bound
-    arcs) is placed by equal area: an interval with control u holds the fraction
-    (u / u_max - b) / (a - b) of level a. At the end of the phase a smeared switch leads to the
-    opposite sign (from a bang arc, and from a bound arc: the rudder leaves its bound). With a
-    fast rudder a ramp may lie within one or two intervals: the first one (amidships to a bound)
-    and the sweep from one bound to the other are read from the gap (their durations are known,
-    delta_max / rate and 2 delta_max / rate). Any other short gap is taken as an interior arc.
+    Runs of saturated intervals of one sign are bang arcs; runs of intervals the rudder model
+    reads as held at one bound (its ``held_signs``) are bound arcs. The grid smears a sharp
+    switch over the interval that holds it (sometimes two); a longer run of unsaturated
+    intervals is an interior arc, a smooth reversal (or a singular arc). When the dynamics are
+    affine in the control the Hamiltonian is linear in it and switches are sharp, so a run of up
+    to two intervals is a switch; otherwise (WL-3 with the even rudder drag of
+    ``Readings.rudder_surge = "delta-squared"``: H is quadratic in the rudder and reverses it
+    smoothly) only a single interval is. A switch from control level a to b (over u_max: +-1 on
+    bang arcs, 0 on bound arcs) is placed by equal area: an interval with control u holds the
+    fraction (u / u_max - b) / (a - b) of level a. At the end of the phase a smeared switch leads
+    to the opposite sign (from a bang arc, and from a bound arc: the rudder leaves its bound).
+    With a fast rudder a ramp may lie within one or two intervals: the first one (amidships to a
+    bound, by equal area) and the sweep from one bound to the other (the rudder's
+    ``sweep_time``) are read from the gap. Any other short gap is taken as an interior arc.
     """
     interior_min = 3 if model.affine_in_rudder else 2
     idx = np.flatnonzero(traj.phase_of == phase)
     u, t = traj.u[idx] / model.u_max, traj.t[idx[0] : idx[-1] + 2]
     h = np.diff(t)
     kinds = [(float(np.sign(v)), False) if abs(v) >= SATURATED else None for v in u]
-    if model.rudder_rate is not None:
-        d = traj.x[model.rudder, idx[0] : idx[-1] + 2] / model.delta_max
-        for k in range(len(u)):
-            if kinds[k] is not None:
-                continue
-            if model.servo_lag is not None:  # the command delta + w at +-delta_max
-                c = d[k + 1] + u[k] * model.u_max / model.delta_max
-                if abs(c) >= SATURATED:
-                    kinds[k] = (float(np.sign(c)), True)
-            elif min(d[k] * d[k + 1], abs(d[k]), abs(d[k + 1])) >= SATURATED:
-                kinds[k] = (float(np.sign(d[k])), True)
+    held = model.steering.held_signs(model, traj, idx, u)
+    kinds = [
+        k if k is not None or s is None else (s, True) for k, s in zip(kinds, held, strict=True)
+    ]
     runs = []  # [(sign, bound), first interval, last interval] of saturated runs
     for k, kind in enumerate(kinds):
         if kind is None:
@@ -109,7 +99,7 @@ def arcs(traj: Trajectory, model: HeadingModel, phase: int = 0) -> list[Arc]:
 
     out = []
     lead = runs[0][1]
-    if model.rudder_rate is not None and runs[0][0][1] and 0 < lead < interior_min:
+    if runs[0][0][1] and 0 < lead < interior_min:
         # the ramp from amidships to the first bound, within the first interval(s)
         s0 = runs[0][0][0]
         out.append(Arc(s0, float(t[0]), float(switch_time((s0, False), runs[0][0], 0, lead))))
@@ -134,7 +124,7 @@ def arcs(traj: Trajectory, model: HeadingModel, phase: int = 0) -> list[Arc]:
             # centred on the gap's rudder-rate centroid
             k = np.arange(last + 1, last + 1 + gap)
             mid = float(np.dot(h[k] * u[k], (t[k] + t[k + 1]) / 2) / np.dot(h[k], u[k]))
-            d = min(2.0 * model.ramp_time, g1 - g0)
+            d = min(model.steering.sweep_time(model), g1 - g0)
             mid = min(max(mid, g0 + d / 2), g1 - d / 2)
             out += [Arc(s, start, mid - d / 2, True), Arc(-s, mid - d / 2, mid + d / 2)]
         else:  # a smooth reversal, a singular arc, or a run not read as a switch: interior
@@ -164,67 +154,6 @@ def corners(found: list[Arc]) -> list[float]:
     return [a.end for a in found[:-1]]
 
 
-def completed_sweep(model: HeadingModel, found: list[Arc]) -> list[Arc] | None:
-    """The other reading of arcs that end on a sweep from one bound towards the other (rate-
-    limited model): the sweep completes, 2 delta_max / rate, and the rudder is held at the far
-    bound until the end. When the end of the counted phase falls within a grid interval of the
-    rudder reaching that bound, the direct solution cannot tell the two apart. None when the
-    arcs do not end so."""
-    if model.rudder_rate is None or len(found) < 2:
-        return None
-    held, last = found[-2], found[-1]
-    if not (held.bound and not last.bound and last.sign == -held.sign):
-        return None
-    sweep = 2.0 * model.ramp_time
-    end = last.start + sweep
-    return [
-        *found[:-1],
-        Arc(last.sign, last.start, end),
-        Arc(last.sign, end, max(last.end, end + 0.25 * sweep), True),
-    ]
-
-
-def bounded_ramps(model: HeadingModel, found: list[Arc]) -> list[Arc] | None:
-    """The other reading of arcs with a ramp that would carry the rudder past its bound (rate-
-    limited model): the ramp ends where the rudder reaches the bound and the rest of it is a
-    hold there (merged into a hold of the same sign that follows). A hold shorter than a grid
-    interval is smeared by the direct solution into the ramps beside it, and read as one ramp
-    too long to be admissible (WL-3 10 deg at 10 deg/s, rest: a first ramp of 2.414 s from
-    amidships, delta_max / R = 2.4 s); its refinement then has no feasible point nearby. The
-    rudder is followed from amidships along the arcs: a ramp moves it by R times its duration, a
-    hold puts it at the bound (with a lag: where the lag has carried it towards the command bound
-    from the ramp's end, delta_max - R T_s), an interior arc leaves it unknown until the next
-    hold. None when no ramp goes past the bound."""
-    if model.rudder_rate is None:
-        return None
-    dm, R, lag = model.delta_max, model.rudder_rate, model.servo_lag
-    limit = dm if lag is None else model.command_entry  # |delta| where a hold begins
-    out: list[Arc] = []
-    delta: float | None = 0.0
-    changed = False
-    for a in found:
-        if a.bound:
-            if out and out[-1].bound and out[-1].sign == a.sign:  # the hold split off before
-                out[-1] = Arc(a.sign, out[-1].start, a.end, True)
-            else:
-                out.append(a)
-            away = 0.0 if lag is None else (dm - limit) * math.exp(-a.duration / lag)
-            delta = a.sign * (dm - away)
-        elif a.sign and delta is not None:
-            reach = a.sign * delta + R * a.duration  # the rudder on the ramp's side at its end
-            if reach > limit * (1.0 + 1e-12):
-                hit = a.start + (limit - a.sign * delta) / R
-                out += [Arc(a.sign, a.start, hit), Arc(a.sign, hit, a.end, True)]
-                delta, changed = a.sign * limit, True
-            else:
-                out.append(a)
-                delta = delta + a.sign * R * a.duration
-        else:
-            out.append(a)
-            delta = None
-    return out if changed else None
-
-
 def refine(
     model: HeadingModel,
     direct: Trajectory,
@@ -239,26 +168,25 @@ def refine(
     Bang and bound arcs get a fixed control and ``bang_intervals`` RK4 intervals, interior arcs a
     free control on ``interior_intervals``. A one-phase ``direct`` is the rest-to-rest problem; a
     two-phase one is the adjusting-time problem, whose band phase is kept as it is (free
-    rudder, same number of intervals). Every interval takes enough RK4 substeps that the step
-    is at most T/5 (T the plant's Nomoto time constant), so long arcs stay accurate.
+    control, same number of intervals). Every interval takes enough RK4 substeps that the step
+    is at most the rudder's ``interval_step`` (T/5, T the plant's Nomoto time constant; where a
+    lagged rudder follows a held command, its lag step), so long arcs stay accurate. Raises
+    SolverFailed unless IPOPT converges.
     """
     found = arcs(direct, model, phase=0) if found is None else found
-    # the rudder follows a held command (the lag's pole to resolve): a lag's command arcs, and
-    # every arc of a lag without a rate limit (its control is the command)
-    absolute = model.servo_lag is not None and model.rudder_rate is None
+    rudder = model.steering
 
-    def sub(duration, intervals, follows=False):
-        h_max = model.lag_step if follows or absolute else model.max_step
+    def sub(duration, intervals, held=False):
+        h_max = rudder.interval_step(model, held)
         return max(1, math.ceil(duration / intervals / h_max))
 
     def arc_phase(a: Arc) -> Phase:
         if a.bound:
-            lag = model.servo_lag is not None
             return Phase(
                 bang_intervals,
-                control=a.sign * model.delta_max if lag else 0.0,
+                control=rudder.hold_control(model, a.sign),
                 hold=a.sign * model.delta_max,
-                substeps=sub(a.duration, bang_intervals, follows=lag),
+                substeps=sub(a.duration, bang_intervals, held=True),
             )
         if a.sign:
             return Phase(

@@ -1,75 +1,36 @@
 """The direct method: minimum-time heading change on a uniform grid, free final time.
 
-Two metrics, each with its own optimum (each controller is compared with the optimum of the
+Three metrics, each with its own optimum (each controller is compared with the optimum of the
 metric it is measured by):
 
-- ``rest``: rest-to-rest minimum time. One phase of N intervals, free rudder, from the initial
-  state to psi_e = 0 at rest (yaw rate and sway zero, surge free): min t_f.
+- ``rest``: rest-to-rest minimum time. One phase of N intervals, free control, from the initial
+  state to psi_e = 0 at rest (the model's rest states zero: yaw rate, sway, and the rudder when
+  it is a state; surge free): min t_f.
 - ``adjusting``: the minimum achievable 2 % adjusting time, the earliest t_a from which
   |psi_e(t)| <= 2 % of the step for all t >= t_a. Phase 1 on [0, t_a] (N intervals, counted),
-  phase 2 (not counted) with |psi_e| <= band at its nodes, ending at rest; min t_a.
-  At rest with the rudder amidships the plant stays at rest (an equilibrium), so "for all t"
-  holds beyond phase 2. Phase 2 only has to be feasible, and any length beyond the shortest
-  one is, so its length is fixed (20 Nomoto time constants, :data:`SETTLE`: ample to come to
-  rest inside the band) rather than left to drift.
+  phase 2 (not counted) with |psi_e| <= band at its nodes, ending at rest; min t_a. At rest (the
+  rudder amidships) the plant stays at rest, so "for all t" holds beyond phase 2; phase 2 only
+  has to be feasible, so its length is fixed (:data:`SETTLE`, :func:`settle_lengths`).
+- ``settle``: the earliest t from which the state stays in the rest box |psi_e| <= 2 % of the
+  step and |r| <= 2 % of K delta_max (the full-rudder yaw rate): as ``adjusting`` with the rate
+  band added to phase 2. The optimum a controller's time to rest is compared with (the exact
+  rest-to-rest time is no lower bound for entering a box).
 
-- ``settle``: the minimum time to come to rest in the sense a closed loop can measure: the
-  earliest t from which the state stays in the rest box |psi_e| <= 2 % of the step and
-  |r| <= 2 % of K delta_max (the full-rudder yaw rate). As ``adjusting`` with the rate band added
-  to phase 2. It is the optimum the controllers' time to rest is compared with (exact rest is
-  never reached by an asymptotic controller; the exact rest-to-rest time ``rest`` is no lower
-  bound for entering a box).
+The rudder model (``HeadingModel.steering``, :mod:`sptoc.verify.rudders`) decides the control
+and its bound, the initial guesses (``starts``: tried in turn, the next on SolverFailed), the
+substeps of a free phase (``free_substeps``) and the time to sweep from one bound to the other
+(``sweep_time``), by which the first part of phase 2 is longer.
 
-With a rate-limited rudder (:func:`sptoc.verify.model.rate_limited`: state (x, delta), control
-delta_dot, |delta_dot| <= rate, |delta| <= delta_max) the metrics read the same with the rudder
-in the state: ``rest`` ends with psi_e = 0, the yaw rate, the sway and delta = 0; ``adjusting``
-is the earliest t_a from which |psi_e(t)| <= 2 % of the step for all t >= t_a along some
-admissible continuation of the rate-limited rudder that brings the plant to rest (yaw rate,
-sway and delta zero, psi_e in the band) at the end of phase 2 (so the rudder is continuous at
-t_a, and the band holds for ever after, as above); ``settle`` adds the rate band. The first
-part of phase 2 is longer by the time the rudder takes to sweep from one bound to the other,
-2 delta_max / rate (:func:`settle_lengths`): a slow rudder needs it to brake inside the band.
+Initial guess: the rudder's guess on the counted phase, then the rudder amidships (the command
+zero) for phase 2, integrated with at least :data:`GUESS_SUBSTEPS` RK4 steps per interval; if
+that is not finite, again with steps of at most T/5 (T the Nomoto time constant). A guess still
+not finite raises SolverFailed("Invalid_Guess") with the hint to raise N, and one that never
+enters the band raises SolverFailed("Invalid_Guess") rather than a zero-length phase.
 
-With the servo lag (:func:`sptoc.verify.model.lagged`: the rudder a state following the command
-delta_c, the control) the metrics read as with a rate-limited rudder: rest includes delta = 0
-(the command then holds it). Without a rate limit the control is the command, and each interval
-takes enough RK4 substeps to resolve the lag (:attr:`HeadingModel.lag_step`); with a rate limit
-it is the command's offset from the rudder, |w| <= R T_s, the rudder ramping at w / T_s within
-the interval, and |delta + w| <= delta_max at its right node (the mixed constraint; exact: the
-rudder moves towards w's side). A ramp is exact on the grid then; the exponential approach to
-the command bound is the implicit Euler step of the lag.
-
-Initial guess: the one-switch bang-bang manoeuvre of the plant
-(:func:`sptoc.verify.guesses.bang_bang`; with a rate-limited rudder its trapezoid,
-:func:`sptoc.verify.guesses.ramped_bang_bang`), then the rudder amidships for phase 2 (with a lag
-the same command, the lag without a rate limit, or the trapezoid's rudder rates as offsets),
-integrated on the grid with :data:`GUESS_SUBSTEPS` RK4 steps per interval (at least, with a lag:
-enough to resolve it); if that diverges, again with steps of at most T/5 (T the plant's Nomoto
-time constant; the refinement's rule, :func:`sptoc.verify.multiphase.refine`). A straight-line
-unstable vehicle drifts into a turn over phase 2 with the rudder amidships, and RK4 steps too
-long for that turn's dynamics diverge: the REMUS 100 at N = 30 (phase 2's coarse part of 18 T =
-50 s on 15 intervals, 3.3 s each, so 0.83 s steps; its sway-yaw poles are +1.0 and -2.3 1/s)
-gave a NaN guess, so NaN state scales and bounds, and IPOPT stopped on them. A guess that is
-still not finite raises SolverFailed("Invalid_Guess") with the hint to raise N. (A guess that is
-finite with 4 steps is the same as before: the fallback changes no solve that worked.)
-
-The trapezoid's fit can stall on a plateau where its rudder never reverses past amidships
-(:func:`sptoc.verify.guesses.ramped_bang_bang`): a manoeuvre that never brakes, so on a small step
-with a slow rudder (5 deg at 30 deg/s on WL-3) it never entered the band, the band entry read
-t_a = 0, a phase of zero duration and a NaN guess. When the direct solve from it fails (any
-SolverFailed: such a guess, or IPOPT's status), it is solved again from the fit that always
-reverses (``crossing=True``: the triangle or trapezoid through amidships), which solves its
-rest conditions to 7e-8 of the step or better on every case measured ({2, 5, 10} deg x {2.5,
-10, 30, 60} deg/s and 30 deg at 10 and 30 deg/s, WL-3 and Nomoto at 3 V, with and without the
-servo lag 0.05 s; the first fit misses by up to 0.7 on half of them). The first fit is kept
-where its solve works: no solve that worked changes. A guess that never enters the band raises
-SolverFailed("Invalid_Guess") rather than a zero-length phase.
-
-IPOPT runs to tol 1e-6 here: a uniform grid on a bang-bang optimum has a control-degenerate
-KKT system near the switch (the rudder at its bound with a vanishing multiplier) on which
-IPOPT stalls below about 1e-8; 1e-6 is far below the grid's own O(1/N^2) error in t_f. The
-switch-time refinement (:mod:`sptoc.verify.multiphase`) is then solved to 1e-10, or 1e-8 where free
-rudder intervals remain (:data:`verify.phases.TOL_FIXED`, :data:`verify.phases.TOL_FREE`).
+IPOPT runs to :data:`DIRECT_TOL` = 1e-6 here (a uniform grid on a bang-bang optimum is control-
+degenerate near a switch, where IPOPT stalls below about 1e-8; 1e-6 is far below the grid's
+O(1/N^2) error in t_f); the refinement (:mod:`sptoc.verify.multiphase`) is solved to
+:data:`sptoc.verify.phases.TOL_FIXED` or :data:`~sptoc.verify.phases.TOL_FREE`.
 """
 
 from __future__ import annotations
@@ -79,7 +40,6 @@ import math
 import numpy as np
 
 from sptoc.errors import InputError, SolverFailed
-from sptoc.verify.guesses import bang_bang, ramped_bang_bang
 from sptoc.verify.model import HeadingModel
 from sptoc.verify.phases import DEFAULT, Guess, Phase, Settings, Trajectory, solve
 
@@ -106,28 +66,30 @@ def solve_direct(
         raise InputError(f"unknown metric {metric!r}; choose one of: {', '.join(METRICS)}")
     if isinstance(n, bool) or not isinstance(n, int) or n < 10:
         raise InputError(f"the number of intervals N must be an integer >= 10 (got {n!r})")
-    if warm is None and model.rudder_rate is not None:
+    if warm is not None:
+        return _solve_guessed(model, n, metric, settings, warm)
+    *first, last = model.steering.starts(model)
+    for start in first:
         try:
-            return _solve_guessed(model, n, metric, settings, ramped_bang_bang(model))
-        except SolverFailed:  # the fit stalled on its plateau: the guess that always reverses
-            crossing = ramped_bang_bang(model, crossing=True)
-            return _solve_guessed(model, n, metric, settings, crossing)
-    return _solve_guessed(model, n, metric, settings, warm)
+            return _solve_guessed(model, n, metric, settings, start())
+        except SolverFailed:  # e.g. a fit stalled on its plateau: the rudder's next guess
+            pass
+    return _solve_guessed(model, n, metric, settings, last())
 
 
 def _solve_guessed(model, n, metric, settings, start) -> Trajectory:
-    """The direct solution from ``start``: a warm start (see :func:`solve_direct`), a
-    :class:`~sptoc.verify.model.RampedBangBang`, or None for the bang-bang manoeuvre."""
+    """The direct solution from ``start``: a warm start (see :func:`solve_direct`) or a
+    guess of :mod:`sptoc.verify.guesses` (the rudder's ``starts``)."""
     warm = start if isinstance(start, tuple) else None
     if warm is None:
-        bb = bang_bang(model) if start is None else start
+        bb = start
         t_1 = bb.t_f if metric == "rest" else _band_entry(model, bb)
     else:
         prev, scale = warm
         t_1 = scale * float(prev.durations[0])
     if metric == "rest":
         nodes = np.linspace(0.0, t_1, n + 1)
-        phases = (Phase(n, substeps=lag_substeps(model, t_1, n)),)
+        phases = (Phase(n, substeps=model.steering.free_substeps(model, t_1, n)),)
         durations = [t_1]
     else:
         phases, durations, nodes = band_phases(model, n, metric, t_1)
@@ -138,7 +100,7 @@ def _solve_guessed(model, n, metric, settings, start) -> Trajectory:
             raise InputError("a warm start needs a direct solution of the same metric and N")
         control = prev.u
     h = np.diff(nodes)
-    sub = max(GUESS_SUBSTEPS, lag_substeps(model, t_1, n))
+    sub = max(GUESS_SUBSTEPS, model.steering.free_substeps(model, t_1, n))
     with np.errstate(over="ignore", invalid="ignore"):
         x = model.simulate(control, h, substeps=sub)
         fine = math.ceil(float(np.max(h)) / (model.nomoto_KT[1] / 5.0))
@@ -164,7 +126,7 @@ def band_phases(
     """(phases, durations, nodes) of the ``adjusting`` or ``settle`` problem with phase 1 of
     duration ``t_a`` (N intervals) and the band phase of :data:`SETTLE`."""
     rate_band = model.rate_band if metric == "settle" else None
-    phases = [Phase(n, substeps=lag_substeps(model, t_a, n))]
+    phases = [Phase(n, substeps=model.steering.free_substeps(model, t_a, n))]
     durations, nodes = [t_a], [np.linspace(0.0, t_a, n + 1)]
     for length, (_, share) in zip(settle_lengths(model), SETTLE, strict=True):
         m = max(int(share * n), 10)
@@ -175,7 +137,7 @@ def band_phases(
                 rate_band=rate_band,
                 counted=False,
                 duration=length,
-                substeps=lag_substeps(model, length, m),
+                substeps=model.steering.free_substeps(model, length, m),
             )
         )
         durations.append(length)
@@ -196,19 +158,11 @@ SETTLE = ((2.0, 1.0), (18.0, 0.5))
 
 def settle_lengths(model: HeadingModel) -> list[float]:
     """The durations (s) of the parts of phase 2: :data:`SETTLE` in Nomoto time constants, the
-    first (where the heading enters the band and the vehicle brakes) plus 2 delta_max / rate
-    with a rate-limited rudder."""
+    first (where the heading enters the band and the vehicle brakes) plus the rudder's
+    ``sweep_time`` from one bound to the other."""
     T = model.nomoto_KT[1]
-    sweep = 0.0 if model.rudder_rate is None else 2.0 * model.delta_max / model.rudder_rate
+    sweep = model.steering.sweep_time(model)
     return [length_T * T + (sweep if k == 0 else 0.0) for k, (length_T, _) in enumerate(SETTLE)]
-
-
-def lag_substeps(model: HeadingModel, duration: float, intervals: int) -> int:
-    """RK4 substeps of a free phase of the direct method: 1, or on a lagged model whose control
-    is the command (no rate limit) enough to resolve the lag (:attr:`HeadingModel.lag_step`)."""
-    if model.servo_lag is None or model.rudder_rate is not None:
-        return 1
-    return max(1, math.ceil(duration / intervals / model.lag_step))
 
 
 def _band_entry(model: HeadingModel, bb) -> float:

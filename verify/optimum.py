@@ -5,63 +5,36 @@
 
 1. the direct method on N uniform intervals (:func:`sptoc.verify.ocp.solve_direct`);
 2. the refinement with the arcs of the direct solution as phases of free duration
-   (:func:`sptoc.verify.multiphase.refine`): the reported optimum; with a rate-limited rudder,
-   if IPOPT cannot solve it and the arcs end on a sweep between the bounds, once more with the
-   sweep completed and the rudder held at the far bound
-   (:func:`sptoc.verify.multiphase.completed_sweep`: the grid cannot tell the two apart when the
-   counted phase ends within an interval of the rudder reaching the bound), and then, if a ramp
-   was read too long for the rudder to stay within its bound, with that ramp ended at the bound
-   and a hold after it (:func:`sptoc.verify.multiphase.bounded_ramps`: a hold shorter than an
-   interval, smeared into the ramp; small steps, the rudder just touching delta_max);
+   (:func:`sptoc.verify.multiphase.refine`): the reported optimum; if IPOPT cannot solve it,
+   once more with each of the rudder model's other readings of the arcs in turn
+   (``other_readings``; the rate-limited rudders': the sweep between the bounds completed, then
+   a ramp read too long ended at the bound, :mod:`sptoc.verify.rudders.rate`);
 3. when the plant's right-hand side has |.| (the r|r|, v|v|, |v|r terms of (3)), the same
    refined problem on the twin with |x_i| smoothed at width :data:`SMOOTHING` times the largest
    |x_i| of the optimum (relative: a 5 deg step at 1 V has rates ten times below a 30 deg step
-   at 3 V), warm-started from step 2. The maximum principle needs a differentiable right-hand
-   side, and at a kink RK4 and its discrete adjoint lose their order, so the certificate is
-   computed on the twin; ``smoothing_shift`` bounds how far its optimum is from the reported one;
+   at 3 V), warm-started from step 2 (:func:`certificate_twin`). The maximum principle needs a
+   differentiable right-hand side, and at a kink RK4 and its discrete adjoint lose their order,
+   so the certificate is computed on the twin; ``smoothing_shift`` bounds how far its optimum is
+   from the reported one (relative tolerance :data:`SMOOTHING_TOL`);
 4. the certificate (:mod:`sptoc.verify.certificate`) plus the checks that tie the steps together:
-   ``direct_vs_refined`` (the refinement is no worse than the direct solution, and the direct
-   solution's excess is within the O(h^2) of a switch smeared over one interval:
-   (1 + switches) h^2 / T with h = t_f / N and T the plant's Nomoto time constant; with a
-   rate-limited rudder, switches count every corner, plus max(0, h - delta_max / rate): a ramp
-   from or to rest shorter than h is spread over one interval, which costs up to
-   (h - delta_max / rate) / 2 at each end, |sigma| delta_max = 1 at rest by H = 0),
-   ``closed_form_tf`` on the Nomoto plant (``rest``: ``toc_times``, with a rate-limited rudder
-   the closed-form-in-arcs shooting :func:`sptoc.verify.adjusting.rate_limited_rest`;
-   ``adjusting``: :func:`sptoc.verify.adjusting.adjusting`, ideal rudder), relative tolerance
+   ``direct_vs_refined``: the refinement is no worse than the direct solution (to 1e-6 t_f),
+   and the direct solution's excess is within the rudder model's bound (``direct_bound``: the
+   O(h^2) of each switch smeared over one interval, (1 + switches) h^2 / T with h = t_f / N and
+   T the plant's Nomoto time constant, plus the rudder's own terms); ``closed_form_tf`` on the
+   Nomoto plant where the rudder model has a closed form (``closed_form``: ``toc_times`` and
+   :func:`sptoc.verify.adjusting.adjusting` for the ideal rudder, the closed-form-in-arcs
+   shooting of :mod:`sptoc.verify.adjusting` for the others, ``rest`` only), relative tolerance
    1e-8 for ``rest`` (RK4 on bang arcs with the switch placed exactly) and, for ``adjusting``,
    the O(h^2) of phase 2's grid h_2^2 / T / t_a where it brakes to rest inside the band
    (relative, at least 1e-8).
 
-With a rate-limited rudder (:func:`sptoc.verify.model.rate_limited`, from a scenario's
-``rudder_rate_max_deg_s``) the same steps run on the augmented state; :func:`rate_convergence`
-shows the optimum approaching the ideal rudder's as the rate grows.
-
-With the servo lag (:func:`sptoc.verify.model.lagged`, from a scenario's ``servo_lag_s``, with
-or without its rate limit: the simulator's ServoPlant, the same rudder) the control is the
-command delta_c, bang-bang in the switching function lambda_delta / T_s at the end of its
-feasible interval [max(-delta_max, delta - R T_s), min(delta_max, delta + R T_s)]: arcs on the
-command bound (the command held at +-delta_max, the rudder approaching it) and, with a rate
-limit, arcs on the rate bound (ramps at +-R), refined as the rate-limited rudder's arcs are (a
-command arc in place of a hold; the junction pinned at |delta| = delta_max - R T_s). The
-certificate adds the command's side and the mixed constraint's multiplier; ``closed_form_tf``
-on the Nomoto plant (``rest``) is the closed-form-in-arcs shooting
-(:func:`sptoc.verify.adjusting.lagged_rest` without a rate limit,
-:func:`sptoc.verify.adjusting.rate_limited_rest` with one); ``direct_vs_refined`` adds
-max(0, h - T_s ln 2) without a rate limit (the last arc, T_s ln 2 from -delta_max to rest,
-spread over one interval) and, with one, R T_s h / (2 delta_max) per command arc (the direct
-method's approach to the command bound is the implicit Euler step of the lag, short of the
-exponential by a rudder area up to R T_s h / 2, |sigma| delta_max <= 1). :func:`lag_convergence`
-shows the optimum approaching the lagless one as T_s -> 0 (first order without a rate limit,
-second with one); :func:`simulator_replay` drives the simulator's plant open loop with the
-optimum's command.
-
-Every IPOPT status is kept; a solve that did not converge raises SolverFailed(status).
+Every IPOPT status is kept; a solve that did not converge raises SolverFailed(status). The
+studies of the optimum in N, the rudder rate and the servo lag are in
+:mod:`sptoc.verify.studies`.
 """
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass
 
@@ -69,18 +42,13 @@ import numpy as np
 
 from sptoc.errors import SolverFailed
 from sptoc.units import deg
-from sptoc.verify import adjusting as closed
 from sptoc.verify.certificate import Check, certify
 from sptoc.verify.model import HeadingModel
 from sptoc.verify.multiphase import (
     Arc,
     arcs,
-    bounded_ramps,
-    completed_sweep,
-    corners,
     phase_arcs,
     refine,
-    switches,
 )
 from sptoc.verify.ocp import solve_direct
 from sptoc.verify.phases import DEFAULT, Settings, Trajectory, resolve
@@ -114,10 +82,10 @@ class Optimum:
 
     @property
     def switch_times(self) -> list[float]:
-        """The rudder reversals (with a lag: the command's); with a rate-limited rudder every
-        corner of its trapezoid (:func:`sptoc.verify.multiphase.corners`; with a lag too: every
-        junction of a ramp and a command arc)."""
-        return switches(self.arcs) if self.model.rudder_rate is None else corners(self.arcs)
+        """The rudder model's switch times of the refined arcs: the reversals of the control
+        (:func:`sptoc.verify.multiphase.switches`), or with a rate limit every corner of the
+        rudder (:func:`sptoc.verify.multiphase.corners`)."""
+        return self.model.steering.switch_times(self.arcs)
 
     @property
     def failed_checks(self) -> tuple[str, ...]:
@@ -131,28 +99,7 @@ class Optimum:
     def method(self) -> str:
         signs = " ".join(arc_label(a) for a in self.arcs)
         bang = next((ph.intervals for ph in self.refined.phases if ph.control is not None), 0)
-        if self.model.servo_lag is not None:
-            lag = (
-                f"servo lag T_s = {self.model.servo_lag:g} s, the rudder a state, control the "
-                "command"
-            )
-            if self.model.rudder_rate is None:
-                compact = signs.replace(" ", "") or "-"
-                arcs = f"{lag}; arcs {compact} (+/- full command, i interior)"
-            else:
-                arcs = (
-                    f"{lag} within +-R T_s of the rudder; arcs {signs or '-'} (+R/-R ramps, the "
-                    "command delta +- R T_s; =+/=- the command held at +/-delta_max, the rudder "
-                    "approaching it; i interior)"
-                )
-        elif self.model.rudder_rate is None:
-            signs = signs.replace(" ", "")
-            arcs = f"arcs {signs or '-'} (+/- full rudder, i interior)"
-        else:
-            arcs = (
-                f"rudder as a state, control its rate; arcs {signs or '-'} (+R/-R the rudder "
-                "rate at its limit, =+/=- the rudder held at +/-delta_max, i interior)"
-            )
+        arcs = self.model.steering.describe(signs)
         text = (
             f"direct multiple shooting, RK4, N={self.n} uniform intervals, free final time "
             f"(IPOPT); then switch-time refinement: {arcs} of free duration, {bang} RK4 "
@@ -168,42 +115,10 @@ class Optimum:
         return text
 
     def arc_json(self, a: Arc) -> dict:
-        """One arc: its rudder (deg, None on an interior arc); with a rate-limited rudder its
-        type (``delta_dot=+rate``, ``delta_dot=-rate``, ``delta=+delta_max``,
-        ``delta=-delta_max`` or ``interior``) and its rudder rate (deg/s) instead."""
+        """One arc: the rudder's keys (:meth:`~sptoc.verify.rudders.base.Rudder.arc_json`),
+        then ``start_s`` and ``end_s``."""
         times = {"start_s": a.start, "end_s": a.end}
-        if self.model.servo_lag is not None:
-            return self._lag_arc_json(a) | times
-        if self.model.rudder_rate is None:
-            return {
-                "rudder_deg": None if a.sign == 0 else deg(a.sign * self.model.delta_max)
-            } | times
-        sign = "+" if a.sign > 0 else "-"
-        if a.bound:
-            kind, rate, rudder = f"delta={sign}delta_max", 0.0, deg(a.sign * self.model.delta_max)
-        elif a.sign:
-            kind, rate, rudder = f"delta_dot={sign}rate", deg(a.sign * self.model.u_max), None
-        else:
-            kind, rate, rudder = "interior", None, None
-        return {"type": kind, "delta_dot_deg_s": rate, "rudder_deg": rudder} | times
-
-    def _lag_arc_json(self, a: Arc) -> dict:
-        """A lagged model's arc: ``delta_c=+delta_max`` / ``delta_c=-delta_max`` (the command
-        held at its bound), ``delta_dot=+rate`` / ``delta_dot=-rate`` (a ramp, the command
-        delta +- R T_s) or ``interior``; its command (deg, None where it moves with the rudder)
-        and its rudder rate (deg/s, None where the rudder approaches the command)."""
-        sign = "+" if a.sign > 0 else "-"
-        if not a.sign:
-            return {"type": "interior", "command_deg": None, "delta_dot_deg_s": None}
-        if a.bound or self.model.rudder_rate is None:
-            command = deg(a.sign * self.model.delta_max)
-            return {
-                "type": f"delta_c={sign}delta_max",
-                "command_deg": command,
-                "delta_dot_deg_s": None,
-            }
-        rate = deg(a.sign * self.model.rudder_rate)
-        return {"type": f"delta_dot={sign}rate", "command_deg": None, "delta_dot_deg_s": rate}
+        return self.model.steering.arc_json(self.model, a) | times
 
     def as_json(self) -> dict:
         solves = {"direct": self.direct, "refined": self.refined}
@@ -245,36 +160,19 @@ class Optimum:
 
 
 def arc_label(a: Arc) -> str:
-    """+, -, i (full rudder, interior); with a rate-limited rudder +R, -R, =+, =-, i."""
+    """The arc's label: + or - (a bang arc of that sign), i (interior), =+ or =- (a bound arc:
+    +-delta_max held)."""
     sign = {1.0: "+", -1.0: "-", 0.0: "i"}[a.sign]
     return ("=" + sign) if a.bound else sign
 
 
 def closed_form(model: HeadingModel, metric: str) -> tuple[list[float], float] | None:
-    """(switch times, optimal time) by the closed forms where they exist (Nomoto: rest,
-    adjusting; with a rate-limited rudder rest, its corners by closed-form shooting)."""
+    """(switch times, optimal time) of the rudder model's closed form of ``metric`` on the
+    Nomoto plant (its ``closed_form``); None on another plant, for ``settle``, or where the
+    rudder has none."""
     if model.plant != "nomoto" or metric == "settle":
         return None
-    if model.servo_lag is not None:
-        if metric != "rest":
-            return None
-        try:
-            if model.rudder_rate is None:
-                return closed.lagged_rest(model)[:2]
-            return closed.rate_limited_rest(model)[:2]
-        except SolverFailed:  # a shooting that finds no solution is no check, not a failure
-            return None
-    if model.rudder_rate is not None:
-        if metric != "rest":
-            return None
-        try:
-            return closed.rate_limited_rest(model)[:2]
-        except SolverFailed:  # a shooting that finds no trapezoid is no check, not a failure
-            return None
-    if metric == "rest":
-        t_switch, t_f = closed.rest_to_rest(model)
-        return [t_switch], t_f
-    return closed.adjusting(model)
+    return model.steering.closed_form(model, metric)
 
 
 def solve_optimum(
@@ -285,9 +183,36 @@ def solve_optimum(
     settings: Settings = DEFAULT,
     warm: tuple[Trajectory, float] | None = None,
 ) -> Optimum:
-    """Direct method, refinement, certificate (see the module docstring). ``settings``: how the
-    NLPs are built and solved; ``warm``: the direct solve's guess from a neighbour's direct
-    solution and a time scale (:func:`sptoc.verify.ocp.solve_direct`)."""
+    """Direct method, refinement, certificate (the module docstring).
+
+    Parameters
+    ----------
+    model
+        The heading change and its rudder model.
+    metric
+        ``rest``, ``adjusting`` or ``settle`` (:mod:`sptoc.verify.ocp`).
+    n
+        Intervals of the direct method (an integer >= 10).
+    bang_intervals
+        RK4 intervals per bang or bound arc of the refinement.
+    settings
+        How the NLPs are built and solved (:class:`sptoc.verify.phases.Settings`).
+    warm
+        The direct solve's guess from a neighbour's direct solution and a time scale
+        (:func:`sptoc.verify.ocp.solve_direct`), or None for the rudder's own guesses.
+
+    Returns
+    -------
+    Optimum
+        The three solves, the certificate (every check, failed or not) and the closed form.
+
+    Raises
+    ------
+    InputError
+        An unknown metric or a bad N.
+    SolverFailed
+        A solve IPOPT did not converge (its status), or a guess that is not finite.
+    """
     start = time.perf_counter()
     direct = solve_direct(model, n, metric, settings, warm)
     try:
@@ -305,19 +230,7 @@ def solve_optimum(
     T = model.nomoto_KT[1]
     excess = float(direct.cost) - tf
     h = float(np.sum(direct.durations[:1])) / n
-    if model.rudder_rate is None:
-        bound = (1 + len(switches(found))) * h * h / T
-        extra = ""
-        if model.servo_lag is not None:
-            bound += max(0.0, h - model.servo_lag * math.log(2.0))
-            extra = " + max(0, h - T_s ln 2)"
-    else:
-        bound = (1 + len(corners(found))) * h * h / T + max(0.0, h - model.ramp_time)
-        extra = " + max(0, h - delta_max / rate)"
-        if model.servo_lag is not None:
-            held = sum(1 for a in found if a.bound)
-            bound += held * model.rudder_rate * model.servo_lag * h / (2.0 * model.delta_max)
-            extra += " + (command arcs) R T_s h / (2 delta_max)"
+    bound, extra = model.steering.direct_bound(model, found, h, T)
     checks["direct_vs_refined"] = Check(
         excess,
         bound,
@@ -351,13 +264,11 @@ def _other_readings(
     settings: Settings,
     failed: SolverFailed,
 ) -> Trajectory:
-    """The refinement with the other readings of the direct solution's arcs, in turn, when the
-    first one has no solution (rate-limited rudder): the sweep completed
-    (:func:`sptoc.verify.multiphase.completed_sweep`), then the ramps ended at the bound
-    (:func:`sptoc.verify.multiphase.bounded_ramps`); ``failed`` is raised when neither applies
-    or solves."""
+    """The refinement with the rudder model's other readings of the direct solution's arcs
+    (``other_readings``), in turn, when the first reading has no solution; ``failed`` (or the
+    last reading's failure) is raised when none applies or solves."""
     found = arcs(direct, model)
-    for reading in (completed_sweep, bounded_ramps):
+    for reading in model.steering.other_readings():
         other = reading(model, found)
         if other is None:
             continue

@@ -1,35 +1,24 @@
 """Transcription of a minimum-time heading change into one NLP, and its IPOPT solve.
 
-The horizon is a chain of phases. Phase p has a free duration tau_p, split into M_p equal
-intervals; on each interval the control (the rudder, or on a rate-limited model the rudder rate,
-see :mod:`sptoc.verify.model`) is constant: a decision variable in [-u_max, u_max] (a *free*
-phase: the direct method) or fixed (an arc of the refinement, where the arc durations are the
-switch times): +-u_max on a *bang* arc, and 0 on a *bound* arc of a rate-limited model, the
-state-constrained arc on which the rudder is held at +-delta_max (pinned to it at the arc's first
-node; with delta_dot = 0 it stays there). The state at every node is a decision variable
-(multiple shooting) and each interval is integrated with classical RK4. A phase may carry the
-band path constraint |psi_e| <= band at its nodes (phase 2 of the adjusting-time problem, of
-fixed duration); only the durations of the *counted* phases enter the cost. On a rate-limited
-model |delta| <= delta_max at every node, except on a bound arc past its first node (there the
-pin implies it, and a second active bound on the same value would make the multipliers
-non-unique).
-
-On a lagged model (:func:`sptoc.verify.model.lagged`) the control is the command delta_c; with a
-rate limit it is held as its offset from the rudder, w = delta_c - delta in [-R T_s, R T_s] (a
-ramp: w = +-R T_s), with one more row per free interval, the mixed constraint |delta + w| <=
-delta_max at its right node, and a *command* arc (``hold``) holds the command itself at
-+-delta_max (integrated with the model's ``f_command``), s delta >= delta_max - R T_s at its
-first node, pinned to it after a ramp of its side (whose nodes keep s delta <= delta_max - R
-T_s). The rudder bound |delta| <= delta_max is implied there (the rudder follows a bounded
-command) and not imposed.
+The horizon is a chain of phases (:class:`Phase`). Phase p has a free (or fixed) duration
+tau_p, split into M_p equal intervals; on each interval the control (the rudder model's, see
+:mod:`sptoc.verify.rudders`) is constant: a decision variable in [-u_max, u_max] (a *free*
+phase: the direct method) or fixed (an arc of the refinement, whose durations are the switch
+times): +-u_max on a *bang* arc, and the rudder's ``hold_control`` on a *bound* arc
+(``Phase.hold`` = +-delta_max: the rudder or the command held at the bound, as the rudder model
+says). The state at every node is a decision variable (multiple shooting) and each interval is
+integrated with classical RK4 (with the rudder's ``f_command`` on the intervals it marks
+``commanded``). A phase may carry the band path constraints |psi_e| <= band and |r| <=
+rate_band at its nodes; only the durations of the *counted* phases enter the cost. The rudder
+model adds its node bounds (``node_bounds``) and its mixed state-control rows (``n_mixed``,
+``mixed_rows``, each within [-1, 1]; their multipliers are :attr:`Trajectory.mu`).
 
 Build: the NLP is an MX graph around the map of one RK4 interval (an SX function), its constant
-matrices sparse. With the ideal rudder it is expanded to SX (IPOPT's callbacks are fastest
-there, and the numbers of the paper's optima stay those they have always been); a rate-limited
-model's NLP (three to seven arcs, several hundred intervals), and a lagged one's, stays MX,
-whose derivatives are those of the one interval, generated once: measured on WL-3 (30 deg,
-3 V, 10 deg/s, adjusting, on a shared machine), building its three NLPs takes under 1 s
-instead of about 20 s, and the optimum is the same to 1e-15.
+matrices sparse. When the rudder is the control (no rudder state) it is expanded to SX (IPOPT's
+callbacks are fastest there, and the paper's optima keep their numbers); with the rudder a state
+(rate-limited or lagged: three to seven arcs, several hundred intervals) it stays MX, whose
+derivatives are those of the one interval, generated once (the optimum the same to 1e-15;
+build times in docs/performance.md).
 
 Scaling: each duration is tau_p = tau_ref_p * s_p with s_p of order one, the states are divided
 by their largest magnitude on the initial guess, the control by u_max; the cost stays in
@@ -49,12 +38,15 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
 
 from sptoc.errors import SolverFailed
-from sptoc.verify.model import HeadingModel
+
+if TYPE_CHECKING:
+    from sptoc.verify.model import HeadingModel
 
 #: IPOPT tolerances: with every control fixed (bang arcs only) the NLP is regular and IPOPT
 #: converges quadratically to 1e-10; with free control intervals whose optimum sits on the bound
@@ -75,9 +67,9 @@ DURATION_BOUND = 50.0
 @dataclass(frozen=True)
 class Settings:
     """How an NLP is built and solved. ``expand``: the MX graph expanded to SX (None: the rule
-    of the module docstring, SX with the ideal rudder and MX with a rate-limited one; False: MX
-    always, which builds a WL-3 adjusting-time NLP in about 0.03 s instead of 1.5-2 s, with
-    optima equal to about 1e-15: what a study of many cells uses). ``max_iter``: IPOPT's cap."""
+    of the module docstring, SX without a rudder state, MX with one; False: MX always, with
+    optima equal to about 1e-15, what a study of many cells uses, as its build is far faster).
+    ``max_iter``: IPOPT's cap."""
 
     expand: bool | None = None
     max_iter: int = 1000
@@ -89,12 +81,11 @@ DEFAULT = Settings()
 @dataclass(frozen=True)
 class Phase:
     intervals: int
-    #: the fixed control of the arc (the rudder in rad, or the rudder rate in rad/s), or None for
-    #: a free control in [-u_max, u_max]
+    #: the fixed control of the arc (in the unit of the model's control), or None for a free
+    #: control in [-u_max, u_max]
     control: float | None = None
-    #: on a bound arc of a rate-limited model: the rudder +-delta_max it is held at (control 0);
-    #: on a command arc of a lagged, rate-limited model: the command +-delta_max it is held at
-    #: (control the same, integrated with the model's ``f_command``)
+    #: on a bound arc: +-delta_max, what the rudder model holds there (its ``hold_control`` is
+    #: the arc's control; the rate-limited rudder holds the rudder, a lag the command); else None
     hold: float | None = None
     #: |psi_e| <= band at every node of the phase (rad), or None
     band: float | None = None
@@ -133,8 +124,8 @@ class Trajectory:
     iterations: int
     build_s: float
     solve_s: float
-    #: multipliers of the mixed constraint |delta + w| <= delta_max of a lagged, rate-limited
-    #: model on its free intervals (one per free interval, > 0 at +delta_max), else empty
+    #: multipliers of the rudder model's mixed rows over delta_max (the rate-limited lag's
+    #: |delta + w| <= delta_max, one per free interval, > 0 at +delta_max), else empty
     mu: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
@@ -202,17 +193,7 @@ def solve(
 
     lbz = np.full((nx, n_int + 1), -np.inf)
     ubz = np.full((nx, n_int + 1), np.inf)
-    if model.servo_lag is not None:
-        if model.rudder_rate is not None:
-            _command_bounds(model, phases, first, lbz, ubz, scale)
-    elif model.rudder is not None:
-        i = model.rudder
-        lbz[i], ubz[i] = -model.delta_max / scale[i], model.delta_max / scale[i]
-        for p, ph in enumerate(phases):
-            if ph.hold is not None:
-                lbz[i, first[p] + 1 : first[p + 1] + 1] = -np.inf
-                ubz[i, first[p] + 1 : first[p + 1] + 1] = np.inf
-                lbz[i, first[p]] = ubz[i, first[p]] = ph.hold / scale[i]
+    model.steering.node_bounds(model, phases, first, lbz, ubz, scale)
     lbz[:, 0] = ubz[:, 0] = model.x0 / scale
     for i in model.rest:
         lbz[i, -1] = ubz[i, -1] = 0.0
@@ -234,7 +215,7 @@ def solve(
     for p, ph in enumerate(phases):
         if ph.duration is not None:
             lbs[p] = ubs[p] = ph.duration / t_ref[p]
-    n_mixed = _n_mixed(model, phases)
+    n_mixed = model.steering.n_mixed(phases)
     lbg = np.concatenate([np.zeros(nx * n_int), -np.ones(n_mixed)])
     ubg = np.concatenate([np.zeros(nx * n_int), np.ones(n_mixed)])
     lbx = np.concatenate([lbs, lbz.ravel(order="F"), -np.ones(n_free)])
@@ -294,48 +275,6 @@ def solve(
     )
 
 
-def _n_mixed(model: HeadingModel, phases) -> int:
-    """The number of mixed-constraint rows: one per free interval of a lagged, rate-limited
-    model."""
-    if model.servo_lag is None or model.rudder_rate is None:
-        return 0
-    return sum(p.intervals for p in phases if p.control is None)
-
-
-def _command_bounds(model, phases, first, lbz, ubz, scale) -> None:
-    """The node bounds of a lagged, rate-limited model's arcs (``lbz``, ``ubz`` in place).
-
-    A ramp (control +-R T_s, the command delta +- R T_s) keeps its command within +-delta_max:
-    s delta <= delta_max - R T_s (:attr:`HeadingModel.command_entry`) at its nodes past the
-    first (binding at the last: the rudder moves towards the bound). A command arc (the command
-    s delta_max held) keeps |s delta_max - delta| <= R T_s: s delta >= delta_max - R T_s at its
-    first node (the gap only shrinks along it); after a ramp of the same side both hold at the
-    junction, so the rudder is pinned there to s (delta_max - R T_s) (one bound, not two on the
-    same value: unique multipliers)."""
-    i, entry = model.rudder, model.command_entry / scale[model.rudder]
-    for p, ph in enumerate(phases):
-        if ph.control is None or ph.hold is not None:
-            continue
-        nodes = slice(first[p] + 1, first[p + 1] + 1)
-        if ph.control > 0:
-            ubz[i, nodes] = np.minimum(ubz[i, nodes], entry)
-        else:
-            lbz[i, nodes] = np.maximum(lbz[i, nodes], -entry)
-    for p, ph in enumerate(phases):
-        if ph.hold is None:
-            continue
-        s, k = np.sign(ph.hold), first[p]
-        prev = phases[p - 1] if p else None
-        if prev is not None and prev.hold is None and prev.control is not None:
-            if np.sign(prev.control) == s:
-                lbz[i, k] = ubz[i, k] = s * entry
-                continue
-        if s > 0:
-            lbz[i, k], ubz[i, k] = entry, np.inf
-        else:
-            lbz[i, k], ubz[i, k] = -np.inf, -entry
-
-
 #: NLPs with a fixed scaling kept for re-solves (most recent last)
 KEEP = 4
 _KEPT: dict = {}
@@ -380,17 +319,13 @@ def _nlp(model, phases, scale, t_ref, tol, settings: Settings):
     order = np.argsort(np.concatenate(groups)).tolist()
     G = nxt[:, order] - X[:, 1:]
     g = ca.vec(ca.mtimes(_sparse(np.diag(1.0 / scale)), G))
-    if _n_mixed(model, phases):
-        # the command delta + w within +-delta_max at the right node of each free interval
-        # (the rudder moves towards w's side, so the right node is where |delta + w| is largest)
-        k = np.flatnonzero(free).tolist()
-        rudder = X[model.rudder, [j + 1 for j in k]]
-        g = ca.vertcat(g, ca.vec((rudder + U[:, k]) / model.delta_max))
+    if model.steering.n_mixed(phases):
+        g = ca.vertcat(g, model.steering.mixed_rows(model, X, U, free))
     cost = sum(t_ref[p] * S[p] for p in range(n_ph) if phases[p].counted)
 
     w = ca.vertcat(S, ca.vec(Z), V)
     opts = {
-        "expand": model.rudder is None if settings.expand is None else settings.expand,
+        "expand": not model.steering.has_state if settings.expand is None else settings.expand,
         "print_time": False,
         "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": settings.max_iter},
     }

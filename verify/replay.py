@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 
-from sptoc.errors import InputError
 from sptoc.verify.optimum import Optimum
 
 
@@ -17,19 +16,22 @@ def simulator_replay(opt: Optimum, scenario) -> float:
     phases, each state over its largest magnitude (the heading as psi_e).
 
     The command is held over each interval of the optimum's grid, as the simulator holds it
-    over a sample: the command itself where the optimum holds it (a lag without a rate limit;
-    a command arc), and on a ramp the bound +-delta_max of its side: the simulator saturates
-    the servo's rate inside RK4, so a command farther than R T_s is approached at exactly R,
-    which is the ramp (it ends where the command arc begins, |delta| = delta_max - R T_s, at a
-    node). Each interval takes enough RK4 steps to resolve the lag
-    (:attr:`HeadingModel.lag_step`)."""
+    over a sample: the rudder model's ``replay_command`` (the command itself where the optimum
+    holds it; on a ramp of a rate-limited lag the bound +-delta_max of its side, approached by
+    the simulator's saturated servo at exactly R). Each interval takes enough RK4 steps to
+    resolve the lag (``HeadingModel.lag_step``).
+
+    Raises
+    ------
+    InputError
+        The optimum's rudder has no servo lag (checked before any work).
+    """
     from sptoc.ops import FLOAT
     from sptoc.runsetup import build
     from sptoc.sampling import rk4
 
     model, traj = opt.model, opt.refined
-    if model.servo_lag is None:
-        raise InputError("the simulator replay is for an optimum with a servo lag")
+    model.steering.check_replay()
     su = build(scenario.with_(sweep=()))
     plant = su.plant
     counted = np.array([traj.phases[p].counted for p in traj.phase_of])
@@ -40,11 +42,7 @@ def simulator_replay(opt: Optimum, scenario) -> float:
     worst = 0.0
     scale = np.maximum(np.max(np.abs(traj.x), axis=1), 1e-9)
     for k in range(end):
-        u = float(traj.u[k])
-        if model.rudder_rate is None or commanded[k]:
-            command = u
-        else:
-            command = math.copysign(model.delta_max, u)
+        command = model.steering.replay_command(model, float(traj.u[k]), bool(commanded[k]))
         held = plant.hold_at(FLOAT, x, command, 0.0)
         steps = max(1, math.ceil(traj.h[k] / model.lag_step))
         for _ in range(steps):

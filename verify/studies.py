@@ -12,10 +12,10 @@ from __future__ import annotations
 import time
 
 from sptoc.units import rad
-from sptoc.verify.certificate import hold_entry_densities
 from sptoc.verify.model import HeadingModel, lagged, rate_limited
 from sptoc.verify.ocp import solve_direct
 from sptoc.verify.optimum import arc_label, certificate_twin, closed_form, solve_optimum
+from sptoc.verify.rudders.rate import hold_entry_densities
 
 
 def convergence(
@@ -102,7 +102,7 @@ def lag_convergence(
     and the excess is O(T_s^2) (``derivations/rudder_rate.py``, ``lag_rate_order``): to
     leading order the rudder area lost at each hold's entry (generated ``lag_rate_area``, R
     T_s^2 / 2) times the lagless optimum's multiplier density there
-    (:func:`sptoc.verify.certificate.hold_entry_densities`; ``second_order_s``)."""
+    (:func:`sptoc.verify.rudders.rate.hold_entry_densities`; ``second_order_s``)."""
     from sptoc.laws.rudder_rate import lag_cost, lag_rate_area
     from sptoc.ops import FLOAT
 
