@@ -103,9 +103,8 @@ def test_only_the_rate_limited_lag_integrates_the_held_command():
 
 
 def test_the_smoothed_twin_keeps_the_rudder():
-    from sptoc.verify.scenario import model_from_scenario as posed
-
-    model = posed(Scenario(plant="wl3", controller="toc", volt=3.0, rudder_rate_max_deg_s=30.0))
+    sc = Scenario(plant="wl3", controller="toc", volt=3.0, rudder_rate_max_deg_s=30.0)
+    model = model_from_scenario(sc)
     twin = model.smoothed(np.full(model.nx, 1e-2))
     assert type(twin.steering) is RateLimited and twin.steering.rate == model.steering.rate
     assert twin.nx == model.nx and twin.rudder == model.rudder
