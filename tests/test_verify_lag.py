@@ -38,14 +38,11 @@ from sptoc.scenarios import Scenario
 from sptoc.verify import adjusting
 from sptoc.verify.model import lagged
 from sptoc.verify.ocp import solve_direct
-from sptoc.verify.optimum import (
-    arc_label,
-    lag_convergence,
-    model_from_scenario,
-    simulator_replay,
-    solve_optimum,
-)
+from sptoc.verify.optimum import arc_label, solve_optimum
 from sptoc.verify.phases import Guess, Settings, solve
+from sptoc.verify.replay import simulator_replay
+from sptoc.verify.scenario import model_from_scenario
+from sptoc.verify.studies import lag_convergence
 
 N = 50
 
@@ -93,7 +90,7 @@ def test_lag_and_rate_rest_agrees_with_the_closed_form_shooting():
     assert opt.switch_times == pytest.approx(corners, rel=0, abs=1e-6 * t_f)
     assert labels(opt) == "+ =+ - +" and len(seq) == 4
     # the first ramp ends where the command meets its bound: delta_max - R T_s, at rate R
-    R, dm = model.rudder_rate, model.delta_max
+    R, dm = model.steering.rate, model.delta_max
     assert corners[0] == pytest.approx((dm - R * 0.05) / R, rel=1e-9)
     assert opt.ok, {k: v for k, v in opt.certificate.items() if not v.ok}
 
