@@ -80,12 +80,30 @@ def modules() -> dict[str, Path]:
     return out
 
 
-def imports(name: str, path: Path) -> set[str]:
-    """The sptoc modules ``path`` imports (absolute and relative, at any depth of the file)."""
+def _statements(tree: ast.AST, annotations: bool):
+    """Every node of ``tree``; without ``annotations``, none under ``if TYPE_CHECKING:``."""
+    todo = [tree]
+    while todo:
+        node = todo.pop()
+        yield node
+        if (
+            not annotations
+            and isinstance(node, ast.If)
+            and ast.unparse(node.test).endswith("TYPE_CHECKING")
+        ):
+            todo.extend(node.orelse)
+            continue
+        todo.extend(ast.iter_child_nodes(node))
+
+
+def imports(name: str, path: Path, annotations: bool = True) -> set[str]:
+    """The sptoc modules ``path`` imports (absolute and relative, at any depth of the file); with
+    ``annotations`` False, not those imported only for type annotations (``if TYPE_CHECKING:``).
+    """
     is_pkg = path.name == "__init__.py"
     package = name if is_pkg else name.rpartition(".")[0]
     found = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    for node in _statements(ast.parse(path.read_text(encoding="utf-8")), annotations):
         if isinstance(node, ast.Import):
             found.update(a.name for a in node.names)
         elif isinstance(node, ast.ImportFrom):
@@ -108,9 +126,14 @@ def _existing(mods: dict[str, Path], target: str) -> str | None:
 
 
 def graph() -> dict[str, set[str]]:
-    """Module -> the modules it imports: every import statement at any depth of its file
-    (module level, inside functions, under ``TYPE_CHECKING``), and for :mod:`sptoc.registry`
-    the module of every entry it loads by name on first use.
+    """Module -> the modules it loads: every import statement at any depth of its file (module
+    level and inside functions), and for :mod:`sptoc.registry` the module of every entry it
+    loads by name on first use.
+
+    Imports under ``if TYPE_CHECKING:`` are no arrow: Python never runs them, so they cannot
+    make an import order matter, and a record and the objects it holds may name each other's
+    types (``HeadingModel`` holds a ``Rudder`` whose methods take a ``HeadingModel``). The layer
+    contract (:func:`test_every_import_respects_the_layers`) still counts them.
 
     A package's ``__init__`` runs before its submodules, so a submodule does not import its
     package by being one (``sptoc.controllers.toc`` -> ``sptoc.controllers`` is no arrow); a
@@ -120,7 +143,7 @@ def graph() -> dict[str, set[str]]:
     mods = modules()
     out = {}
     for name, path in mods.items():
-        targets = {_existing(mods, t) for t in imports(name, path)}
+        targets = {_existing(mods, t) for t in imports(name, path, annotations=False)}
         out[name] = {t for t in targets if t is not None and t != name}
     entries = (*registry.PLANTS.values(), *registry.ALL_CONTROLLERS.values())
     out["sptoc.registry"] |= {e.module for e in entries}

@@ -219,10 +219,10 @@ def rate_limited_band_cut(model: HeadingModel) -> float:
     from dataclasses import replace
 
     from sptoc.laws.rudder_rate import nomoto_rate_arc
-    from sptoc.verify.rudders.rate import RateLimited
 
     K, T = _nomoto(model)
-    if type(model.steering) is not RateLimited:
+    # asked of the rudder's parameters, not its class: verify.rudders.rate builds on this module
+    if getattr(model.steering, "rate", None) is None or hasattr(model.steering, "lag"):
         raise InputError("the band cut is the rate-limited rudder's (no servo lag)")
     b, s, R = model.band, abs(model.step), model.steering.rate
     far = replace(model, x0=np.array([s + b, 0.0, 0.0]), band_of=None)
