@@ -24,23 +24,38 @@ The contract (the sweeps of :mod:`sptoc.sweep` use it; any study of many cells c
   closed loop of each program structure it met (:func:`sptoc.fastpath.compiled`'s process
   cache), so a sweep builds once per structure per worker, not once per run.
 
-Local: :class:`concurrent.futures.ProcessPoolExecutor` with ``jobs`` processes (the chunks are
-sized so that each worker gets a few per call). Dask: ``distributed.Client(address)`` of the
-optional extra ``sptoc[cluster]``, ``client.map`` then ``client.gather``: Dask schedules, retries
-and balances; nothing scheduler-like is written here. An address that does not answer within
-:data:`CONNECT_TIMEOUT_S` is an :class:`~sptoc.errors.InputError`.
+Local: :func:`process_pool`, a :class:`concurrent.futures.ProcessPoolExecutor` of ``jobs``
+processes that die with this one (the chunks are sized so that each worker gets a few per call).
+Every local pool of the suite (sweeps, the gap map, the Monte-Carlo study, the reproduction's
+runs and optima) is made by :func:`process_pool`, so that a killed command leaves no worker
+behind: on Linux each worker asks the kernel for SIGKILL when its parent dies
+(``prctl(PR_SET_PDEATHSIG)``); elsewhere a watchdog thread in each worker ends it within
+:data:`WATCHDOG_S` of its parent's death (the parent process id changes when it is
+re-parented). A worker lost mid-call (killed, out of memory) makes the call raise
+``BrokenProcessPool``, which the CLI reports with exit code 4 (:mod:`sptoc.errors`).
+
+Dask: ``distributed.Client(address)`` of the optional extra ``sptoc[cluster]``, ``client.map``
+then ``client.gather``: Dask schedules, retries and balances; nothing scheduler-like is written
+here. An address that does not answer within :data:`CONNECT_TIMEOUT_S` is an
+:class:`~sptoc.errors.InputError`; a task whose Dask workers die each time it runs
+(``KilledWorker``) is a :class:`~sptoc.errors.RunAborted`.
 """
 
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import multiprocessing
 import os
 import resource
+import signal
+import sys
+import threading
+import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 
-from sptoc.errors import InputError
+from sptoc.errors import InputError, RunAborted
 
 #: Seconds to wait for a Dask scheduler to answer before the address is refused.
 CONNECT_TIMEOUT_S = 5
@@ -49,6 +64,67 @@ CHUNKS_PER_WORKER = 4
 #: The most tasks in one chunk of a local pool: the workers stay balanced to a call's end and
 #: its rows come back steadily (a 30 s sweep run is ~10 ms: 10 runs are ~0.1 s of a worker).
 MAX_CHUNK = 10
+#: Seconds between a watchdog's looks at its parent (platforms without PR_SET_PDEATHSIG).
+WATCHDOG_S = 0.5
+#: prctl(2)'s option "send me this signal when my parent dies" (linux/prctl.h).
+PR_SET_PDEATHSIG = 1
+
+
+def _watch_parent(parent: int) -> None:
+    """End this process (exit 1) within :data:`WATCHDOG_S` once its parent ``parent`` is gone
+    (the parent process id changes: an orphan is re-parented)."""
+    while os.getppid() == parent:
+        time.sleep(WATCHDOG_S)
+    os._exit(1)
+
+
+def die_with_parent(parent: int, start_method: str) -> None:
+    """Make this worker process end when its parent does; the initializer of every pool of
+    :func:`process_pool`.
+
+    Linux: SIGKILL from the kernel when the parent dies (``prctl(PR_SET_PDEATHSIG, SIGKILL)``
+    through ctypes; the kernel sends it when the thread that started the worker ends, so a pool
+    is used from the thread that made it, as every pool here is); elsewhere a daemon watchdog
+    thread (:func:`_watch_parent`). A parent that died before the call ends the worker at once.
+
+    Parameters
+    ----------
+    parent : int
+        The process id of the process that made the pool.
+    start_method : str
+        Its multiprocessing start method: under ``forkserver`` a worker is the server's child
+        (the server ends with the process that made the pool), so the worker watches the server.
+    """
+    expected = os.getppid() if start_method == "forkserver" else parent
+    if sys.platform.startswith("linux"):
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) != 0:
+            raise OSError(ctypes.get_errno(), "prctl(PR_SET_PDEATHSIG) failed")
+    else:
+        threading.Thread(target=_watch_parent, args=(expected,), daemon=True).start()
+    if os.getppid() != expected:  # the parent died before the worker got here
+        os._exit(1)
+
+
+def process_pool(jobs: int) -> ProcessPoolExecutor:
+    """A local pool of ``jobs`` worker processes that die with this process
+    (:func:`die_with_parent` in each); the one constructor of every local pool of the suite.
+
+    Parameters
+    ----------
+    jobs : int
+        Worker processes (>= 1).
+
+    Returns
+    -------
+    concurrent.futures.ProcessPoolExecutor
+        Its workers start at the first task, forked where the start method is ``fork``.
+    """
+    return ProcessPoolExecutor(
+        jobs,
+        initializer=die_with_parent,
+        initargs=(os.getpid(), multiprocessing.get_start_method()),
+    )
 
 
 class LocalExecutor:
@@ -60,7 +136,7 @@ class LocalExecutor:
     def __init__(self, jobs: int = 1):
         self.workers = jobs
         self.inherits = jobs > 1 and multiprocessing.get_start_method() == "fork"
-        self._pool = ProcessPoolExecutor(jobs) if jobs > 1 else None
+        self._pool = process_pool(jobs) if jobs > 1 else None
 
     def map(self, fn: Callable, tasks: Sequence) -> list:
         return list(self.imap(fn, tasks))
@@ -74,6 +150,26 @@ class LocalExecutor:
     def close(self) -> None:
         if self._pool is not None:
             self._pool.shutdown(cancel_futures=True)
+
+
+@contextlib.contextmanager
+def _workers_kept() -> Iterator[None]:
+    """Dask's ``KilledWorker`` (a task whose workers died each time it ran) as RunAborted."""
+    from distributed import KilledWorker
+
+    try:
+        yield
+    except KilledWorker as exc:
+        raise RunAborted(
+            f"the Dask cluster lost the workers of a task each time it ran it ({exc}); check "
+            "the workers' memory and logs, then run again"
+        ) from None
+
+
+def _results(futures: list) -> Iterator:
+    with _workers_kept():
+        for future in futures:
+            yield future.result()
 
 
 class DaskExecutor:
@@ -97,10 +193,11 @@ class DaskExecutor:
         self.inherits = False  # the cluster's workers build their own
 
     def map(self, fn: Callable, tasks: Sequence) -> list:
-        return self._client.gather(self._submit(fn, tasks))
+        with _workers_kept():
+            return self._client.gather(self._submit(fn, tasks))
 
     def imap(self, fn: Callable, tasks: Sequence) -> Iterator:
-        return (future.result() for future in self._submit(fn, tasks))
+        return _results(self._submit(fn, tasks))  # submitted now, read as they are done
 
     def _submit(self, fn: Callable, tasks: Sequence) -> list:
         # pure=False: a task given twice is run twice (its rows are equal anyway, and the keys
@@ -137,6 +234,8 @@ __all__ = [
     "CONNECT_TIMEOUT_S",
     "DaskExecutor",
     "LocalExecutor",
+    "die_with_parent",
     "open_executor",
     "peak_rss_mb",
+    "process_pool",
 ]

@@ -5,8 +5,9 @@ any work starts, so that the laws never see a value that makes them overflow and
 started that cannot finish. The CLI checks its options against :data:`LIMITS` when it parses
 them (the message names the option), :meth:`sptoc.scenarios.Scenario.check` checks a scenario's
 fields through :data:`SCENARIO_FIELDS` (the message names the field), and :func:`check_samples`
-bounds the work of one run. A vehicle file's dimensions and coefficients are checked by its
-loader (:mod:`sptoc.vehicle`), not here.
+bounds the work of one run. A vehicle file's numbers are checked by its loader
+(:mod:`sptoc.vehicle`) against the ranges named by :data:`VEHICLE_FIELDS` (the message names the
+file's section and key).
 
 Use::
 
@@ -173,6 +174,53 @@ LIMITS: dict[str, Range] = {
         "random draws of a sweep (more than 1e6 runs need --yes: about 4 h on 2 cores)",
         integer=True,
     ),
+    # --- a vehicle file's numbers (VEHICLE_FIELDS): wide enough for every vehicle that swims
+    "hull_length": Range(
+        0.05,
+        500.0,
+        "m",
+        "hull length L, from micro-AUVs of 5 cm to the largest submarines and ships (the "
+        "Mariner 161 m); beyond, L^5 of the prime system leaves the float's range",
+    ),
+    "hull_diameter": Range(0.005, 100.0, "m", "hull diameter D, micro-AUVs to ships' beams"),
+    "vehicle_mass": Range(
+        1e-3,
+        1e9,
+        "kg",
+        "mass m, from a gram-scale micro-AUV to above the largest ship (the Mariner 1.7e7 kg)",
+    ),
+    "yaw_inertia": Range(
+        1e-9,
+        1e15,
+        "kg m^2",
+        "yaw inertia Iz, m L^2 / 12 of the lightest to the largest hull (the Mariner 2.2e10)",
+    ),
+    "cg_offset": Range(
+        -0.5,
+        0.5,
+        "L",
+        "CG offset xG in hull lengths: the centre of gravity lies within the hull",
+    ),
+    "water_density": Range(
+        900.0,
+        1300.0,
+        "kg/m^3",
+        "density rho of the water: fresh 1000, sea 1025, the densest brines 1240",
+    ),
+    "rudder_limit_deg": Range(
+        0.0,
+        90.0,
+        "deg",
+        "rudder limit delta_max: a rudder deflects less than a quarter turn (real ones 20-40 deg)",
+        lo_open=True,
+    ),
+    "coefficient_primed": Range(
+        -100.0,
+        100.0,
+        "(primed)",
+        "a coefficient of (3) in the prime system; the library's largest is REMUS's "
+        "Y'_vv = -1.44: beyond 100 a unit is wrong (a dimensional value given as primed)",
+    ),
 }
 
 #: Scenario field -> its range in :data:`LIMITS` (used by ``Scenario.check``; ``None`` allowed
@@ -198,6 +246,24 @@ SCENARIO_FIELDS: dict[str, str] = {
     "quantisation_deg": "noise_deg",
     "delay_samples": "delay_samples",
     "sensor_seed": "seed",
+}
+
+
+#: Vehicle-file key -> its range in :data:`LIMITS`, checked by :func:`sptoc.vehicle.parse_vehicle`
+#: in SI units (``delta_max`` in deg, ``xG`` in hull lengths: the units of their ranges; every
+#: coefficient of (3) in the prime system, ``coefficient_primed``).
+VEHICLE_FIELDS: dict[str, str] = {
+    "L": "hull_length",
+    "D": "hull_diameter",
+    "m": "vehicle_mass",
+    "Iz": "yaw_inertia",
+    "xG": "cg_offset",
+    "rho": "water_density",
+    "delta_max": "rudder_limit_deg",
+    "u0": "speed_m_s",
+    "cruise_volt": "volt",
+    "speed_m_s": "speed_m_s",
+    "volts": "volt",
 }
 
 
@@ -236,4 +302,4 @@ def check_samples(duration: float, ts: float, substeps: int = 1) -> int:
     return int(round(duration / ts)) + 1
 
 
-__all__ = ["LIMITS", "SCENARIO_FIELDS", "Range", "check", "check_samples"]
+__all__ = ["LIMITS", "SCENARIO_FIELDS", "VEHICLE_FIELDS", "Range", "check", "check_samples"]

@@ -24,7 +24,10 @@ and converts everything, in this one place, to what the generated laws take:
 
 The tables :data:`DIMENSIONAL_UNIT`, :data:`RIGID_BODY` and :data:`CG_FOLD` are read off (3)
 with ``xG`` by ``sptoc.derivations.wl3_model``, which checks them at every ``sptoc derive``.
-Any problem is an :class:`~sptoc.errors.InputError` that names the key and the fix.
+Every number has a physical range (:data:`sptoc.limits.VEHICLE_FIELDS`: length, mass, inertia,
+CG offset, density, rudder limit, speeds, voltages; every coefficient of (3) in the prime
+system), checked before any power of L is taken. Any problem is an
+:class:`~sptoc.errors.InputError` that names the key and the fix.
 """
 
 from __future__ import annotations
@@ -37,6 +40,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
+from sptoc import limits
 from sptoc.errors import InputError
 
 #: The schema version this loader reads; a file without ``[vehicle] schema = 2`` is refused
@@ -354,10 +358,18 @@ def _entry(section: str, key: str, raw, units: list[str]) -> Entry:
     return Entry(value, unit, str(note))
 
 
+def _in_range(section: str, key: str, value: float, limit: str = "") -> float:
+    """``value`` if it lies in the range of ``key`` (:data:`sptoc.limits.VEHICLE_FIELDS`, or
+    the range ``limit``), else InputError naming the file's section and key."""
+    limits.check(limit or limits.VEHICLE_FIELDS[key], value, f"vehicle file: [{section}] {key}")
+    return value
+
+
 def _coefficient(section: str, key: str, entry: Entry, L: float, rho: float) -> float:
-    """A coefficient in the prime system of (3), from its primed or dimensional form."""
+    """A coefficient in the prime system of (3), from its primed or dimensional form, in its
+    range (``coefficient_primed``)."""
     if entry.unit == "primed":
-        return entry.value
+        return _in_range(section, key, entry.value, "coefficient_primed")
     want = DIMENSIONAL_UNIT[key]
     if dimension(entry.unit) is None or dimension(entry.unit) != dimension(want):
         raise InputError(
@@ -366,7 +378,7 @@ def _coefficient(section: str, key: str, entry: Entry, L: float, rho: float) -> 
             "(per rad allowed); a derivative taken at a speed (e.g. in kg/s) must be divided "
             "by that speed first"
         )
-    return entry.value / prime_scale(want, L, rho)
+    return _in_range(section, key, entry.value / prime_scale(want, L, rho), "coefficient_primed")
 
 
 def _physical(section: str, key: str, entry: Entry) -> float:
@@ -442,6 +454,8 @@ def _parse_propeller(raw) -> SpeedTable | SpeedRange:
         raise InputError(
             "vehicle file: [propeller] speed_m_s must be positive (Nomoto T is infinite at u = 0)"
         )
+    for x in speeds:
+        _in_range("propeller", "speed_m_s", x)
     evidence = str(raw.get("evidence", ""))
     if model == "speed-range":
         if len(speeds) != 2:
@@ -450,7 +464,9 @@ def _parse_propeller(raw) -> SpeedTable | SpeedRange:
             )
         _increasing("speed_m_s", speeds, strict=False)
         return SpeedRange((speeds[0], speeds[1]), evidence)
-    volts = _float_list("volts", raw.get("volts"))
+    volts = tuple(
+        _in_range("propeller", "volts", x) for x in _float_list("volts", raw.get("volts"))
+    )
     if len(volts) != len(speeds):
         raise InputError(
             "vehicle file: [propeller] needs lists 'volts' and 'speed_m_s' of equal length"
@@ -535,10 +551,14 @@ def parse_vehicle(data: dict, name: str = "", path: str = "") -> Vehicle:
             entries[key] = _entry(section, key, raw, units)
             if key in PHYSICAL.get(section, {}):
                 phys[key] = _physical(section, key, entries[key])
-    L, rho = phys["L"], phys["rho"]
+    L, rho = _in_range("main", "L", phys["L"]), _in_range("environment", "rho", phys["rho"])
     for key, si in PRIMED_SI.items():  # m, Iz, xG given primed -> SI
         if entries[key].unit == "primed":
             phys[key] = entries[key].value * prime_scale(si, L, rho)
+    shown = {"delta_max": math.degrees(phys["delta_max"]), "xG": phys["xG"] / L}
+    for section, keys in PHYSICAL.items():  # every number in its range, in its range's unit
+        for key in (k for k in keys if k in phys and k not in ("L", "rho")):
+            _in_range(section, key, shown.get(key, phys[key]))
     coeffs = {"L": L, "m": phys["m"], "Iz": phys["Iz"]}
     for section, keys in COEFFICIENTS.items():
         for key in (k for k in keys if k in entries):

@@ -230,7 +230,7 @@ def test_a_course_unstable_vehicle_gets_a_certified_optimum():
 
 
 def test_a_guess_that_diverges_is_a_reported_failure(monkeypatch, capsys):
-    """Still not finite (here forced): SolverFailed with its status and the hint, exit 2, one
+    """Still not finite (here forced): SolverFailed with its status and the hint, exit 3, one
     line and no traceback, before IPOPT is called."""
     from sptoc.verify import phases
     from sptoc.verify.model import HeadingModel
@@ -244,7 +244,7 @@ def test_a_guess_that_diverges_is_a_reported_failure(monkeypatch, capsys):
     monkeypatch.setattr(HeadingModel, "simulate", nan_guess)
     monkeypatch.setattr(phases, "solve", no_ipopt)
     monkeypatch.setattr("sptoc.verify.ocp.solve", no_ipopt)
-    assert main(["optimum", "--plant", "nomoto", "--step", "30", "--n", "30"]) == 2
+    assert main(["optimum", "--plant", "nomoto", "--step", "30", "--n", "30"]) == 3
     err = capsys.readouterr().err
     assert "status: Invalid_Guess" in err and "give a larger N" in err and "N = 30" in err
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err

@@ -2,9 +2,10 @@
 
 Each subcommand lives in its own module here (``sptoc/cli/<name>.py``) with ``add_arguments``
 and ``run``; this package is the one place that reaches ``derivations`` and ``verify``, and it
-imports them lazily inside the subcommand. Exit codes: 0 ok, 1 a check failed, 2 bad usage or
-bad input (including an optimisation that did not converge: its status is printed), 130
-interrupted (Ctrl-C). Every error is one line on stderr, never a traceback. Options are checked
+imports them lazily inside the subcommand. Exit codes: the table :data:`sptoc.errors.EXIT_CODES`
+(0 ok, 1 a check failed, 2 bad usage or input, 3 a solve failed or is not certified, 4 a run
+that could not finish for a cause outside its input, 130 interrupted), printed in ``sptoc
+--help``. Every error is one line on stderr, never a traceback. Options are checked
 when they are parsed (ranges: :mod:`sptoc.limits`; output paths: :mod:`sptoc.cli.outputs`), so
 bad input fails before any work starts.
 """
@@ -47,13 +48,14 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _parser(available: dict) -> argparse.ArgumentParser:
+    from sptoc.errors import exit_codes_text
+
     parser = _Parser(
         prog="sptoc",
         description="Derive, simulate and verify the SPTOC heading controller of the WL-3 AUV "
         "paper.",
         epilog="Angles on the command line are in degrees, speeds in knots (1852/3600 m/s) or "
-        "m/s as named. Exit codes: 0 ok, 1 a check failed, 2 bad usage or input, 130 "
-        "interrupted. Run 'sptoc COMMAND --help' for a command's options.",
+        f"m/s as named. {exit_codes_text()} Run 'sptoc COMMAND --help' for a command's options.",
     )
     parser.add_argument(
         "--version", action="version", version=f"sptoc {__import__('sptoc').__version__}"
@@ -91,8 +93,10 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _main(argv: list[str] | None) -> int:
+    from concurrent.futures.process import BrokenProcessPool
+
+    from sptoc import errors
     from sptoc.cli.interrupt import guarded
-    from sptoc.errors import InputError, SolverFailed
 
     try:
         args = _parser(_available()).parse_args(argv)
@@ -101,15 +105,34 @@ def _main(argv: list[str] | None) -> int:
     try:
         with guarded():
             code = args._run(args)
-    except (InputError, SolverFailed) as exc:
+    except errors.InputError as exc:
         print(f"sptoc {args.command}: error: {exc}", file=sys.stderr)
-        return 2
+        return errors.BAD_INPUT
+    except errors.SolverFailed as exc:
+        print(f"sptoc {args.command}: error: {exc}", file=sys.stderr)
+        return errors.SOLVE_FAILED
     except BrokenPipeError:
-        return 0
+        return errors.OK
+    except (errors.RunAborted, BrokenProcessPool, OSError) as exc:
+        print(f"sptoc {args.command}: could not finish: {_cause(exc)}", file=sys.stderr)
+        return errors.ABORTED
     except KeyboardInterrupt:
         print(f"sptoc {args.command}: interrupted", file=sys.stderr)
-        return 130
+        return errors.INTERRUPTED
     return int(code or 0)
+
+
+def _cause(exc: BaseException) -> str:
+    """One line on why a run could not finish: an OSError's file and the system's words, a lost
+    worker process, or a :class:`~sptoc.errors.RunAborted`'s message."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    if isinstance(exc, OSError) and exc.strerror:
+        where = f"{exc.filename}: " if exc.filename else ""
+        return f"{where}{exc.strerror}; the old outputs are kept: free the cause and run again"
+    if isinstance(exc, BrokenProcessPool):
+        return f"a worker process was lost ({exc}); run again"
+    return str(exc) or type(exc).__name__
 
 
 if __name__ == "__main__":  # pragma: no cover

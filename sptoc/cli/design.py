@@ -15,7 +15,7 @@ nomoto'), scaling (per controller), optimum (metric, tf_s, switch_times_s, ipopt
 certificate_ok, failed_checks, solve_s), rows (each controller, adjusting_time_s, optimal_s,
 ratio, overshoot_deg; or controller, refused), ratio_tolerance, failures, ok. --plot FILE.png:
 heading error, yaw rate and rudder of each controller beside the optimum. Exit 1 if a
-controller beats the optimum or the certificate fails; an optimum IPOPT cannot solve exits 2
+controller beats the optimum or the certificate fails; an optimum IPOPT cannot solve exits 3
 with its status."""
 
 from __future__ import annotations

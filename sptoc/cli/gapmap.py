@@ -6,7 +6,8 @@ controller and cell: plant, controller, volt, step_deg, controller_s, optimal_s,
 overshoot_deg, rudder_reversals_in_band, certified, reason where a value is missing), ``optima``
 (one per cell: the optimum's time, switch times, IPOPT status and iterations, solve seconds, CPU
 seconds, certificate verdict), the map's wall time and workers, failures, ok. The folder's files
-appear together (:func:`sptoc.cli.outputs.staged_dir`).
+appear together (:func:`sptoc.cli.outputs.staged_dir`); one map at a time writes DIR
+(:mod:`sptoc.folderlock`: a second exits 2 naming the first's pid).
 """
 
 from __future__ import annotations
@@ -68,6 +69,7 @@ def map_inputs(args):
 
 
 def run_map(args) -> int:
+    from sptoc import folderlock
     from sptoc.executor import open_executor
     from sptoc.verify.gapmap import SETTINGS, gap_map
 
@@ -76,14 +78,17 @@ def run_map(args) -> int:
     if args.json is not None or args.quick:
         raise InputError("--map writes DIR/map.json: give neither --json nor --quick with it")
     plant, names, steps, volts = map_inputs(args)
-    with open_executor(args.jobs, args.scheduler) as ex:
-        m = gap_map(plant, names, steps, volts, ex, args.n, SETTINGS, not args.cold, not args.quiet)
     from sptoc.reproduction import mapfigure
 
-    doc = m.as_json()
-    with outputs.staged_dir(args.out) as tmp:
-        (tmp / "map.json").write_text(dumps(doc), encoding="utf-8")
-        figures = mapfigure.write(m, tmp)
+    with (
+        open_executor(args.jobs, args.scheduler) as ex,
+        folderlock.held(args.out, "--out", "verify --map"),
+    ):
+        m = gap_map(plant, names, steps, volts, ex, args.n, SETTINGS, not args.cold, not args.quiet)
+        doc = m.as_json()
+        with outputs.staged_dir(args.out) as tmp:
+            (tmp / "map.json").write_text(dumps(doc), encoding="utf-8")
+            figures = mapfigure.write(m, tmp)
     summary(m)
     print(
         f"wrote {args.out / 'map.json'} and {len(figures)} heat maps "

@@ -26,8 +26,8 @@ servo_lag_s, each arc's type (delta_c=+delta_max, delta_c=-delta_max: the comman
 bound, the rudder approaching it; delta_dot=+rate, delta_dot=-rate: a ramp), command_deg and
 delta_dot_deg_s, and the certificate adds command_side, command_at_bound and, with a rate limit,
 mixed_constraint_sign. A lag the simulator refuses (beyond 10 T, or shorter than the integration
-step) exits 2. Exit 1 if a check fails; a solve that does not converge exits 2 with IPOPT's
-status."""
+step) exits 2. A solve that does not converge, or an optimum whose certificate fails, exits 3
+(IPOPT's status, the failed checks named)."""
 
 from __future__ import annotations
 
@@ -97,6 +97,7 @@ def add_arguments(p):
 
 def run(args) -> int:
     from sptoc.cli.simulate import scenario_from_args
+    from sptoc.errors import SOLVE_FAILED
     from sptoc.units import deg
     from sptoc.verify.optimum import convergence, model_from_scenario, solve_optimum
 
@@ -122,4 +123,4 @@ def run(args) -> int:
         + ("ok" if not failed else "FAILED: " + ", ".join(failed)),
         file=sys.stderr,
     )
-    return 1 if failed else 0
+    return SOLVE_FAILED if failed else 0

@@ -2,7 +2,8 @@
 Table 3 with the derived Nomoto parameters, Tables 6-7 as used, Table 8 beside the paper's
 numbers and the minimum achievable adjusting time, and DIR/report.md with the errata and the
 assumptions register (each alternative reading re-run and its effect on Table 8 measured).
-DIR/results.json holds every number of the report. Progress goes to stderr."""
+DIR/results.json holds every number of the report. Progress goes to stderr. One reproduction at a
+time writes DIR (a second exits 2 naming the first's pid)."""
 
 from __future__ import annotations
 
@@ -76,6 +77,7 @@ def add_arguments(p):
 
 
 def run(args) -> int:
+    from sptoc import folderlock
     from sptoc.reproduction import readme
     from sptoc.reproduction.reproduce import reproduce
 
@@ -102,7 +104,7 @@ def run(args) -> int:
             )
         read_study(args.montecarlo)
     out = args.out
-    with outputs.staged_dir(out) as staging:
+    with folderlock.held(out, "--out", "reproduce"), outputs.staged_dir(out) as staging:
         rep = reproduce(
             staging,
             optimum=not args.no_optimum,

@@ -13,8 +13,9 @@ quantisation_deg, delay_samples, sensor_seed, controller, plant, duration, ...) 
 --out DIR writes DIR/runs.json ({"spec": ..., "runs": [...]}: one row per run, its varied inputs
 and its metrics, "undefined" naming why a metric is null) and DIR/runs.csv (the same rows),
 atomically after each batch; run again with the same spec and --out, a killed sweep goes on
-where it stopped. Runs on --jobs local processes, or on the Dask cluster at --scheduler ADDRESS
-(pip install 'sptoc[cluster]'). Progress and ETA on stderr; at the end, the peak resident
+where it stopped; one sweep at a time writes DIR (a second exits 2 naming the first's pid).
+Runs on --jobs local processes, or on the Dask cluster at --scheduler ADDRESS (pip install
+'sptoc[cluster]'). Progress and ETA on stderr; at the end, the peak resident
 memory of this process and of its largest worker."""
 
 from __future__ import annotations
@@ -128,6 +129,7 @@ def _progress(quiet: bool, start: float, skipped: int):
 
 
 def run(args) -> int:
+    from sptoc import folderlock
     from sptoc.executor import open_executor, peak_rss_mb
     from sptoc.simulation import PATHS, build
     from sptoc.sweep import load_rows, run_sweep, tasks, to_csv
@@ -142,7 +144,6 @@ def run(args) -> int:
         from sptoc.verify.montecarlo import check
 
         check(spec)  # at most MAX_OPTIMA heading changes to solve
-    done = load_rows(out / "runs.json", spec)
 
     def write(rows, n_done, n_total):
         doc = {"spec": spec.to_dict(), "runs": rows}
@@ -152,9 +153,10 @@ def run(args) -> int:
             tmp.write_text(to_csv(rows), encoding="utf-8")
         say(rows, n_done, n_total)
 
-    # the executor first: an unreachable scheduler is refused before the folder is made
-    with open_executor(args.jobs, args.scheduler) as ex:
-        out.mkdir(parents=True, exist_ok=True)
+    # the executor first: an unreachable scheduler is refused before the folder is made; then
+    # the folder's lock (one writer), then what an earlier run of the spec left there
+    with open_executor(args.jobs, args.scheduler) as ex, folderlock.held(out, "--out", "sweep"):
+        done = load_rows(out / "runs.json", spec)
         say = _progress(args.quiet, time.perf_counter(), len(done))
         if done and not args.quiet:
             print(f"sptoc sweep: resuming, {len(done)} of {len(todo)} runs done", file=sys.stderr)

@@ -11,11 +11,11 @@ The solves are independent, so they run in worker processes when ``jobs`` > 1.
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 
+from sptoc.executor import process_pool
 from sptoc.paper import paper
 from sptoc.reproduction.records import IpoptStatus, Optima, Optimum, Trajectory
 from sptoc.scenarios import SCENARIOS, table8_scenario
@@ -77,7 +77,7 @@ def optima(progress=None, jobs: int = 2) -> Optima:
     cases = [Case(v, m) for v in (*volts, None) for m in METRICS]
     done = {}
     if jobs > 1:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
+        with process_pool(jobs) as pool:
             for case, solved in pool.map(_solve, cases):
                 done[case] = solved
                 if progress:

@@ -18,13 +18,13 @@ include its table.
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
 from sptoc import metrics as M
+from sptoc.executor import process_pool
 from sptoc.paper import paper
 from sptoc.registry import CONTROLLERS
 from sptoc.reproduction import drawing as D
@@ -122,7 +122,7 @@ def rate_optima(rates, progress=None, jobs: int = 1) -> list[RateOptimum]:
     """The optimum of the case at each of ``rates`` (deg/s; None: the ideal rudder; a solve
     that does not converge raises SolverFailed: never a number)."""
     if jobs > 1:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
+        with process_pool(jobs) as pool:
             done = list(pool.map(_solve, rates))
     else:
         done = [_solve(rate) for rate in rates]

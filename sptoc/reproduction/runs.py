@@ -8,10 +8,10 @@ sweep entry. Table 8 reports the runs of Figs. 14, 16 and 17 (:func:`table8_key`
 
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 
 from sptoc import readings as RD
+from sptoc.executor import process_pool
 from sptoc.paper import paper
 from sptoc.reproduction.records import Alternative, RunKey
 from sptoc.scenarios import SCENARIOS, Scenario, table8_scenario
@@ -83,7 +83,7 @@ def run_many(scenarios: dict, jobs: int, path: str, progress=None) -> dict:
     keys = list(scenarios)
     out = {}
     if jobs > 1 and len(keys) > 1:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
+        with process_pool(jobs) as pool:
             done = pool.map(_simulate, [(scenarios[k], path) for k in keys])
             for k, res in zip(keys, done, strict=True):
                 out[k] = res
