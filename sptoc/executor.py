@@ -66,6 +66,8 @@ CHUNKS_PER_WORKER = 4
 MAX_CHUNK = 10
 #: Seconds between a watchdog's looks at its parent (platforms without PR_SET_PDEATHSIG).
 WATCHDOG_S = 0.5
+#: Seconds an abandoned pool waits for each killed worker and for its manager thread.
+ABANDON_S = 5.0
 #: prctl(2)'s option "send me this signal when my parent dies" (linux/prctl.h).
 PR_SET_PDEATHSIG = 1
 
@@ -106,7 +108,44 @@ def die_with_parent(parent: int, start_method: str) -> None:
         os._exit(1)
 
 
-def process_pool(jobs: int) -> ProcessPoolExecutor:
+class Pool(ProcessPoolExecutor):
+    """A :class:`~concurrent.futures.ProcessPoolExecutor` whose workers die with this process
+    (:func:`die_with_parent`), and that a with-block left by an exception (Ctrl-C, an error)
+    abandons (:meth:`abandon`) instead of waiting for it."""
+
+    def __exit__(self, exc_type, exc, tb):
+        if exc_type is None:
+            return super().__exit__(exc_type, exc, tb)
+        self.abandon()
+        return False
+
+    def abandon(self) -> None:
+        """Kill the workers and end the pool's threads now, whatever they were doing.
+
+        A worker killed while it sent a result (Ctrl-C stops the workers at once,
+        :mod:`sptoc.cli.interrupt`) leaves half a message in the result pipe; the pool's
+        manager thread then waits for the rest forever, and ``shutdown(wait=True)`` (and the
+        interpreter's exit, which joins that thread) with it. So: SIGKILL and reap every
+        worker, drop the pending work items (their futures are cancelled or failed: the manager
+        thread then sets no exception on a cancelled future, which Python 3.11 would print as
+        a traceback), and close this process's end of the result pipe's writer, so that the
+        waiting read ends (EOF) and the thread ends. Uses the executor's private attributes
+        ``_processes``, ``_pending_work_items``, ``_result_queue`` (CPython 3.9 to 3.13)."""
+        workers = list((self._processes or {}).values())
+        for p in workers:
+            with contextlib.suppress(OSError):
+                os.kill(p.pid, signal.SIGKILL)
+        for p in workers:
+            p.join(ABANDON_S)
+        self._pending_work_items.clear()
+        self._result_queue._writer.close()
+        self.shutdown(wait=False, cancel_futures=True)
+        thread = self._executor_manager_thread
+        if thread is not None:
+            thread.join(ABANDON_S)
+
+
+def process_pool(jobs: int) -> Pool:
     """A local pool of ``jobs`` worker processes that die with this process
     (:func:`die_with_parent` in each); the one constructor of every local pool of the suite.
 
@@ -117,10 +156,11 @@ def process_pool(jobs: int) -> ProcessPoolExecutor:
 
     Returns
     -------
-    concurrent.futures.ProcessPoolExecutor
-        Its workers start at the first task, forked where the start method is ``fork``.
+    Pool
+        Its workers start at the first task, forked where the start method is ``fork``; a
+        with-block left by an exception abandons it (:meth:`Pool.abandon`).
     """
-    return ProcessPoolExecutor(
+    return Pool(
         jobs,
         initializer=die_with_parent,
         initargs=(os.getpid(), multiprocessing.get_start_method()),
@@ -147,9 +187,14 @@ class LocalExecutor:
         chunk = max(1, min(MAX_CHUNK, len(tasks) // (self.workers * CHUNKS_PER_WORKER)))
         return self._pool.map(fn, tasks, chunksize=chunk)
 
-    def close(self) -> None:
+    def close(self, failed: bool = False) -> None:
+        """Shut the pool down (``failed``: the caller is leaving on an exception, so the pool
+        is abandoned: :meth:`Pool.abandon`)."""
         if self._pool is not None:
-            self._pool.shutdown(cancel_futures=True)
+            if failed:
+                self._pool.abandon()
+            else:
+                self._pool.shutdown(cancel_futures=True)
 
 
 @contextlib.contextmanager
@@ -204,7 +249,8 @@ class DaskExecutor:
         # stay unique without hashing every task)
         return self._client.map(fn, list(tasks), pure=False)
 
-    def close(self) -> None:
+    def close(self, failed: bool = False) -> None:
+        """Close the client (the cluster's workers are the cluster's to stop)."""
         self._client.close()
 
 
@@ -226,14 +272,17 @@ def open_executor(jobs: int = 1, scheduler=None) -> Iterator[LocalExecutor | Das
     ex = LocalExecutor(jobs) if scheduler is None else DaskExecutor(scheduler)
     try:
         yield ex
-    finally:
-        ex.close()
+    except BaseException:
+        ex.close(failed=True)
+        raise
+    ex.close()
 
 
 __all__ = [
     "CONNECT_TIMEOUT_S",
     "DaskExecutor",
     "LocalExecutor",
+    "Pool",
     "die_with_parent",
     "open_executor",
     "peak_rss_mb",
