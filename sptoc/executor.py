@@ -54,6 +54,7 @@ import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool, _ExecutorManagerThread
 
 from sptoc.errors import InputError, RunAborted
 
@@ -108,10 +109,31 @@ def die_with_parent(parent: int, start_method: str) -> None:
         os._exit(1)
 
 
+class _Manager(_ExecutorManagerThread):
+    """The pool's manager thread, failing a broken pool's futures without touching a cancelled
+    one: Python 3.11's ``terminate_broken`` calls ``set_exception`` on every pending future, and
+    on one that ``Executor.map`` cancelled meanwhile (Ctrl-C unwinding through it) that raises
+    InvalidStateError, printed as a traceback of the thread. Each future is decided under its
+    own lock, so a cancel cannot come between the look and the exception."""
+
+    def terminate_broken(self, cause):
+        lost = BrokenProcessPool("a worker process was terminated abruptly")
+        for item in list(self.pending_work_items.values()):
+            with item.future._condition:
+                if not item.future.done():
+                    item.future.set_exception(lost)
+        self.pending_work_items.clear()
+        super().terminate_broken(cause)
+
+
 class Pool(ProcessPoolExecutor):
     """A :class:`~concurrent.futures.ProcessPoolExecutor` whose workers die with this process
-    (:func:`die_with_parent`), and that a with-block left by an exception (Ctrl-C, an error)
-    abandons (:meth:`abandon`) instead of waiting for it."""
+    (:func:`die_with_parent`), whose manager thread is :class:`_Manager`, and that a with-block
+    left by an exception (Ctrl-C, an error) abandons (:meth:`abandon`) instead of waiting for."""
+
+    def _start_executor_manager_thread(self):
+        super()._start_executor_manager_thread()
+        self._executor_manager_thread.__class__ = _Manager  # same layout, one method changed
 
     def __exit__(self, exc_type, exc, tb):
         if exc_type is None:
@@ -126,20 +148,18 @@ class Pool(ProcessPoolExecutor):
         :mod:`sptoc.cli.interrupt`) leaves half a message in the result pipe; the pool's
         manager thread then waits for the rest forever, and ``shutdown(wait=True)`` (and the
         interpreter's exit, which joins that thread) with it. So: SIGKILL and reap every
-        worker, drop the pending work items (their futures are cancelled or failed: the manager
-        thread then sets no exception on a cancelled future, which Python 3.11 would print as
-        a traceback), and close this process's end of the result pipe's writer, so that the
-        waiting read ends (EOF) and the thread ends. Uses the executor's private attributes
-        ``_processes``, ``_pending_work_items``, ``_result_queue`` (CPython 3.9 to 3.13)."""
+        worker, then close this process's end of the result pipe's writer, so that a waiting
+        read ends (EOF) and the manager thread fails what is pending and ends. Uses the
+        executor's private ``_processes``, ``_result_queue`` and ``_executor_manager_thread``
+        (CPython 3.9 to 3.13)."""
         workers = list((self._processes or {}).values())
         for p in workers:
             with contextlib.suppress(OSError):
                 os.kill(p.pid, signal.SIGKILL)
         for p in workers:
             p.join(ABANDON_S)
-        self._pending_work_items.clear()
         self._result_queue._writer.close()
-        self.shutdown(wait=False, cancel_futures=True)
+        self.shutdown(wait=False)
         thread = self._executor_manager_thread
         if thread is not None:
             thread.join(ABANDON_S)
