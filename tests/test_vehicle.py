@@ -13,8 +13,9 @@ from importlib import resources
 
 import pytest
 
+from sptoc import limits
 from sptoc.errors import InputError
-from sptoc.vehicle import COEFFICIENTS, HIGHER_ORDER, load_vehicle, parse_vehicle
+from sptoc.vehicle import COEFFICIENTS, HIGHER_ORDER, bundled_vehicles, load_vehicle, parse_vehicle
 
 WL3_TEXT = (resources.files("sptoc.vehicles") / "wl3.toml").read_text(encoding="utf-8")
 WL3_DATA = tomllib.loads(WL3_TEXT)
@@ -128,6 +129,71 @@ def test_nan_in_a_toml_file_is_named(tmp_path):
 def test_non_positive_names_it(section, key, value):
     msg = _error(_with(section, key, value))
     assert f"[{section}] {key}" in msg and "positive" in msg
+
+
+# --- every number in its physical range (sptoc.limits.VEHICLE_FIELDS) ---------------------------
+
+
+@pytest.mark.parametrize(
+    "section,key,value,shown",
+    [
+        ("main", "L", 1e200, "1e+200 m"),  # was an OverflowError in prime_scale (L^5)
+        ("main", "L", 0.01, "0.01 m"),
+        ("main", "D", 200.0, "200 m"),
+        ("main", "m", 2e9, "2e+09 kg"),
+        ("main", "Iz", 1e16, "1e+16 kg m^2"),
+        ("main", "xG", 2.0, "0.784314 L"),  # 2 m on L = 2.55 m: 0.784 hull lengths, by hand
+        ("environment", "rho", 1.225, "1.225 kg/m^3"),  # air
+        ("rudder", "delta_max", 95.0, "95 deg"),
+        ("speed", "u0", 60.0, "60 m/s"),
+        ("speed", "cruise_volt", 300.0, "300 V"),
+        ("hydrodynamics", "Y_vv", -1310.0, "-1310 (primed)"),  # REMUS's kg/m value as primed
+        ("rudder", "N_delta", 1e3, "1000 (primed)"),
+    ],
+)
+def test_a_number_outside_its_range_names_the_key_its_unit_and_the_range(
+    section, key, value, shown
+):
+    msg = _error(_with(section, key, value))
+    rng = limits.LIMITS[limits.VEHICLE_FIELDS.get(key, "coefficient_primed")]
+    assert msg.startswith(f"vehicle file: [{section}] {key} = {shown} is outside {rng.text()}")
+    assert rng.reason in msg
+
+
+def test_primed_and_dimensional_entries_are_ranged_after_their_conversion():
+    # m' = 1e12 on L = 2.55 m, rho = 1025: m = 1e12 x 512.5 x 16.581375 = 8.498e15 kg (by hand)
+    data = _with("main", "m", 1e12)
+    data["main"]["m"]["unit"] = "primed"
+    assert "[main] m = 8.49795e+15 kg is outside [0.001, 1e+09] kg" in _error(data)
+    # Y_v = 1e6 kg/m: Y'_v = 1e6 / (512.5 x 6.5025 = 3332.53) = 300.072 primed (by hand)
+    data = _remus_like({("hydrodynamics", "Y_v"): (1e6, "kg/m")})
+    assert "[hydrodynamics] Y_v = 300.072 (primed) is outside [-100, 100]" in _error(data)
+
+
+@pytest.mark.parametrize(
+    "name,values,shown",
+    [("speed_m_s", [0.52, 1.04, 60.0], "60 m/s"), ("volts", [1.0, 3.0, 500.0], "500 V")],
+)
+def test_propeller_numbers_are_ranged(name, values, shown):
+    data = copy.deepcopy(WL3_DATA)
+    data["propeller"][name] = values
+    assert f"vehicle file: [propeller] {name} = {shown} is outside" in _error(data)
+
+
+def test_every_library_vehicle_is_inside_every_range():
+    for name in bundled_vehicles():
+        assert load_vehicle(name).name  # parsed: every number of the file within its range
+
+
+def test_an_out_of_range_file_is_exit_2_on_the_command_line(tmp_path, capsys):
+    from sptoc.cli import main
+
+    p = tmp_path / "big.toml"
+    p.write_text(WL3_TEXT.replace("L  = { value = 2.550,", "L  = { value = 1e200,"))
+    assert main(["nomoto", "--vehicle", str(p)]) == 2
+    err = capsys.readouterr().err
+    assert "[main] L = 1e+200 m is outside [0.05, 500] m" in err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
 
 
 @pytest.mark.parametrize("value", ["-1.168e-2", True, [1.0]])
