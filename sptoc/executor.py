@@ -89,6 +89,8 @@ def die_with_parent(parent: int, start_method: str) -> None:
     through ctypes; the kernel sends it when the thread that started the worker ends, so a pool
     is used from the thread that made it, as every pool here is); elsewhere a daemon watchdog
     thread (:func:`_watch_parent`). A parent that died before the call ends the worker at once.
+    A worker not forked ignores SIGINT (Ctrl-C reaches the whole process group; the parent
+    stops its workers, :mod:`sptoc.cli.interrupt`).
 
     Parameters
     ----------
@@ -99,6 +101,8 @@ def die_with_parent(parent: int, start_method: str) -> None:
         (the server ends with the process that made the pool), so the worker watches the server.
     """
     expected = os.getppid() if start_method == "forkserver" else parent
+    if start_method != "fork":  # a forked worker inherits sptoc.cli.interrupt's quiet handler
+        signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C: the parent stops the workers
     if sys.platform.startswith("linux"):
         libc = ctypes.CDLL(None, use_errno=True)
         if libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) != 0:

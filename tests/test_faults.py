@@ -284,6 +284,33 @@ def _working(r: Running) -> bool:
     return bool(_workers(r.proc.pid))
 
 
+def _in_the_optima(r: Running) -> bool:
+    """The Monte-Carlo study has started its optima, on its workers."""
+    return _working(r) and any("optima" in line for line in r.lines)
+
+
+#: the long commands beyond the sweep, reduced: a map of two cells, the first runs of a
+#: reproduction, a Monte-Carlo study of 2 draws (its optima)
+MAP = ["verify", "--map", "--controllers", "sptoc", "--steps", "30,60", "--volts", "3"]
+MAP += ["--jobs", "2"]
+REPRODUCE = ["reproduce", "--no-optimum", "--no-sensitivity", "--no-beyond", "--jobs", "2"]
+MONTE_CARLO = ["sweep", "--spec", "montecarlo", "--n", "2", "--report", "--jobs", "2"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "argv,ready",
+    [(MAP, _working), (REPRODUCE, _working), (MONTE_CARLO, _in_the_optima)],
+    ids=["verify-map", "reproduce", "monte-carlo"],
+)
+def test_a_killed_long_command_leaves_no_worker(tmp_path, argv, ready):
+    run = Running([*argv, "--out", str(tmp_path / "o")])
+    workers = run.wait_for(ready)
+    os.kill(run.proc.pid, signal.SIGKILL)
+    run.finish()
+    assert workers and _all_gone(workers) == set()
+
+
 def _old_folder(tmp_path: Path, files: list[str]) -> tuple[Path, dict]:
     out = tmp_path / "o"
     out.mkdir()
@@ -313,32 +340,29 @@ def test_ctrl_c_in_a_sweep_leaves_whole_rows(tmp_path):
 @pytest.mark.slow
 def test_ctrl_c_in_a_map_keeps_the_old_files(tmp_path):
     out, old = _old_folder(tmp_path, ["map.json", "gapmap-sptoc.png"])
-    argv = ["verify", "--map", "--controllers", "sptoc", "--steps", "30,60", "--volts", "3"]
-    _interrupted([*argv, "--jobs", "2", "--out", str(out)], _working)
+    _interrupted([*MAP, "--out", str(out)], _working)
     _unchanged(out, old)
 
 
 @pytest.mark.slow
 def test_ctrl_c_in_reproduce_keeps_the_old_files(tmp_path):
     out, old = _old_folder(tmp_path, ["report.md", "results.json"])
-    argv = ["reproduce", "--no-optimum", "--no-sensitivity", "--no-beyond", "--jobs", "2"]
-    _interrupted([*argv, "--out", str(out)], _working)
+    _interrupted([*REPRODUCE, "--out", str(out)], _working)
     _unchanged(out, old)
 
 
 @pytest.mark.slow
 def test_ctrl_c_in_the_monte_carlo_optima_keeps_the_sweeps_rows(tmp_path):
     out = tmp_path / "mc"
-    argv = ["sweep", "--spec", "montecarlo", "--n", "2", "--report", "--jobs", "2"]
     seen = {}
 
     def in_the_optima(r: Running) -> bool:  # the sweep's rows are written: keep them
-        if _working(r) and any("optima" in line for line in r.lines):
+        if _in_the_optima(r):
             seen["runs.json"] = (out / "runs.json").read_text()
             return True
         return False
 
-    _interrupted([*argv, "--out", str(out)], in_the_optima)
+    _interrupted([*MONTE_CARLO, "--out", str(out)], in_the_optima)
     assert (out / "runs.json").read_text() == seen["runs.json"]
     assert not (out / "montecarlo.json").exists()
     assert not [p for p in out.iterdir() if p.name.startswith(".")][1:]  # the lock alone

@@ -10,8 +10,10 @@
   once and quietly (no traceback from each of them); further SIGINTs during the unwinding are
   ignored. The CLI turns the KeyboardInterrupt into one line and exit code 130.
 
-Worker processes started with ``fork`` (Linux's default) inherit the handler; a pool started
-otherwise should ignore SIGINT in its workers (``initializer``), the main process stops them.
+Worker processes started with ``fork`` (Linux's default) inherit the handler; the workers of a
+pool started otherwise ignore SIGINT (:func:`sptoc.executor.process_pool`'s initializer), the
+main process stops them. A pool the interrupt unwinds through is abandoned, not waited for
+(:meth:`sptoc.executor.Pool.abandon`: a worker stopped while it sent a result would hang it).
 """
 
 from __future__ import annotations
