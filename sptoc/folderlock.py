@@ -12,10 +12,10 @@ holder's pid and command. A second writer fails at once with an :class:`~sptoc.e
 naming that pid (the CLI: exit 2, before any work). A lock left by a killed process is stale by
 construction: the kernel drops a process's flock when it dies (its descriptors close), so the
 next writer takes the lock and overwrites the dead pid; no pid is ever checked for being alive.
-The lock file stays in the folder; a folder that :func:`held` created and that holds nothing but
-the lock when the work ends (an interrupted or failed run) is removed again, so an interrupted
-run into a new folder leaves none (a writer that locked the removed file meanwhile sees that
-its file is gone and locks the new one).
+The lock file is removed when the work ends (a killed holder's stays, naming it, until the next
+writer); a writer that locked a file just removed sees that the folder's lock file is another
+(or none) and locks again, so two writers never both hold it. A folder that :func:`held`
+created and that is empty when the work ends (an interrupted or failed run) is removed again.
 flock works on local file systems and on NFS (Linux emulates it with byte-range locks there).
 """
 
@@ -36,7 +36,7 @@ LOCK_NAME = ".sptoc.lock"
 def _locked(folder: Path) -> tuple[int, bool] | None:
     """The held lock file's descriptor and whether the folder was created here; None if another
     process holds the lock. A lock taken on a file that was unlinked meanwhile (the writer
-    before removed the folder it had created) is dropped and taken again on the new file."""
+    before ended) is dropped and taken again on the folder's lock file as it is now."""
     for _ in range(3):
         created = not folder.exists()
         folder.mkdir(exist_ok=True)
@@ -108,9 +108,9 @@ def held(folder: Path, option: str, command: str) -> Iterator[Path]:
         os.pwrite(fd, f"{os.getpid()} sptoc {command}\n".encode(), 0)
         yield lock
     finally:
-        if created and [p.name for p in folder.iterdir()] == [LOCK_NAME]:
-            lock.unlink()
-            with contextlib.suppress(OSError):  # a writer after this one has just made its own
+        lock.unlink()  # still held: a writer waiting on this file locks again (_locked)
+        if created:
+            with contextlib.suppress(OSError):  # not empty: results, or the next writer's lock
                 folder.rmdir()
         os.close(fd)
 

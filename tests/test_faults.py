@@ -174,7 +174,7 @@ def test_a_second_writer_exits_2_naming_the_first_and_a_killed_ones_lock_is_take
     assert (out / folderlock.LOCK_NAME).read_text() == f"{holder.pid} sptoc sweep\n"
     assert main(["sweep", *SMALL, "--out", str(out), "--quiet"]) == errors.OK
     assert len(_rows(out)) == 2
-    assert (out / folderlock.LOCK_NAME).read_text() == f"{os.getpid()} sptoc sweep\n"
+    assert not (out / folderlock.LOCK_NAME).exists()  # released: removed at the end
 
 
 @pytest.mark.parametrize(
@@ -194,7 +194,7 @@ def test_map_and_reproduce_refuse_a_folder_in_use(tmp_path, capsys, monkeypatch,
         assert main([*argv, "--out", str(out)]) == errors.BAD_INPUT
     err = capsys.readouterr().err
     assert f"(pid {os.getpid()}, sptoc sweep)" in err and "Traceback" not in err
-    assert not out.exists()  # the folder the lock made, holding only the lock, is removed
+    assert not out.exists()  # the refused run left nothing: the holder removed its empty folder
 
 
 @pytest.mark.parametrize(
@@ -323,7 +323,7 @@ def _unchanged(out: Path, old: dict) -> None:
     assert {p.name: p.read_text() for p in out.iterdir() if p.name in old} == old
     left = [p.name for p in out.parent.iterdir() if p.name.startswith(".")]
     assert left == []  # no staging folder beside it
-    assert sorted(p.name for p in out.iterdir()) == sorted([*old, folderlock.LOCK_NAME])
+    assert sorted(p.name for p in out.iterdir()) == sorted(old)
 
 
 @pytest.mark.slow
@@ -334,7 +334,7 @@ def test_ctrl_c_in_a_sweep_leaves_whole_rows(tmp_path):
         want = {r["run"]: r for r in run_sweep(BIG_SPEC)}
         assert all(r == want[r["run"]] for r in _rows(out))
         assert not [p for p in out.iterdir() if p.name.startswith(".runs")]
-    # else interrupted before the first batch: the folder it made, holding only the lock, is gone
+    # else interrupted before the first batch: the folder it made is removed, being empty
 
 
 @pytest.mark.slow
@@ -365,7 +365,7 @@ def test_ctrl_c_in_the_monte_carlo_optima_keeps_the_sweeps_rows(tmp_path):
     _interrupted([*MONTE_CARLO, "--out", str(out)], in_the_optima)
     assert (out / "runs.json").read_text() == seen["runs.json"]
     assert not (out / "montecarlo.json").exists()
-    assert not [p for p in out.iterdir() if p.name.startswith(".")][1:]  # the lock alone
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]  # no temporary, no lock
 
 
 def test_a_full_disk_leaves_the_old_file_and_is_exit_4(tmp_path, capsys, monkeypatch):
@@ -387,7 +387,7 @@ def test_a_full_disk_leaves_the_old_file_and_is_exit_4(tmp_path, capsys, monkeyp
     assert err.startswith("sptoc sweep: could not finish: ") and "No space left on device" in err
     assert "the old outputs are kept" in err and len(err.strip().splitlines()) == 1
     assert (out / "runs.json").read_bytes() == old  # the old file, whole
-    assert sorted(p.name for p in out.iterdir()) == [folderlock.LOCK_NAME, "runs.csv", "runs.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["runs.csv", "runs.json"]
 
 
 def test_the_exit_codes_are_one_table_listed_in_help(capsys):
