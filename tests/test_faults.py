@@ -3,7 +3,8 @@ damaged file, loses a worker or meets a full disk.
 
 - a sweep killed with SIGKILL leaves no worker behind (each worker's pid checked 5 s after) and
   the same command resumes it to the rows of an uninterrupted sweep (computed here, in this
-  process, by ``run_sweep`` of the same spec);
+  process, by ``run_sweep`` of the same spec); so do a killed map, reproduction and Monte-Carlo
+  study; the watchdog of platforms without PR_SET_PDEATHSIG ends an orphan;
 - one writer per output folder (:mod:`sptoc.folderlock`): a second writer exits 2 naming the
   holder's pid, a lock left by a killed process is taken over;
 - a truncated or foreign runs.json is refused (exit 2, the fix named) before any run;
@@ -31,7 +32,7 @@ import pytest
 
 from sptoc import errors, folderlock
 from sptoc.cli import main
-from sptoc.executor import open_executor
+from sptoc.executor import WATCHDOG_S, open_executor
 from sptoc.scenarios import get_scenario
 from sptoc.sweep import SweepSpec, Uniform, run_sweep, run_task
 
@@ -143,6 +144,23 @@ def test_a_killed_sweep_leaves_no_worker_and_resumes_to_the_same_rows(tmp_path):
     doc = json.loads((out / "runs.json").read_text())
     assert doc["spec"] == BIG_SPEC.to_dict()
     assert doc["runs"] == run_sweep(BIG_SPEC)  # the uninterrupted sweep, in this process
+
+
+def test_the_watchdog_of_other_platforms_ends_an_orphan():
+    """Where there is no PR_SET_PDEATHSIG, a worker's watchdog thread ends it once its parent
+    is gone (sptoc.executor.WATCHDOG_S); here a process running only the watchdog."""
+    code = (
+        "import multiprocessing as mp, os, time; from sptoc.executor import _watch_parent\n"
+        "p = mp.Process(target=_watch_parent, args=(os.getpid(),)); p.start()\n"
+        "print(p.pid, flush=True); time.sleep(300)\n"
+    )
+    parent = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    child = int(parent.stdout.readline())
+    time.sleep(2 * WATCHDOG_S)
+    assert _alive(child)  # watching a live parent
+    parent.kill()
+    parent.wait()
+    assert _all_gone({child}) == set()
 
 
 def _hold(folder: Path) -> subprocess.Popen:
