@@ -108,7 +108,8 @@ def held(folder: Path, option: str, command: str) -> Iterator[Path]:
         os.pwrite(fd, f"{os.getpid()} sptoc {command}\n".encode(), 0)
         yield lock
     finally:
-        lock.unlink()  # still held: a writer waiting on this file locks again (_locked)
+        with contextlib.suppress(FileNotFoundError):  # still held: a writer that opened it
+            lock.unlink()  # meanwhile sees it gone and locks again (_locked)
         if created:
             with contextlib.suppress(OSError):  # not empty: results, or the next writer's lock
                 folder.rmdir()
