@@ -34,8 +34,10 @@ import argparse
 import contextlib
 import os
 import shutil
+import signal
 import sys
 import tempfile
+import threading
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -211,12 +213,29 @@ def _mode(path: Path) -> int:
 
 
 @contextlib.contextmanager
+def _sigint_held() -> Iterator[None]:
+    """SIGINT held back (POSIX: delivered when the block ends) in the main thread, so that a
+    Ctrl-C cannot fall between a file's creation and the code that owns its removal."""
+    hold = getattr(signal, "pthread_sigmask", None)
+    if hold is None or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    hold(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        hold(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
+@contextlib.contextmanager
 def atomic(path: Path) -> Iterator[Path]:
     """A temporary path beside ``path`` (same extension) that replaces it on success; removed on
-    any error or interrupt, leaving the old file untouched."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}-", suffix=path.suffix)
-    os.close(fd)
-    tmp = Path(tmp)
+    any error or interrupt, leaving the old file untouched (a Ctrl-C while it is being made
+    waits until it is owned: :func:`_sigint_held`)."""
+    with _sigint_held():
+        fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}-", suffix=path.suffix)
+        os.close(fd)
+        tmp = Path(name)
     try:
         yield tmp
         os.chmod(tmp, _mode(path))
