@@ -14,3 +14,47 @@ degrees and knots, converted in :mod:`sptoc.units` only.
 """
 
 __version__ = "0.1.0"
+
+#: The public API: name -> (module, attribute), imported on first use (``import sptoc`` stays
+#: cheap: docs/api.md). Whatever is not named here is internal.
+_API = {
+    # the controller protocol and the backends the laws run on
+    "Controller": ("sptoc.controllers", "Controller"),
+    "Design": ("sptoc.controllers", "Design"),
+    "ops": ("sptoc.ops", None),
+    "check_controller": ("sptoc.protocol", "check"),
+    # runs
+    "Scenario": ("sptoc.scenarios", "Scenario"),
+    "SCENARIOS": ("sptoc.scenarios", "SCENARIOS"),
+    "get_scenario": ("sptoc.scenarios", "get_scenario"),
+    "load_vehicle": ("sptoc.vehicle", "load_vehicle"),
+    "simulate": ("sptoc.simulation", "simulate"),
+    "simulate_runs": ("sptoc.simulation", "simulate_runs"),
+    # the true optimum and the studies
+    "solve_optimum": ("sptoc.verify.optimum", "solve_optimum"),
+    "gap_map": ("sptoc.verify.gapmap", "gap_map"),
+    "SweepSpec": ("sptoc.sweep", "SweepSpec"),
+    "spec_from_toml": ("sptoc.sweep", "spec_from_toml"),
+    "run_sweep": ("sptoc.sweep", "run_sweep"),
+    "open_executor": ("sptoc.executor", "open_executor"),
+}
+
+__all__ = ["__version__", *_API]
+
+
+def __getattr__(name: str):
+    """A public name of :data:`_API`, imported on first use (AttributeError for any other)."""
+    import importlib
+
+    try:
+        module, attr = _API[name]
+    except KeyError:
+        raise AttributeError(f"module 'sptoc' has no attribute {name!r}") from None
+    value = importlib.import_module(module)
+    value = value if attr is None else getattr(value, attr)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_API})

@@ -598,7 +598,7 @@ def controller_costs(
     Parameters
     ----------
     names : tuple of str
-        Registered controller names.
+        Controller names: registered ones or plug-in specs (:mod:`sptoc.plugins`).
     scenario : str
         The named scenario whose first run is timed.
     steps : int
@@ -619,10 +619,10 @@ def controller_costs(
     InputError
         For an unknown controller, or ``steps`` or ``repeats`` outside its range.
     """
-    from sptoc.registry import CONTROLLERS, lookup
+    from sptoc.registry import controller_entry
 
     for name in names:
-        lookup(CONTROLLERS, "controller", name)
+        controller_entry(name)
     limits.check("bench_samples", steps, "steps")
     limits.check("repeats", repeats, "repeats")
     order = ("sptoc", *(n for n in names if n != "sptoc"))

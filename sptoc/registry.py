@@ -15,6 +15,10 @@ one, and it is loaded only when a run builds the peer.
 
 Every plant is built by ``cls.from_vehicle(vehicle, volt, readings, speed)``, every controller
 by ``cls(design)`` (:class:`sptoc.controllers.Design`).
+
+A controller name that is not registered here may name a plug-in (:mod:`sptoc.plugins`: a
+``FILE.py:Class``, a ``module:Class`` or an entry point of the ``sptoc.controllers`` group);
+:func:`controller_entry` resolves it to a :class:`PluginEntry`, whose name is the spec itself.
 """
 
 from __future__ import annotations
@@ -24,6 +28,7 @@ import importlib
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from sptoc import plugins
 from sptoc.errors import InputError
 from sptoc.readings import PAPER, Readings
 
@@ -57,6 +62,24 @@ class Entry:
         """How the reports name it: the name in capitals (the paper's acronyms: TOC, RTOC,
         MC-ADRC, SPTOC; SYTOC, NMPC beyond it)."""
         return self.name.upper()
+
+
+@dataclass(frozen=True)
+class PluginEntry(Entry):
+    """A controller plug-in (:mod:`sptoc.plugins`): ``name`` is its spec, ``source`` where its
+    class is; the class is imported and probed on first use."""
+
+    source: plugins.Source | None = None
+
+    @property
+    def cls(self) -> type:
+        """The class, imported and probed once per process (InputError naming the plug-in)."""
+        return plugins.load(self.source)
+
+    @property
+    def title(self) -> str:
+        """How the reports name it: its spec as given."""
+        return self.name
 
 
 def _entries(*rows: tuple[str, str, str, str]) -> dict[str, Entry]:
@@ -126,21 +149,65 @@ ALL_CONTROLLERS: dict[str, Entry] = {**CONTROLLERS, **PEERS}
 
 
 def controller_entry(name: str) -> Entry:
-    """The entry of the controller ``name`` (:data:`CONTROLLERS` or :data:`PEERS`).
+    """The entry of the controller ``name``: a shipped one, or a plug-in's.
+
+    Parameters
+    ----------
+    name : str
+        A name of :data:`CONTROLLERS` or :data:`PEERS` (always the shipped controller), or a
+        plug-in spec (:mod:`sptoc.plugins`).
+
+    Returns
+    -------
+    Entry
+        The shipped entry, or a :class:`PluginEntry` whose class is loaded and probed here.
 
     Raises
     ------
     InputError
-        When no controller has that name (the message lists the known ones).
+        When no controller has that name (the message lists the known ones), or the plug-in
+        cannot be loaded or fails the quick probe (the message names it and the cause).
     """
-    return lookup(ALL_CONTROLLERS, "controller", name)
+    entry = ALL_CONTROLLERS.get(name)
+    if entry is not None:
+        return entry
+    return _plugin_entry(name)
+
+
+@functools.cache
+def _plugin_entry(spec: str) -> PluginEntry:
+    source = plugins.resolve(spec, ALL_CONTROLLERS)
+    entry = PluginEntry(spec, source.module, source.attr, source.description, source)
+    entry.cls  # noqa: B018 (loaded and probed now: bad input fails before any run)
+    return entry
+
+
+def plugin_rows() -> dict[str, str]:
+    """The installed plug-ins (entry points of :data:`sptoc.plugins.GROUP`) for ``--list``.
+
+    Returns
+    -------
+    dict
+        Name -> its description (where it comes from), or why it is refused (named like a
+        shipped controller, or not ``module:Class``). Nothing is imported.
+    """
+    rows = {}
+    for name, (source, why) in plugins.entry_points().items():
+        if name in ALL_CONTROLLERS:
+            where = "" if source is None else f" ({source.description})"
+            rows[name] = f"refused: named like a shipped controller{where}"
+        else:
+            rows[name] = source.description if source is not None else f"refused: {why}"
+    return rows
 
 
 def title(name: str) -> str:
     """The display name of the controller ``name`` (:attr:`Entry.title`); a name that is not
     registered in capitals as well."""
     entry = ALL_CONTROLLERS.get(name)
-    return name.upper() if entry is None else entry.title
+    if entry is None:
+        return name if plugins.is_spec(name) else name.upper()
+    return entry.title
 
 
 def lookup(registry: dict[str, Entry], kind: str, name: str) -> Entry:

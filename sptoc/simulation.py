@@ -56,12 +56,13 @@ def simulate(scenario: Scenario, path: str = "reference", progress=None) -> Resu
         raise InputError(f"unknown simulation path {path!r}; choose one of: {', '.join(PATHS)}")
     su = build(scenario)
     if path == "fast" and not su.controller.traceable:
-        warnings.warn(
-            f"the {su.controller.name} controller cannot be traced into the compiled loop "
-            "(it calls an optimiser from Python): running it on the reference path",
-            stacklevel=2,
-        )
         path = "reference"
+        if not getattr(su.controller, "reference_path_said", False):  # a plug-in said it
+            warnings.warn(
+                f"the {su.controller.name} controller cannot be traced into the compiled loop "
+                "(it calls an optimiser from Python): running it on the reference path",
+                stacklevel=2,
+            )
     return PATHS[path](su, progress)
 
 

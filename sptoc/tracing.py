@@ -217,8 +217,9 @@ def _walk(value, values: list) -> object:
     if isinstance(value, tuple) and value and all(isinstance(v, float) for v in value):
         values.extend(value)
         return ("p", len(value))
-    if isinstance(value, LIFTED_TYPES):
+    if isinstance(value, LIFTED_TYPES):  # the module too: two plug-ins may share a class name
         return (
+            type(value).__module__,
             type(value).__qualname__,
             tuple((n, _walk(a, values)) for n, a in vars(value).items()),
         )

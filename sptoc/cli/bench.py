@@ -80,12 +80,12 @@ def add_arguments(p):
 
 def _names(text: str) -> tuple[str, ...]:
     from sptoc.errors import InputError
-    from sptoc.registry import CONTROLLERS, lookup
+    from sptoc.registry import controller_entry
 
     names = tuple(n.strip() for n in text.split(",") if n.strip())
     try:
         for n in names:
-            lookup(CONTROLLERS, "controller", n)
+            controller_entry(n)
     except InputError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
     return names

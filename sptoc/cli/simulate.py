@@ -267,7 +267,7 @@ def _progress(label: str, quiet: bool):
 
 def list_names(scenarios) -> None:
     """The registered plants and controllers and the named scenarios, one per line."""
-    from sptoc.registry import ALL_CONTROLLERS, PLANTS
+    from sptoc.registry import ALL_CONTROLLERS, PLANTS, plugin_rows
 
     for title, rows in (
         ("plants (--plant)", {n: e.description for n, e in PLANTS.items()}),
@@ -275,8 +275,11 @@ def list_names(scenarios) -> None:
             "controllers (--controller)",
             {n: e.description for n, e in ALL_CONTROLLERS.items()},
         ),
+        ("plug-ins (--controller NAME, FILE.py:Class or module:Class)", plugin_rows()),
         ("scenarios (--scenario)", {n: sc.description for n, sc in scenarios.items()}),
     ):
+        if not rows:  # no plug-in installed
+            continue
         print(f"{title}:")
         for name, text in rows.items():
             print(f"  {name:20s} {text}")

@@ -149,9 +149,10 @@ def stem(controller: str) -> str:
     Returns
     -------
     str
-        ``gapmap-<controller>``.
+        ``gapmap-<controller>``, every character of a plug-in's spec that is not a letter, a
+        digit, ``-`` or ``_`` (a path's ``/``, the ``:``) as ``_``.
     """
-    return f"gapmap-{controller}"
+    return "gapmap-" + re.sub(r"[^A-Za-z0-9_-]", "_", controller)
 
 
 def write(m, out_dir: Path, controllers=None) -> list[Path]:
