@@ -150,6 +150,38 @@ def _import(source: Source):
     return module
 
 
+def import_class(source: Source) -> type:
+    """The class of ``source``, imported, not probed.
+
+    Parameters
+    ----------
+    source : Source
+        From :func:`resolve`.
+
+    Returns
+    -------
+    type
+        The class the spec names.
+
+    Raises
+    ------
+    InputError
+        A module or file that does not import (its error in one line), or no class of that
+        name in it.
+    """
+    from sptoc.protocol import error_line
+
+    tag = f"controller plug-in {source.spec!r}"
+    try:
+        module = _import(source)
+    except Exception as exc:  # the plug-in's own error, whatever it is
+        raise InputError(f"{tag}: {source.module} does not import: {error_line(exc)}") from None
+    cls = getattr(module, source.attr, None)
+    if not isinstance(cls, type):
+        raise InputError(f"{tag}: no class {source.attr!r} in {source.module}")
+    return cls
+
+
 @functools.cache
 def load(source: Source) -> type:
     """The class of ``source``, probed (once per process).
@@ -169,21 +201,13 @@ def load(source: Source) -> type:
     Raises
     ------
     InputError
-        A module or file that does not import (its error), a class not in it, a class that does
-        not follow the protocol, a step that raises or returns a value that is not finite.
+        As :func:`import_class`; a class that does not follow the protocol, a step that raises
+        or returns a value that is not finite (:func:`sptoc.protocol.probe`).
     """
     from sptoc import protocol
 
     tag = f"controller plug-in {source.spec!r}"
-    try:
-        module = _import(source)
-    except Exception as exc:  # the plug-in's own error, whatever it is
-        raise InputError(
-            f"{tag}: {source.module} does not import: {protocol.error_line(exc)}"
-        ) from None
-    cls = getattr(module, source.attr, None)
-    if not isinstance(cls, type):
-        raise InputError(f"{tag}: no class {source.attr!r} in {source.module}")
+    cls = import_class(source)
     problem = protocol.probe(cls)
     if problem:
         raise InputError(f"{tag}: {problem}")

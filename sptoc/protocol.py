@@ -125,9 +125,20 @@ def _shape(ctrl, state, out) -> str | None:
             f"step returns {len(signals)} signals for signal_names {ctrl.signal_names}: "
             "return one per name"
         )
-    if not all(_finite(v) for v in (delta, *new, *signals)):
-        return f"step returns a value that is not finite (rudder {delta!r}): keep it finite"
+    named = [("the rudder", delta)]
+    named += [(f"signal {n}", v) for n, v in zip(ctrl.signal_names, signals, strict=True)]
+    # a controller of the reference path only may carry objects in its state (NMPC's plan)
+    states = zip(_names(ctrl.state_names, new), new, strict=True)
+    named += [(f"state {n}", v) for n, v in states if ctrl.traceable or _number(v)]
+    for what, v in named:
+        if not _finite(v):
+            return f"step returns {what} = {repr(v)[:60]}, not a finite number: keep it finite"
     return None
+
+
+def _names(names, values) -> list[str]:
+    """The state's entry names (their indices where ``state_names`` does not name them all)."""
+    return list(names) if len(names) == len(values) else [str(i) for i in range(len(values))]
 
 
 def traces(cls: type) -> str | None:
@@ -206,7 +217,7 @@ def check(cls: type, repeats: int = 200) -> dict:
         if shape:
             bad.append(f"{shape} at {_where(pt)}")
             break
-        if again != res:
+        if _numbers(again) != _numbers(res):
             bad.append(
                 f"step is not pure at {_where(pt)} (two calls from the same state differ): "
                 "keep every value that changes in the state tuple, not on self"
@@ -248,6 +259,20 @@ def check(cls: type, repeats: int = 200) -> dict:
                 ctrl.step(O.FLOAT, state, 0.1, *pt)
         out["step_us"] = (time.perf_counter() - t0) / (repeats * len(results)) * 1e6
     return out
+
+
+def _numbers(out) -> tuple:
+    """The numbers of one step's output (rudder, state, signals; objects of a state left out)."""
+    new, delta, signals = out
+    return tuple(float(v) for v in (delta, *new, *signals) if _number(v))
+
+
+def _number(v) -> bool:
+    try:
+        float(v)
+    except (TypeError, ValueError):
+        return False
+    return True
 
 
 def _finite(v) -> bool:

@@ -20,7 +20,7 @@ import sys
 
 from sptoc.errors import BrokenModule, InputError, SolverFailed
 
-#: subcommand -> one-line help. Each has a module sptoc/cli/<name>.py.
+#: subcommand -> one-line help. Each has a module sptoc/cli/<name>.py (``-`` as ``_``).
 COMMANDS = {
     "derive": "re-derive the paper's equations, write the generated laws and docs/derivations.md",
     "nomoto": "Nomoto K and T of a vehicle at a speed, from (38) and the sway-yaw linearisation",
@@ -33,6 +33,7 @@ COMMANDS = {
     "bench": "steps per second of the reference and the compiled closed-loop paths",
     "design": "design every controller for a vehicle and measure its gap to the optimum",
     "export": "write a controller's sample step as C99 source for the vehicle's computer",
+    "check-controller": "check a controller (a plug-in or a shipped one) against the protocol",
 }
 
 
@@ -80,7 +81,7 @@ def _commands() -> dict:
     that does not import: a command is never dropped from the CLI)."""
     out = {}
     for name in COMMANDS:
-        module = f"sptoc.cli.{name}"
+        module = f"sptoc.cli.{name.replace('-', '_')}"
         try:
             out[name] = importlib.import_module(module)
         except Exception as exc:  # any error of the module's code, reported as one line
