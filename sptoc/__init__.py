@@ -31,8 +31,10 @@ _API = {
     "simulate": ("sptoc.simulation", "simulate"),
     "simulate_runs": ("sptoc.simulation", "simulate_runs"),
     # the true optimum and the studies
+    "model_from_scenario": ("sptoc.verify.scenario", "model_from_scenario"),
     "solve_optimum": ("sptoc.verify.optimum", "solve_optimum"),
     "gap_map": ("sptoc.verify.gapmap", "gap_map"),
+    "gap_map_figures": ("sptoc.reproduction.mapfigure", "write"),
     "SweepSpec": ("sptoc.sweep", "SweepSpec"),
     "spec_from_toml": ("sptoc.sweep", "spec_from_toml"),
     "run_sweep": ("sptoc.sweep", "run_sweep"),

@@ -1,0 +1,3 @@
+"""A module of the test plug-in that does not import."""
+
+raise ImportError("plugin_pkg.broken is broken on purpose")
