@@ -663,14 +663,15 @@ def costs_table(res: dict) -> str:
     str
         The table's lines (no trailing newline).
     """
+    w = max(12, *(len(name) + 2 for name in res["rows"]))  # a plug-in's spec may be long
     lines = [
         f"sptoc bench --controllers: {res['scenario']}, compiled "
         f"({'JIT, C' if res['jit'] else 'CasADi VM'}), {res['steps']:,} samples",
-        f"  {'controller':<12}{'steps/s':>14}{'ns/step':>10}{'cost / SPTOC':>14}",
+        f"  {'controller':<{w}}{'steps/s':>14}{'ns/step':>10}{'cost / SPTOC':>14}",
     ]
     for name, row in res["rows"].items():
         lines.append(
-            f"  {name:<12}{row['fast_steps_per_s']:>14,.0f}{row['ns_per_step']:>10.0f}"
+            f"  {name:<{w}}{row['fast_steps_per_s']:>14,.0f}{row['ns_per_step']:>10.0f}"
             f"{row['cost_vs_sptoc']:>13.2f}x"
         )
     lines.append(f"  target: at most {res['cost_target']:g}x SPTOC's cost per step")

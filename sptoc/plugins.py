@@ -39,7 +39,7 @@ from sptoc.errors import InputError
 #: the entry-point group a distribution lists its controllers in
 GROUP = "sptoc.controllers"
 #: the reference path's cost over the compiled one, per sample (docs/performance.md, Plug-ins)
-REFERENCE_COST = "about 40x slower per sample than the compiled path"
+REFERENCE_COST = "about 130x slower per sample than the compiled path"
 
 
 @dataclass(frozen=True)

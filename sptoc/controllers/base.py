@@ -89,8 +89,18 @@ class Controller:
         return u_meas if self.design.self_tuning else self.design.u0
 
     def initial_state(self, psi0) -> tuple:
-        """The state before the first sample, at heading ``psi0`` (rad; ops-generic: a float or
-        a symbol)."""
+        """The state before the first sample.
+
+        Parameters
+        ----------
+        psi0 : float or casadi.SX
+            The initial heading (rad; ops-generic: a float or a symbol).
+
+        Returns
+        -------
+        tuple
+            ``len(state_names)`` entries (empty for a controller without state).
+        """
         return ()
 
     def step(self, ops, state, t, psi_meas, u_meas, psi_d, psi_s0, r_meas):
@@ -100,5 +110,25 @@ class Controller:
         ``psi_d`` target heading, ``psi_s0`` the heading when psi_d last changed (35), ``r_meas``
         the yaw rate (rad/s; used by TOC, which acts on the true state, and by the observer when
         Readings.rate_measurement is "gyro"). ``delta_cmd`` in rad.
+
+        Parameters
+        ----------
+        ops : types.SimpleNamespace
+            The backend (:data:`sptoc.ops.FLOAT`, :data:`sptoc.ops.NUMPY`,
+            :func:`sptoc.ops.casadi_ops`): every branch on a signal goes through
+            ``ops.if_else``, every non-arithmetic function through ``ops``.
+        state : tuple
+            The previous sample's ``new_state`` (:meth:`initial_state` at the first).
+        t, psi_meas, u_meas, psi_d, psi_s0, r_meas : float or casadi.SX
+            Time (s) and the measurements and targets above.
+
+        Returns
+        -------
+        new_state : tuple
+            The same length as ``state``.
+        delta_cmd : float or casadi.SX
+            The rudder command (rad), finite, ``|delta_cmd| <= design.delta_max``.
+        signals : tuple
+            One value per :attr:`signal_names` (SI units).
         """
         raise NotImplementedError  # pragma: no cover
