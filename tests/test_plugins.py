@@ -175,3 +175,22 @@ def test_check_controller_passes_a_good_plugin_with_a_summary(site, tmp_path):
     assert doc["ok"] and doc["violations"] == [] and doc["points"] == 45  # 9 headings x 5 rates
     assert doc["ops_generic"] and doc["max_symbolic_diff"] == 0.0 and doc["step_us"] > 0
     assert "follows the protocol on 45 states" in res.stderr
+
+
+def test_import_sptoc_imports_nothing_of_the_api_until_it_is_used():
+    code = (
+        "import sys, sptoc; print(sorted(m for m in sys.modules if m.startswith('sptoc')));"
+        "sptoc.Controller; print('sptoc.controllers' in sys.modules)"
+    )
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert res.stdout.split("\n")[:2] == ["['sptoc']", "True"], res.stderr
+
+
+def test_every_public_name_resolves_and_says_its_contract():
+    import sptoc
+
+    for name in sptoc.__all__[1:]:
+        value = getattr(sptoc, name)
+        assert name in dir(sptoc) and (value.__doc__ or "").strip(), name
+    with pytest.raises(AttributeError, match="no attribute 'nope'"):
+        sptoc.nope  # noqa: B018

@@ -116,8 +116,11 @@ class VehicleDesign:
 
 def scaled(controller, u: float) -> dict[str, float]:
     """The controller's scheduled numbers at speed ``u``: TOC's K~, T~ (6); b~, T~ (29) and, with
-    a PD part, kp, kd (29) (controller units) of the observer controllers; SPTOC's r_max (36)."""
+    a PD part, kp, kd (29) (controller units) of the observer controllers; SPTOC's r_max (36);
+    none for a plug-in without a ``schedule``."""
     d = controller.design
+    if not hasattr(controller, "schedule") and not isinstance(controller, TOC):
+        return {}  # a plug-in without the paper's schedules: nothing to report
     if isinstance(controller, TOC):
         K, T = nomoto_laws.nomoto_scaled(O.FLOAT, d.K0, d.T0, d.u0, u)
         return {"K": K, "T": T}
@@ -136,8 +139,10 @@ def design(
     step_deg: float = 30.0,
     n: int = 100,
     progress=None,
+    controllers=CONTROLLERS,
 ) -> VehicleDesign:
-    """Every controller designed for ``vehicle`` at ``speed_m_s`` (default u0) and its gap."""
+    """Each of ``controllers`` (default: every registered one; names or plug-in specs) designed
+    for ``vehicle`` at ``speed_m_s`` (default u0) and its gap."""
     from sptoc.runsetup import build
 
     veh = load_vehicle(vehicle)
@@ -146,12 +151,12 @@ def design(
     case = Case("wl3", CASE1_VOLT, step_deg, vehicle=vehicle, speed_m_s=u, self_tuning=u != veh.u0)
     case.scenario().check()  # the run's own inputs (the step...): bad input, not a refusal
     refused, scaling = {}, {}
-    for name in CONTROLLERS:
+    for name in controllers:
         try:
             scaling[name] = scaled(build(case.scenario(name)).controller, u)
         except InputError as exc:
             refused[name] = str(exc)
-    accepted = [c for c in CONTROLLERS if c not in refused]
+    accepted = [c for c in controllers if c not in refused]
     gap, optimum = {}, None
     if accepted:
         slowest = max(abs(nomoto[k]) for k in ("T_simplified", "T1", "T2"))
@@ -160,7 +165,7 @@ def design(
         )
         gap, optimum = {r["controller"]: r for r in rows}, optima["adjusting"]
     out, failures = [], []
-    for name in CONTROLLERS:
+    for name in controllers:
         r = gap.get(name)
         if r is not None and r["controller_s"] is None:
             refused[name] = (

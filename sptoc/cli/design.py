@@ -51,6 +51,12 @@ def add_arguments(p):
         metavar="N",
         help="intervals of the optimum's direct method (default 100)",
     )
+    p.add_argument(
+        "--controllers",
+        metavar="A,B",
+        help="controllers: names or plug-ins, FILE.py:Class, module:Class (default: every "
+        "registered)",
+    )
     add_json_arg(p)
     outputs.add_argument(
         p, "--plot", "plot", "the controllers' responses beside the optimum", metavar="FILE.png"
@@ -59,36 +65,41 @@ def add_arguments(p):
 
 
 def table(res) -> str:
-    """The gap table, one line per controller."""
+    """The gap table, one line per controller (as wide as the longest name, a plug-in's spec)."""
+    w = max(10, *(len(r.controller) + 2 for r in res.rows))
     lines = [
         f"sptoc design: {res.vehicle} at u = {res.speed_m_s:.4g} m/s (u0 = {res.u0_m_s:.4g} m/s), "
         f"{res.step_deg:g} deg step",
         f"  Nomoto (38): K = {res.nomoto['K_simplified']:.5g} 1/s, T = "
         f"{res.nomoto['T_simplified']:.5g} s;  sway-yaw: K = {res.nomoto['K_sway_yaw']:.5g} 1/s, "
         f"T = {res.nomoto['T_sway_yaw']:.5g} s",
-        f"  {'controller':<10}{'adjusting (s)':>15}{'optimum (s)':>13}{'ratio':>9}"
+        f"  {'controller':<{w}}{'adjusting (s)':>15}{'optimum (s)':>13}{'ratio':>9}"
         f"{'overshoot (deg)':>17}",
     ]
     for r in res.rows:
         if r.refused is not None:
-            lines.append(f"  {r.controller:<10}refused: {r.refused}")
+            lines.append(f"  {r.controller:<{w}}refused: {r.refused}")
         else:
             lines.append(
-                f"  {r.controller:<10}{r.adjusting_time_s:>15.4f}{r.optimal_s:>13.4f}"
+                f"  {r.controller:<{w}}{r.adjusting_time_s:>15.4f}{r.optimal_s:>13.4f}"
                 f"{r.ratio:>9.4f}{r.overshoot_deg:>17.4f}"
             )
     return "\n".join(lines) + "\n"
 
 
 def run(args) -> int:
+    from sptoc.registry import controller_entry
     from sptoc.vehicle import load_vehicle
     from sptoc.verify.design import design
-    from sptoc.verify.gap import stderr_progress
+    from sptoc.verify.gap import CONTROLLERS, stderr_progress
 
     vehicle = load_vehicle(args.vehicle)
     u = speed_m_s(args, vehicle)
+    names = CONTROLLERS if args.controllers is None else tuple(args.controllers.split(","))
+    for name in names:  # a plug-in that does not load: exit 2 before any work
+        controller_entry(name)
     progress = None if args.quiet else stderr_progress("sptoc design")
-    res = design(args.vehicle, u, args.step, args.n, progress)
+    res = design(args.vehicle, u, args.step, args.n, progress, names)
     write_json(res.as_json(), args.json)
     if args.json is None or not args.json.stdout:
         sys.stdout.write(table(res))
