@@ -125,7 +125,21 @@ def peak_rss_mb(workers: int | None = None) -> dict:
 @contextlib.contextmanager
 def open_executor(jobs: int = 1, scheduler=None) -> Iterator[LocalExecutor | DaskExecutor]:
     """A local pool of ``jobs`` processes, or the Dask cluster at ``scheduler`` (an address or
-    a ``distributed`` cluster object such as ``LocalCluster``); closed on exit."""
+    a ``distributed`` cluster object such as ``LocalCluster``); closed on exit.
+
+    Parameters
+    ----------
+    jobs : int
+        Worker processes of the local pool (1: this process).
+    scheduler : str or object, optional
+        A Dask scheduler's address or cluster; the local pool when None.
+
+    Returns
+    -------
+    contextmanager of LocalExecutor or DaskExecutor
+        Its ``map(fn, items)`` runs picklable tasks (:func:`sptoc.sweep.run_sweep`,
+        :func:`sptoc.verify.gapmap.gap_map`).
+    """
     ex = LocalExecutor(jobs) if scheduler is None else DaskExecutor(scheduler)
     try:
         yield ex

@@ -602,7 +602,25 @@ _LOADED: dict[tuple[str, str, str], Vehicle] = {}
 
 def load_vehicle(name_or_path: str | Path | Vehicle = "wl3") -> Vehicle:
     """Load a bundled vehicle by name (``"wl3"``) or a vehicle TOML file by path; a
-    :class:`Vehicle` record (e.g. a variant made by ``dataclasses.replace``) is returned as is."""
+    :class:`Vehicle` record (e.g. a variant made by ``dataclasses.replace``) is returned as is.
+
+    Parameters
+    ----------
+    name_or_path : str, Path or Vehicle
+        A bundled vehicle's name (:func:`bundled_vehicles`), a vehicle TOML file
+        (docs/vehicles.md) or a record.
+
+    Returns
+    -------
+    Vehicle
+        The parsed and checked vehicle (the same object for the same file text).
+
+    Raises
+    ------
+    InputError
+        No such bundled vehicle or file, a file that cannot be read, or a vehicle its checks
+        refuse.
+    """
     if isinstance(name_or_path, Vehicle):
         return name_or_path
     text_name = str(name_or_path)

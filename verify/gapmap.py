@@ -353,7 +353,28 @@ def gap_map(
 ) -> GapMap:
     """The map of ``plant`` over ``steps`` x ``volts`` for ``controllers``, the chains run on
     ``executor`` (:func:`sptoc.executor.open_executor`; None: this process); ``progress``: each
-    cell said on stderr as it is done."""
+    cell said on stderr as it is done.
+
+    Parameters
+    ----------
+    plant : str
+        A plant of :data:`sptoc.registry.PLANTS`.
+    controllers : sequence of str
+        Controller names or plug-in specs (:mod:`sptoc.plugins`), sent as strings to the workers.
+    steps, volts : sequence of float
+        The grid's heading steps (deg) and propeller voltages (V).
+    executor : LocalExecutor or DaskExecutor, optional
+        Runs one chain of cells per step.
+    n, settings, warm
+        The optimum's intervals, the solver settings, warm starts along a chain.
+    progress : bool
+        Each cell said on stderr.
+
+    Returns
+    -------
+    GapMap
+        Its optima, its cells (one per controller and cell) and the wall time.
+    """
     from sptoc.executor import LocalExecutor
 
     check_axes(steps, volts)

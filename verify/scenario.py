@@ -14,7 +14,23 @@ def model_from_scenario(scenario) -> HeadingModel:
     (:func:`sptoc.verify.model.rate_limited`), with its servo lag (``servo_lag_s``) the rudder
     follows the command (:func:`sptoc.verify.model.lagged`, rate-limited or not). The servo is
     checked as the simulator checks it (``sptoc.actuator.check_servo``: InputError on a lag
-    beyond 10 T or shorter than the integration step)."""
+    beyond 10 T or shorter than the integration step).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The run whose heading change is optimised (plant, vehicle, voltage, step, rudder).
+
+    Returns
+    -------
+    HeadingModel
+        The OCP's model for :func:`sptoc.verify.optimum.solve_optimum`.
+
+    Raises
+    ------
+    InputError
+        A scenario or a servo the simulation refuses.
+    """
     sc = scenario.check()
     rate = sc.rudder_rate_max_deg_s
     lag = sc.servo_lag_s

@@ -36,6 +36,23 @@ class Design:
     r_max (36) and TOC's K, T (6) on the measured surge speed; without it they stay at u0.
     ``vehicle`` is the vehicle the plant is built from, for a controller whose model is (3)
     itself (its coefficients); the paper's controllers use K0, T0 only.
+
+    Parameters
+    ----------
+    K0, T0 : float
+        The controller's Nomoto gain (1/s) and time constant (s) at ``u0`` (38).
+    u0 : float
+        The design speed (m/s).
+    delta_max : float
+        The rudder limit (rad).
+    ts : float
+        The sample time (s).
+    self_tuning : bool
+        Schedule on the measured surge speed (29), (36).
+    readings : Readings
+        The readings of the paper's open points (:mod:`sptoc.readings`).
+    vehicle : Vehicle, optional
+        The plant's vehicle.
     """
 
     K0: float
