@@ -194,3 +194,14 @@ def test_every_public_name_resolves_and_says_its_contract():
         assert name in dir(sptoc) and (value.__doc__ or "").strip(), name
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         sptoc.nope  # noqa: B018
+
+
+@pytest.mark.slow
+def test_bench_times_a_plugin_beside_sptoc(tmp_path):
+    out = tmp_path / "bench.json"
+    spec = f"{PKG / 'heading.py'}:MySPTOC"
+    args = ("bench", "--controllers", spec, "--steps", "20000", "--repeats", "1")
+    res = sptoc(None, *args, "--json", str(out))
+    assert res.returncode == 0, res.stderr
+    rows = json.loads(out.read_text())["rows"]
+    assert list(rows) == ["sptoc", spec] and rows[spec]["fast_steps_per_s"] > 0
