@@ -203,7 +203,7 @@ def plugin_rows() -> dict[str, str]:
 
 def title(name: str) -> str:
     """The display name of the controller ``name`` (:attr:`Entry.title`); a name that is not
-    registered in capitals as well."""
+    registered in capitals as well (an installed plug-in's), a plug-in's spec as given."""
     entry = ALL_CONTROLLERS.get(name)
     if entry is None:
         return name if plugins.is_spec(name) else name.upper()
