@@ -36,6 +36,23 @@ class Design:
     r_max (36) and TOC's K, T (6) on the measured surge speed; without it they stay at u0.
     ``vehicle`` is the vehicle the plant is built from, for a controller whose model is (3)
     itself (its coefficients); the paper's controllers use K0, T0 only.
+
+    Parameters
+    ----------
+    K0, T0 : float
+        The controller's Nomoto gain (1/s) and time constant (s) at ``u0`` (38).
+    u0 : float
+        The design speed (m/s).
+    delta_max : float
+        The rudder limit (rad).
+    ts : float
+        The sample time (s).
+    self_tuning : bool
+        Schedule on the measured surge speed (29), (36).
+    readings : Readings
+        The readings of the paper's open points (:mod:`sptoc.readings`).
+    vehicle : Vehicle, optional
+        The plant's vehicle.
     """
 
     K0: float
@@ -89,8 +106,18 @@ class Controller:
         return u_meas if self.design.self_tuning else self.design.u0
 
     def initial_state(self, psi0) -> tuple:
-        """The state before the first sample, at heading ``psi0`` (rad; ops-generic: a float or
-        a symbol)."""
+        """The state before the first sample.
+
+        Parameters
+        ----------
+        psi0 : float or casadi.SX
+            The initial heading (rad; ops-generic: a float or a symbol).
+
+        Returns
+        -------
+        tuple
+            ``len(state_names)`` entries (empty for a controller without state).
+        """
         return ()
 
     def step(self, ops, state, t, psi_meas, u_meas, psi_d, psi_s0, r_meas):
@@ -100,5 +127,25 @@ class Controller:
         ``psi_d`` target heading, ``psi_s0`` the heading when psi_d last changed (35), ``r_meas``
         the yaw rate (rad/s; used by TOC, which acts on the true state, and by the observer when
         Readings.rate_measurement is "gyro"). ``delta_cmd`` in rad.
+
+        Parameters
+        ----------
+        ops : types.SimpleNamespace
+            The backend (:data:`sptoc.ops.FLOAT`, :data:`sptoc.ops.NUMPY`,
+            :func:`sptoc.ops.casadi_ops`): every branch on a signal goes through
+            ``ops.if_else``, every non-arithmetic function through ``ops``.
+        state : tuple
+            The previous sample's ``new_state`` (:meth:`initial_state` at the first).
+        t, psi_meas, u_meas, psi_d, psi_s0, r_meas : float or casadi.SX
+            Time (s) and the measurements and targets above.
+
+        Returns
+        -------
+        new_state : tuple
+            The same length as ``state``.
+        delta_cmd : float or casadi.SX
+            The rudder command (rad), finite, ``|delta_cmd| <= design.delta_max``.
+        signals : tuple
+            One value per :attr:`signal_names` (SI units).
         """
         raise NotImplementedError  # pragma: no cover
