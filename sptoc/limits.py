@@ -200,6 +200,10 @@ SCENARIO_FIELDS: dict[str, str] = {
     "sensor_seed": "seed",
 }
 
+#: A vehicle file's rudder servo entry (``[rudder]``, :data:`sptoc.vehicle.SERVO`) -> its range
+#: in :data:`LIMITS`: the same ranges as the command line's --rudder-rate-max and --servo-lag.
+VEHICLE_FIELDS: dict[str, str] = {"rate_max": "rudder_rate_deg_s", "servo_lag": "servo_lag_s"}
+
 
 def check(key: str, value, name: str = ""):
     """``value`` if it lies in ``LIMITS[key]``, else InputError naming ``name`` (the option or
@@ -236,4 +240,4 @@ def check_samples(duration: float, ts: float, substeps: int = 1) -> int:
     return int(round(duration / ts)) + 1
 
 
-__all__ = ["LIMITS", "SCENARIO_FIELDS", "Range", "check", "check_samples"]
+__all__ = ["LIMITS", "SCENARIO_FIELDS", "VEHICLE_FIELDS", "Range", "check", "check_samples"]

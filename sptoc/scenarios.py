@@ -26,7 +26,7 @@ from sptoc.errors import InputError
 from sptoc.paper import paper
 from sptoc.readings import PAPER, Readings
 from sptoc.registry import PLANTS, controller_entry, lookup
-from sptoc.vehicle import Vehicle
+from sptoc.vehicle import Vehicle, load_vehicle
 
 #: The cases of Section IV and the TOC run of Sec. IV-A (sptoc/paper.toml).
 CASES, TOC_RUN = paper().cases, paper().toc_nomoto
@@ -160,6 +160,58 @@ class Scenario:
         d = {k: v for k, v in asdict(self).items() if k not in ("sweep", "readings")}
         d["readings"] = asdict(self.readings)
         return d
+
+
+#: The servo fields of a scenario and the vehicle file's keys that give them.
+SERVO_FIELDS = {"rudder_rate_max_deg_s": "rate_max", "servo_lag_s": "servo_lag"}
+
+
+def with_vehicle_rudder(
+    sc: Scenario, given: frozenset[str] = frozenset(), ideal: bool = False
+) -> tuple[Scenario, dict]:
+    """``sc`` with the vehicle's own rudder servo, and the record of which rudder it runs.
+
+    Each servo field (:data:`SERVO_FIELDS`) keeps the value the command line gave (``given``)
+    or the scenario set (a named scenario's non-ideal servo); otherwise it takes the vehicle
+    file's ``[rudder]`` entry (:attr:`sptoc.vehicle.Vehicle.rudder_rate_max_deg_s`,
+    :attr:`~sptoc.vehicle.Vehicle.servo_lag_s`) unless ``ideal`` asks for the paper's ideal
+    rudder; a vehicle without the entry runs the ideal rudder (WL-3: the paper gives none).
+
+    Parameters
+    ----------
+    sc : Scenario
+        The run as the options describe it.
+    given : frozenset of str
+        The servo fields the command line set (they win over the vehicle file).
+    ideal : bool
+        The ideal rudder for the fields not given (``--ideal-rudder``).
+
+    Returns
+    -------
+    tuple of (Scenario, dict)
+        The scenario, and ``{"rudder_rate_max_deg_s", "servo_lag_s", "from": {field: "command
+        line" | "scenario" | "vehicle file" | "ideal"}}`` (the ``rudder`` record of the JSON).
+
+    Raises
+    ------
+    InputError
+        The vehicle cannot be loaded (unknown name, a bad file, a servo entry out of range).
+    """
+    ideal_values = {"rudder_rate_max_deg_s": None, "servo_lag_s": 0.0}
+    vehicle = load_vehicle(sc.vehicle)
+    over, origin = {}, {}
+    for name in SERVO_FIELDS:
+        own = getattr(vehicle, name)
+        if name in given:
+            origin[name] = "command line"
+        elif getattr(sc, name) != ideal_values[name]:
+            origin[name] = "scenario"
+        elif not ideal and own != ideal_values[name]:
+            over[name], origin[name] = own, "vehicle file"
+        else:
+            origin[name] = "ideal"
+    out = sc.with_(**over) if over else sc
+    return out, {**{n: getattr(out, n) for n in SERVO_FIELDS}, "from": origin}
 
 
 def _label(overrides: dict) -> str:
@@ -328,4 +380,5 @@ __all__ = [
     "Scenario",
     "get_scenario",
     "table8_scenario",
+    "with_vehicle_rudder",
 ]

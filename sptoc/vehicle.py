@@ -17,6 +17,10 @@ and converts everything, in this one place, to what the generated laws take:
 - **rudder sign** (``[conventions] rudder``): the model's rudder turns the vehicle to starboard
   (``r > 0``, heading increasing) for ``delta > 0``; a file whose positive rudder turns to port
   (``"positive-turns-port"``: MSS's Mariner, Prestero's REMUS) has its odd rudder terms negated;
+- **the rudder servo** (optional, ``[rudder]`` ``rate_max`` in deg/s, ``servo_lag`` in s,
+  :data:`SERVO`): the vehicle's own rudder, kept in the scenario's units
+  (:attr:`Vehicle.rudder_rate_max_deg_s`, :attr:`Vehicle.servo_lag_s`) and checked against
+  their ranges in :mod:`sptoc.limits`; a file without them has the paper's ideal rudder;
 - **CG offset** ``xG`` (the centre of gravity ahead of the origin of {B}, about which ``Iz`` is
   taken): (3) with ``xG`` is (3) at ``xG = 0`` with the four coefficients of :data:`CG_FOLD`
   shifted by ``m' x'G``; ``coeffs`` holds the shifted (model) values, so the laws of (3) and the
@@ -134,9 +138,13 @@ PHYSICAL = {
     "environment": {"rho": {"kg/m^3": 1.0}},
     "speed": {"u0": {"m/s": 1.0}, "cruise_volt": {"V": 1.0}},
 }
+#: The rudder servo's optional entries of ``[rudder]``: key -> (the one unit accepted, its range
+#: in :data:`sptoc.limits.VEHICLE_FIELDS`). Kept in that unit: the scenario's
+#: ``rudder_rate_max_deg_s`` and ``servo_lag_s`` take them as they are (no degree round trip).
+SERVO = {"rate_max": "deg/s", "servo_lag": "s"}
 #: The SI unit a primed physical entry converts back to.
 PRIMED_SI = {"m": "kg", "Iz": "kg m^2", "xG": "m"}
-OPTIONAL = {"D", "cruise_volt", *HIGHER_ORDER}
+OPTIONAL = {"D", "cruise_volt", *HIGHER_ORDER, *SERVO}
 POSITIVE = ("L", "m", "Iz", "delta_max", "rho", "u0", "D", "cruise_volt")
 CONVENTIONS = {
     "coefficients": ("hydrodynamic", "rigid-body-included"),
@@ -290,6 +298,10 @@ class Vehicle:
     conventions: Conventions = Conventions()
     entries: dict[str, Entry] = field(default_factory=dict)
     description: str = ""
+    #: the vehicle's rudder rate limit (deg/s, ``[rudder] rate_max``); None: none given
+    rudder_rate_max_deg_s: float | None = None
+    #: the vehicle's rudder servo lag T_s (s, ``[rudder] servo_lag``); 0: none given
+    servo_lag_s: float = 0.0
 
     def __post_init__(self):
         object.__setattr__(self, "coeffs", Coefficients(self.coeffs))
@@ -490,6 +502,8 @@ def _table(data: dict, section: str) -> dict:
         keys = [*PHYSICAL.get(section, {}), *COEFFICIENTS.get(section, ())]
         raise InputError(f"vehicle file: missing section [{section}] (needs {', '.join(keys)})")
     allowed = set(PHYSICAL.get(section, {})) | set(COEFFICIENTS.get(section, ()))
+    if section == "rudder":
+        allowed |= set(SERVO)
     unknown = sorted(set(table) - allowed)
     if unknown:
         raise InputError(
@@ -530,7 +544,8 @@ def parse_vehicle(data: dict, name: str = "", path: str = "") -> Vehicle:
         table = _table(data, section)
         for key, raw in table.items():
             units = list(
-                PHYSICAL.get(section, {}).get(key, {}) or ("primed", DIMENSIONAL_UNIT[key])
+                PHYSICAL.get(section, {}).get(key, {})
+                or ((SERVO[key],) if key in SERVO else ("primed", DIMENSIONAL_UNIT[key]))
             )
             entries[key] = _entry(section, key, raw, units)
             if key in PHYSICAL.get(section, {}):
@@ -550,6 +565,7 @@ def parse_vehicle(data: dict, name: str = "", path: str = "") -> Vehicle:
             "vehicle file: [rudder] N_delta = 0 leaves the controllers without rudder authority "
             "(K0 = -N'_delta u/(N'_r l) = 0 in (38)); give the rudder's yaw moment coefficient"
         )
+    servo = _servo(entries)
     propeller = _parse_propeller(data.get("propeller"))
     u0 = phys["u0"]
     _check_u0(u0, phys.get("cruise_volt"), propeller)
@@ -565,7 +581,28 @@ def parse_vehicle(data: dict, name: str = "", path: str = "") -> Vehicle:
         conventions=conv,
         entries=entries,
         description=description,
+        **servo,
     )
+
+
+def _servo(entries: dict[str, Entry]) -> dict:
+    """The ``[rudder]`` servo entries (:data:`SERVO`) as :class:`Vehicle` fields, each in its
+    one unit and its range of :data:`sptoc.limits.VEHICLE_FIELDS` (InputError naming the key)."""
+    from sptoc import limits
+
+    out = {}
+    for key, field_name in (("rate_max", "rudder_rate_max_deg_s"), ("servo_lag", "servo_lag_s")):
+        entry = entries.get(key)
+        if entry is None:
+            continue
+        if entry.unit != SERVO[key]:
+            raise InputError(
+                f'vehicle file: [rudder] {key} has unit {entry.unit!r}; give it in "{SERVO[key]}"'
+            )
+        out[field_name] = limits.check(
+            limits.VEHICLE_FIELDS[key], entry.value, f"vehicle file: [rudder] {key}"
+        )
+    return out
 
 
 def _convert(coeffs: dict[str, float], conv: Conventions, xG: float) -> None:

@@ -26,8 +26,10 @@ servo_lag_s, each arc's type (delta_c=+delta_max, delta_c=-delta_max: the comman
 bound, the rudder approaching it; delta_dot=+rate, delta_dot=-rate: a ramp), command_deg and
 delta_dot_deg_s, and the certificate adds command_side, command_at_bound and, with a rate limit,
 mixed_constraint_sign. A lag the simulator refuses (beyond 10 T, or shorter than the integration
-step) exits 2. Exit 1 if a check fails; a solve that does not converge exits 2 with IPOPT's
-status."""
+step) exits 2. A vehicle file's own rudder ([rudder] rate_max, servo_lag) is the default of
+--rudder-rate-max and --servo-lag (--ideal-rudder: none); the JSON's ``rudder`` says which rudder
+ran and where each number came from. Exit 1 if a check fails; a solve that does not converge
+exits 2 with IPOPT's status."""
 
 from __future__ import annotations
 
@@ -64,14 +66,21 @@ def add_arguments(p):
         "--rudder-rate-max",
         type=ranged("rudder_rate_deg_s"),
         metavar="DEG_S",
-        help="rudder rate limit (deg/s; default none: the paper's ideal rudder)",
+        help="rudder rate limit (deg/s; default the vehicle file's [rudder] rate_max, else "
+        "none: the paper's ideal rudder)",
     )
     p.add_argument(
         "--servo-lag",
         type=ranged("servo_lag_s"),
         metavar="S",
-        help="first-order rudder servo lag T_s (s; default 0: none): the rudder follows the "
-        "command, as in 'sptoc simulate --servo-lag'",
+        help="first-order rudder servo lag T_s (s; default the vehicle file's [rudder] "
+        "servo_lag, else 0: none): the rudder follows the command, as in 'sptoc simulate "
+        "--servo-lag'",
+    )
+    p.add_argument(
+        "--ideal-rudder",
+        action="store_true",
+        help="the ideal rudder where no rudder option is given, even if the vehicle file has one",
     )
     p.add_argument(
         "--n",
@@ -96,17 +105,17 @@ def add_arguments(p):
 
 
 def run(args) -> int:
-    from sptoc.cli.simulate import scenario_from_args
+    from sptoc.cli.simulate import scenario_and_rudder
     from sptoc.units import deg
     from sptoc.verify.optimum import convergence, model_from_scenario, solve_optimum
 
-    scenario = scenario_from_args(args)
+    scenario, rudder = scenario_and_rudder(args)
     model = model_from_scenario(scenario)
     say_turn(
         "sptoc optimum", scenario.name, scenario.step_deg, deg(model.step), "step_deg in the JSON"
     )
     opt = solve_optimum(model, args.metric, args.n)
-    out = {"scenario": scenario.name, **opt.as_json()}
+    out = {"scenario": scenario.name, **opt.as_json(), "rudder": rudder}
     if args.convergence:
         out["convergence"] = convergence(model, metric=args.metric)
     if args.plot:

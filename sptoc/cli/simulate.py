@@ -5,8 +5,11 @@ compares several runs (its sweep: perturbations, voltages, MC-ADRC beside SPTOC)
 Angles in degrees, times in seconds. JSON keys of one run: adjusting_time_s (2 %, from the
 setpoint change), overshoot_deg, first_reversal_s, settle_to_rest_s, rudder_effort (deg s),
 rudder_reversals, disturbance_peak_deg, the run's inputs under "inputs" and the plant's parameters
-under "plant_parameters"; a metric that is undefined in the run is null with its reason under
-"undefined". A multi-run scenario gives {"scenario": NAME, "runs": [...]}."""
+under "plant_parameters", the rudder that ran under "rudder" (rudder_rate_max_deg_s, servo_lag_s
+and, under "from", where each came from: "command line", "scenario", "vehicle file" (the vehicle's
+[rudder] rate_max, servo_lag: its default) or "ideal"); a metric that is undefined in the run is
+null with its reason under "undefined". A multi-run scenario gives {"scenario": NAME, "runs":
+[...]}."""
 
 from __future__ import annotations
 
@@ -131,14 +134,21 @@ def add_run_arguments(p, path: str = "fast"):
         "--rudder-rate-max",
         type=ranged("rudder_rate_deg_s"),
         metavar="DEG_S",
-        help="rudder rate limit (deg/s; default none, as in the paper): the rudder becomes a "
-        "state of the plant",
+        help="rudder rate limit (deg/s; default the vehicle file's [rudder] rate_max, else "
+        "none, as in the paper): the rudder becomes a state of the plant",
     )
     p.add_argument(
         "--servo-lag",
         type=ranged("servo_lag_s"),
         metavar="S",
-        help="first-order rudder servo lag T_s (s; default 0: none): the rudder becomes a state",
+        help="first-order rudder servo lag T_s (s; default the vehicle file's [rudder] "
+        "servo_lag, else 0: none): the rudder becomes a state",
+    )
+    p.add_argument(
+        "--ideal-rudder",
+        action="store_true",
+        help="the paper's ideal rudder where no rudder option is given, even if the vehicle "
+        "file has its own (rate_max, servo_lag)",
     )
     p.add_argument(
         "--heading-noise-deg",
@@ -218,8 +228,16 @@ def _readings(base, items):
 
 
 def scenario_from_args(args):
-    """The Scenario the options describe (a named one with overrides, or a custom run)."""
-    from sptoc.scenarios import Scenario, get_scenario
+    """The Scenario the options describe (a named one with overrides, or a custom run), with
+    the vehicle's own rudder (:func:`scenario_and_rudder`)."""
+    return scenario_and_rudder(args)[0]
+
+
+def scenario_and_rudder(args):
+    """The Scenario the options describe and the record of its rudder: the vehicle file's
+    servo unless --rudder-rate-max / --servo-lag / --ideal-rudder say otherwise
+    (:func:`sptoc.scenarios.with_vehicle_rudder`)."""
+    from sptoc.scenarios import Scenario, get_scenario, with_vehicle_rudder
 
     sc = get_scenario(args.scenario) if args.scenario else Scenario()
     over = {
@@ -238,7 +256,12 @@ def scenario_from_args(args):
         over["readings"] = _readings(sc.readings, args.reading)
     if over and sc.sweep:
         over["sweep"] = _sweep_without(sc.sweep, over)
-    return sc.with_(**over)
+    given = frozenset(
+        field
+        for opt, field in _OVERRIDES.items()
+        if opt in ("rudder_rate_max", "servo_lag") and getattr(args, opt, None) is not None
+    )
+    return with_vehicle_rudder(sc.with_(**over), given, getattr(args, "ideal_rudder", False))
 
 
 def _sweep_without(sweep, over) -> tuple[dict, ...]:
@@ -293,7 +316,7 @@ def run(args) -> int:
     if args.path not in PATHS:
         raise InputError(f"unknown --path {args.path!r}; choose one of: {', '.join(PATHS)}")
     outputs.one_stdout(args.json, args.csv)
-    sc = scenario_from_args(args)
+    sc, rudder = scenario_and_rudder(args)
     runs = sc.runs()
     for r in runs:  # every run's input (and its plant: propeller range, Ts < T) before any work
         build(r)
@@ -310,7 +333,7 @@ def run(args) -> int:
         label = f"{r.name} run {i}/{len(runs)} ({r.label})" if len(runs) > 1 else r.name
         long = r.duration / r.ts > PROGRESS_SAMPLES
         results.append(simulate(r, args.path, _progress(label, args.quiet or not long)))
-    docs = [_doc(res) for res in results]
+    docs = [{**_doc(res), "rudder": rudder} for res in results]
     for res, d in zip(results, docs, strict=True):
         _say_aloud(res, d)
     write_json(docs[0] if len(docs) == 1 else {"scenario": sc.name, "runs": docs}, args.json)
