@@ -130,6 +130,14 @@ LIMITS: dict[str, Range] = {
         integer=True,
     ),
     "seed": Range(0, 2**63 - 1, "", "a seed of numpy's random generator", integer=True),
+    "noise_seeds": Range(
+        1,
+        1000,
+        "seeds",
+        "sensor-noise seeds of a real-rudder map: each seed is one more run of every controller "
+        "on every cell",
+        integer=True,
+    ),
     "substeps": Range(1, 1000, "", "RK4 steps of the plant per controller sample", integer=True),
     "samples": Range(
         1,

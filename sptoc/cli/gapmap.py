@@ -6,14 +6,16 @@ controller and cell: plant, controller, volt, step_deg, controller_s, optimal_s,
 overshoot_deg, rudder_reversals_in_band, certified, reason where a value is missing), ``optima``
 (one per cell: the optimum's time, switch times, IPOPT status and iterations, solve seconds, CPU
 seconds, certificate verdict), the map's wall time and workers, failures, ok. The folder's files
-appear together (:func:`sptoc.cli.outputs.staged_dir`).
+appear together (:func:`sptoc.cli.outputs.staged_dir`). On a real rudder and noisy sensors
+(--rudder-rate-max, --servo-lag, --heading-noise-deg, --rate-noise-deg-s, --seeds):
+:mod:`sptoc.cli.realmap`.
 """
 
 from __future__ import annotations
 
 import sys
 
-from sptoc.cli import outputs
+from sptoc.cli import outputs, realmap
 from sptoc.cli.common import dumps, ranged
 from sptoc.errors import InputError
 
@@ -29,6 +31,7 @@ def add_map_arguments(p) -> None:
     g.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (tcp://host:8786)")
     g.add_argument("--cold", action="store_true", help="no warm starts (to measure them)")
     outputs.add_dir_argument(p, "--out", None, "folder of map.json and the heat maps")
+    realmap.add_rudder_arguments(p)
 
 
 def _numbers(text: str | None, option: str, default) -> tuple[float, ...]:
@@ -76,6 +79,8 @@ def run_map(args) -> int:
     if args.json is not None or args.quick:
         raise InputError("--map writes DIR/map.json: give neither --json nor --quick with it")
     plant, names, steps, volts = map_inputs(args)
+    if realmap.asked(args):
+        return realmap.run_rudder_map(args, plant, names, steps, volts)
     with open_executor(args.jobs, args.scheduler) as ex:
         m = gap_map(plant, names, steps, volts, ex, args.n, SETTINGS, not args.cold, not args.quiet)
     from sptoc.reproduction import mapfigure
