@@ -361,9 +361,18 @@ class RudderMap:
         return not self.failures
 
     def layer(self, rate: float | None) -> GapMap:
-        """The map at one rate as an ideal :class:`GapMap` of its medians (the heat maps)."""
+        """The map at one rate as an ideal :class:`GapMap` of its medians (the heat maps; its
+        plant names the rudder and the noise, for the figures' titles)."""
+        r = self.rudder
+        said = ", ideal rudder" if rate is None else f", {rate:g} deg/s"
+        said += f", lag {r.lag_s:g} s" if r.lag_s else ""
+        if r.noisy:
+            said += (
+                f", noise {r.heading_noise_deg:g} deg, {r.rate_noise_deg_s:g} deg/s "
+                f"(median of {r.seeds} seeds)"
+            )
         return GapMap(
-            self.plant,
+            self.plant + said,
             self.steps_deg,
             self.volts,
             self.controllers,
