@@ -132,9 +132,10 @@ def noisy_map():
 
 
 def _case(seed: int = 0):
+    from sptoc.verify.gap import Case
     from sptoc.verify.realmap import Rudder, RudderCase
 
-    return RudderCase("nomoto", 3.0, 30.0, Rudder(RATE, LAG, *NOISE, seeds=2), seed)
+    return RudderCase(Case("nomoto", 3.0, 30.0), Rudder(RATE, LAG, *NOISE, seeds=2), seed)
 
 
 @pytest.mark.slow

@@ -80,37 +80,45 @@ class Rudder:
 
 @dataclass(frozen=True)
 class RudderCase:
-    """One cell (:class:`sptoc.verify.gap.Case`) on ``rudder``, its sensors seeded by ``seed``
-    (the case interface :func:`solve_cell` and the runs use: ``plant``, ``volt``, ``step_deg``,
-    ``scenario``)."""
+    """One cell, a :class:`sptoc.verify.gap.Case` (plant, voltage, step; its vehicle and speed),
+    on ``rudder``, its sensors seeded by ``seed``: the case interface :func:`solve_cell` and the
+    runs use (``plant``, ``volt``, ``step_deg``, ``scenario``)."""
 
-    plant: str
-    volt: float
-    step_deg: float
+    case: Case
     rudder: Rudder
     seed: int = 0
 
+    @property
+    def plant(self) -> str:
+        return self.case.plant
+
+    @property
+    def volt(self) -> float:
+        return self.case.volt
+
+    @property
+    def step_deg(self) -> float:
+        return self.case.step_deg
+
     def scenario(self, controller: str = "sptoc"):
-        """The ideal map's scenario of the cell with this rudder, noise and seed."""
+        """The case's scenario (:meth:`Case.scenario`) with this rudder, noise and seed."""
         r = self.rudder
-        return (
-            Case(self.plant, self.volt, self.step_deg)
-            .scenario(controller)
-            .with_(
-                rudder_rate_max_deg_s=r.rate_deg_s,
-                servo_lag_s=r.lag_s,
-                heading_noise_deg=r.heading_noise_deg,
-                rate_noise_deg_s=r.rate_noise_deg_s,
-                sensor_seed=self.seed,
-            )
+        return self.case.scenario(controller).with_(
+            rudder_rate_max_deg_s=r.rate_deg_s,
+            servo_lag_s=r.lag_s,
+            heading_noise_deg=r.heading_noise_deg,
+            rate_noise_deg_s=r.rate_noise_deg_s,
+            sensor_seed=self.seed,
         )
+
+    def seeded(self, seed: int) -> RudderCase:
+        """The cell with the sensors seeded by ``seed``."""
+        return RudderCase(self.case, self.rudder, seed)
 
     def exact(self) -> RudderCase:
         """The cell with exact sensors (the optimum's: noise does not change it)."""
         r = self.rudder
-        return RudderCase(
-            self.plant, self.volt, self.step_deg, Rudder(r.rate_deg_s, r.lag_s, seeds=r.seeds)
-        )
+        return RudderCase(self.case, Rudder(r.rate_deg_s, r.lag_s, seeds=r.seeds))
 
 
 @dataclass(frozen=True)
@@ -227,12 +235,7 @@ def rudder_cell(
     """The row of ``controller`` on ``case`` against the cell's optimum record: one run per seed
     of ``case.rudder`` (see the module docstring)."""
     cpu = time.process_time()
-    seeds = [
-        run_seed(
-            RudderCase(case.plant, case.volt, case.step_deg, case.rudder, s), controller, horizon
-        )
-        for s in case.rudder.seed_list()
-    ]
+    seeds = [run_seed(case.seeded(s), controller, horizon) for s in case.rudder.seed_list()]
     cpu = time.process_time() - cpu
     t_opt = optimum.optimal_s
     ratios = [
@@ -306,7 +309,7 @@ def run_rudder_chain(chain: RudderChain) -> tuple[list[dict], list[RudderCell]]:
 
     optima, cells, prev = [], [], None
     for volt in chain.volts:
-        case = RudderCase(chain.plant, volt, chain.step_deg, chain.rudder)
+        case = RudderCase(Case(chain.plant, volt, chain.step_deg), chain.rudder)
         record, opt = solve_cell(
             case.exact(), chain.n, chain.settings, prev if chain.warm else None
         )

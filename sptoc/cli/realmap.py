@@ -64,6 +64,7 @@ def rudder_inputs(args, plant: str, names, steps, volts):
     noise and seeds in theirs, and the servo one the simulator accepts at every voltage."""
     from sptoc import limits
     from sptoc.runsetup import build
+    from sptoc.verify.gap import Case
     from sptoc.verify.realmap import SEEDS, Rudder, RudderCase, check_rudder
 
     rates: tuple[float | None, ...] = (None,)
@@ -92,7 +93,7 @@ def rudder_inputs(args, plant: str, names, steps, volts):
     for r in rates:
         for v in volts:
             at = Rudder(r, rudder.lag_s, rudder.heading_noise_deg, rudder.rate_noise_deg_s)
-            build(RudderCase(plant, v, steps[0], at).scenario(names[0]))
+            build(RudderCase(Case(plant, v, steps[0]), at).scenario(names[0]))
     return rates, rudder
 
 
