@@ -285,3 +285,35 @@ def test_the_ideal_map_is_asked_for_without_the_new_options():
     add_map_arguments(p)
     assert not realmap.asked(p.parse_args(["--map"]))
     assert realmap.asked(p.parse_args(["--map", "--seeds", "3"]))
+
+
+@pytest.mark.slow
+def test_design_reports_the_gap_on_the_vehicle_own_rudder(tmp_path):
+    from sptoc.verify.design import design
+    from sptoc.verify.gapmap import SETTINGS
+    from sptoc.verify.optimum import model_from_scenario, solve_optimum
+
+    servo = 'rate_max = { value = 30.0, unit = "deg/s", source = "test" }\n'
+    servo += 'servo_lag = { value = 0.05, unit = "s", source = "test" }'
+    text = (resources.files("sptoc.vehicles") / "wl3.toml").read_text()
+    head = 'delta_max = { value = 24.0, unit = "deg", source = "Section IV, delta_max = 24 deg" }'
+    path = tmp_path / "wl3-servo.toml"
+    path.write_text(text.replace(head, head + "\n" + servo))
+    res = design(str(path), n=30)
+    own = res.as_json()["own_rudder"]
+    assert (own["rudder_rate_max_deg_s"], own["servo_lag_s"], own["from"]) == (
+        30.0,
+        0.05,
+        "vehicle file",
+    )
+    sc = res.case.scenario().with_(rudder_rate_max_deg_s=30.0, servo_lag_s=0.05)
+    opt = solve_optimum(model_from_scenario(sc), "adjusting", 30, settings=SETTINGS)
+    assert own["optimum"]["tf_s"] == opt.tf and own["optimum"]["certified"]
+    assert opt.tf > res.optimum.tf  # the vehicle's servo is slower than the ideal rudder
+    assert [r["controller"] for r in own["rows"]] == res.accepted
+    for r in own["rows"]:
+        assert r["optimal_s"] == opt.tf and (r["rudder_rate_max_deg_s"], r["servo_lag_s"]) == (
+            30.0,
+            0.05,
+        )
+    assert res.ok

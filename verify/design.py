@@ -22,6 +22,13 @@ controller on this vehicle (the message of the check: the controllers' assumptio
 adjusting time). Input errors (the vehicle file, the speed, the step) are raised, not refused.
 A controller faster than the optimum (ratio below 1 - RATIO_TOL) or a certificate that does not
 hold is a failure, as in ``sptoc verify``.
+
+4. the vehicle's own rudder, when its file gives one (``[rudder] rate_max``, ``servo_lag``:
+   :func:`own_rudder`): the same step of every accepted controller on that servo against the
+   certified optimum of the same servo (the real-rudder map's cell, :mod:`sptoc.verify.realmap`),
+   with the rudder's reversals per second and RMS rate after band entry. A cell whose optimum is
+   not solved or not certified has no ratio and says why; a controller faster than a certified
+   optimum, or a failed certificate, is a failure. WL-3 and the REMUS 100 have none.
 """
 
 from __future__ import annotations
@@ -76,6 +83,8 @@ class VehicleDesign:
     rows: tuple[Row, ...]
     optimum: Optimum | None  # the adjusting optimum; None when every controller is refused
     failures: tuple[str, ...]
+    #: the gap on the vehicle's own rudder (:func:`own_rudder`); None: the file gives none
+    own_rudder: dict | None = None
 
     @property
     def ok(self) -> bool:
@@ -111,7 +120,7 @@ class VehicleDesign:
             "ratio_tolerance": RATIO_TOL,
             "failures": list(self.failures),
             "ok": self.ok,
-        }
+        } | ({} if self.own_rudder is None else {"own_rudder": self.own_rudder})
 
 
 def scaled(controller, u: float) -> dict[str, float]:
@@ -128,6 +137,59 @@ def scaled(controller, u: float) -> dict[str, float]:
         r_max = fuzzy_laws.rmax_scaled(O.FLOAT, controller.r_max0, d.u0, u)
         out["r_max_deg_s"] = deg(r_max / controller.scale)
     return out
+
+
+def own_rudder(
+    case: Case, rate_deg_s: float | None, lag_s: float, controllers, n: int, min_horizon_s: float
+) -> tuple[dict, list[str]]:
+    """The gap of ``controllers`` on ``case`` with the vehicle's own rudder servo.
+
+    Parameters
+    ----------
+    case : Case
+        The design's case (vehicle, speed, step).
+    rate_deg_s : float or None
+        The vehicle file's rudder rate limit (deg/s); None: none.
+    lag_s : float
+        The vehicle file's servo lag T_s (s); 0: none.
+    controllers : sequence of str
+        The accepted controllers.
+    n : int
+        Intervals of the direct method.
+    min_horizon_s : float
+        The shortest run after the step (s): the design's; longer when 3 times the optimum is.
+
+    Returns
+    -------
+    tuple of (dict, list of str)
+        The JSON record (the rudder, its optimum with its verdict, one real-rudder map row per
+        controller) and the failures (a ratio below 1 - RATIO_TOL, a failed certificate).
+    """
+    from sptoc.verify.gap import horizon_s
+    from sptoc.verify.gapmap import SETTINGS, solve_cell
+    from sptoc.verify.realmap import Rudder, RudderCase, rudder_cell
+
+    rcase = RudderCase(case, Rudder(rate_deg_s, lag_s))
+    record, _ = solve_cell(rcase, n, SETTINGS)
+    horizon = horizon_s(record.tf_s, min_horizon_s) if record.converged else min_horizon_s
+    rows = [rudder_cell(rcase, c, record, horizon) for c in controllers]
+    failures = [
+        f"own rudder: {r.controller}: ratio {r.best_ratio:.6f} < 1 - {RATIO_TOL:g}: the "
+        "controller beats the optimum of the same rudder, so the OCP or the simulation is wrong"
+        for r in rows
+        if not r.ok
+    ] + [f"own rudder: the optimum's certificate check {k} failed" for k in record.failed_checks]
+    doc = {
+        "rudder_rate_max_deg_s": rate_deg_s,
+        "servo_lag_s": lag_s,
+        "from": "vehicle file",
+        "optimum": {
+            k: getattr(record, k)
+            for k in ("tf_s", "optimal_s", "certified", "reason", "ipopt_status", "solve_s")
+        },
+        "rows": [r.as_json() for r in rows],
+    }
+    return doc, failures
 
 
 def design(
@@ -152,13 +214,16 @@ def design(
         except InputError as exc:
             refused[name] = str(exc)
     accepted = [c for c in CONTROLLERS if c not in refused]
-    gap, optimum = {}, None
+    gap, optimum, own, own_failures = {}, None, None, []
     if accepted:
         slowest = max(abs(nomoto[k]) for k in ("T_simplified", "T1", "T2"))
-        rows, optima = run_case(
-            case, accepted, n, progress, ("adjusting",), max(30.0, HORIZON_T * slowest)
-        )
+        min_horizon = max(30.0, HORIZON_T * slowest)
+        rows, optima = run_case(case, accepted, n, progress, ("adjusting",), min_horizon)
         gap, optimum = {r["controller"]: r for r in rows}, optima["adjusting"]
+        if veh.rudder_rate_max_deg_s is not None or veh.servo_lag_s > 0.0:
+            own, own_failures = own_rudder(
+                case, veh.rudder_rate_max_deg_s, veh.servo_lag_s, accepted, n, min_horizon
+            )
     out, failures = [], []
     for name in CONTROLLERS:
         r = gap.get(name)
@@ -178,6 +243,17 @@ def design(
             )
     if optimum is not None:
         failures += [f"the optimum's certificate check {k} failed" for k in optimum.failed_checks]
+    failures += own_failures
     return VehicleDesign(
-        veh.name, u, veh.u0, step_deg, case, nomoto, scaling, tuple(out), optimum, tuple(failures)
+        veh.name,
+        u,
+        veh.u0,
+        step_deg,
+        case,
+        nomoto,
+        scaling,
+        tuple(out),
+        optimum,
+        tuple(failures),
+        own,
     )

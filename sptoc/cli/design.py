@@ -13,7 +13,10 @@ every controller is refused, the command exits 2 with the reason (the JSON is st
 JSON keys: vehicle, speed_m_s, u0_m_s, self_tuning, step_deg, nomoto (the keys of 'sptoc
 nomoto'), scaling (per controller), optimum (metric, tf_s, switch_times_s, ipopt_status,
 certificate_ok, failed_checks, solve_s), rows (each controller, adjusting_time_s, optimal_s,
-ratio, overshoot_deg; or controller, refused), ratio_tolerance, failures, ok. --plot FILE.png:
+ratio, overshoot_deg; or controller, refused), ratio_tolerance, failures, ok; when the vehicle
+file gives its own rudder ([rudder] rate_max, servo_lag), also own_rudder (the rate limit, the
+lag, the optimum of that rudder with its verdict, and per controller the real-rudder map's row:
+controller_s, optimal_s, ratio, reversals_per_s, rudder_rate_rms_deg_s, reason). --plot FILE.png:
 heading error, yaw rate and rudder of each controller beside the optimum. Exit 1 if a
 controller beats the optimum or the certificate fails; an optimum IPOPT cannot solve exits 2
 with its status."""
@@ -77,6 +80,18 @@ def table(res) -> str:
                 f"  {r.controller:<10}{r.adjusting_time_s:>15.4f}{r.optimal_s:>13.4f}"
                 f"{r.ratio:>9.4f}{r.overshoot_deg:>17.4f}"
             )
+    own = res.own_rudder
+    if own is not None:
+        rate = own["rudder_rate_max_deg_s"]
+        lines.append(
+            f"  on its own rudder ({'no rate limit' if rate is None else f'{rate:g} deg/s'}, "
+            f"lag {own['servo_lag_s']:g} s): optimum "
+            + ("none: " + own["optimum"]["reason"] if own["optimum"]["optimal_s"] is None
+               else f"{own['optimum']['optimal_s']:.4f} s")
+        )  # fmt: skip
+        for r in own["rows"]:
+            said = "no number: " + r["reason"] if r["ratio"] is None else f"{r['ratio']:.4f}"
+            lines.append(f"  {r['controller']:<10}{said}")
     return "\n".join(lines) + "\n"
 
 

@@ -4,8 +4,10 @@ the source of every coefficient. A vehicle's name here is what --vehicle takes.
 JSON (--json FILE): {"vehicles": [...]}, one object per vehicle: key (the --vehicle name), name,
 file, source, conventions (coefficients, rudder), L_m, m_kg, Iz_kg_m2, xG_m, rho_kg_m3, u0_m_s,
 delta_max_deg, speed_range_m_s, nomoto (the `sptoc nomoto` keys at u0, with poles and
-straight_line_stable), warnings, and coefficients: name -> {value (as the laws take it: primed,
-hydrodynamic only, starboard-turning rudder, CG offset folded in), given, unit, source}."""
+straight_line_stable), warnings, coefficients: name -> {value (as the laws take it: primed,
+hydrodynamic only, starboard-turning rudder, CG offset folded in), given, unit, source}, and servo
+(the vehicle's own rudder: rudder_rate_max_deg_s, servo_lag_s, null and 0 when the file gives
+none, and the sources of those it gives)."""
 
 from __future__ import annotations
 
@@ -14,6 +16,8 @@ import sys
 from sptoc.cli.common import add_json_arg, write_json
 
 PHYSICAL = ("L", "D", "m", "Iz", "xG", "rho", "u0", "delta_max", "cruise_volt")
+#: the rudder servo's entries (sptoc.vehicle.SERVO): listed under "servo", not "coefficients"
+SERVO = ("rate_max", "servo_lag")
 
 
 def add_arguments(p):
@@ -58,7 +62,12 @@ def describe(key: str) -> dict:
                 "source": e.source,
             }
             for k, e in v.entries.items()
-            if k not in PHYSICAL
+            if k not in PHYSICAL and k not in SERVO
+        },
+        "servo": {
+            "rudder_rate_max_deg_s": v.rudder_rate_max_deg_s,
+            "servo_lag_s": v.servo_lag_s,
+            "sources": {k: v.entries[k].source for k in SERVO if k in v.entries},
         },
     }
 
