@@ -126,8 +126,8 @@ def noisy_map():
     from sptoc.verify.realmap import Rudder, rudder_map
 
     rudder = Rudder(RATE, LAG, *NOISE, seeds=2)
-    # SYTOC settles with both seeds; SPTOC with one (seed 0 hunts beyond the run): a median and
-    # a worst of numbers, and of a seed that never settles (measured when the test was written)
+    # SYTOC settles with both seeds, SPTOC with neither (it hunts beyond the run): a median and a
+    # worst of numbers, and of seeds that never settle (measured when the test was written)
     return rudder_map("nomoto", ("sytoc", "sptoc"), (30.0,), (3.0,), (RATE,), rudder)
 
 
@@ -200,6 +200,7 @@ def test_activity_and_noise_statistics_are_those_of_the_seeds_runs(noisy_map):
         for s in seeds:
             res = _rerun(cell.controller, s["seed"], horizon)
             assert s["controller_s"] == res.metrics()["adjusting_time_s"]
+            assert res.scenario.t_step == 0.0  # with noise the step is at the start (from rest)
             if s["controller_s"] is None:
                 continue
             per_s, rms = _activity(res)
@@ -218,12 +219,13 @@ def test_activity_and_noise_statistics_are_those_of_the_seeds_runs(noisy_map):
         assert cell.ratio == (None if median is None else median / t_opt)
         assert cell.noise["settled_seeds"] == settled[cell.controller]
         if median is None:
-            assert "never keeps the band within the run (1 of 2 seeds)" in cell.reason
+            never = 2 - settled[cell.controller]
+            assert f"never keeps the band within the run ({never} of 2 seeds)" in cell.reason
         else:
             assert times[0] != times[1]  # the seeds do differ
             per_s = [s["reversals_per_s"] for s in seeds]
             assert cell.reversals_per_s == statistics.median(per_s)
-    assert settled == {"sytoc": 2, "sptoc": 1}
+    assert settled == {"sytoc": 2, "sptoc": 0}
 
 
 @pytest.mark.slow

@@ -22,7 +22,8 @@ median when half or more never settle) and ``noise`` holds the worst (the larges
 time and ratio; None when a seed never settles), the count of seeds that settled and every
 seed's numbers. No seed of any controller may beat the certified optimum (a ratio below
 1 - ``RATIO_TOL`` is a failure, as in the ideal map: the noise moves the measurements, not the
-plant).
+plant). With noise the step is at t = 0 (:data:`NOISY_T_STEP`), so that every run starts where
+the optimum does, at rest on psi0.
 
 Warm start and tasks as in the ideal map: one chain per step and rate, the voltages in
 increasing order, each optimum warm-started from the previous voltage's (same rudder).
@@ -47,6 +48,12 @@ from sptoc.verify.phases import Settings
 
 #: seeds of the sensor noise per controller and cell, by default
 SEEDS = 5
+#: With noise the step is at the run's start: the optimum starts from rest at psi0, and so does
+#: the run only before the noise has moved the vehicle. With the ideal map's step at 100 s, 100 s
+#: of noisy heading-keeping left the vehicle off rest at the step and TOC at 1 V, 90 deg, 30 deg/s
+#: (exactly optimal with exact sensors: ratio 1.00000001) beat the optimum from rest by 2.4 %
+#: (measured 2026-12-22, 5 seeds).
+NOISY_T_STEP = 0.0
 
 
 @dataclass(frozen=True)
@@ -101,15 +108,17 @@ class RudderCase:
         return self.case.step_deg
 
     def scenario(self, controller: str = "sptoc"):
-        """The case's scenario (:meth:`Case.scenario`) with this rudder, noise and seed."""
+        """The case's scenario (:meth:`Case.scenario`) with this rudder, noise and seed; with
+        noise the step is at t = 0 (:data:`NOISY_T_STEP`)."""
         r = self.rudder
-        return self.case.scenario(controller).with_(
+        sc = self.case.scenario(controller).with_(
             rudder_rate_max_deg_s=r.rate_deg_s,
             servo_lag_s=r.lag_s,
             heading_noise_deg=r.heading_noise_deg,
             rate_noise_deg_s=r.rate_noise_deg_s,
             sensor_seed=self.seed,
         )
+        return sc.with_(t_step=NOISY_T_STEP) if r.noisy else sc
 
     def seeded(self, seed: int) -> RudderCase:
         """The cell with the sensors seeded by ``seed``."""
