@@ -141,8 +141,8 @@ def _case(seed: int = 0):
 @pytest.mark.slow
 def test_the_cell_optimum_is_the_certified_optimum_of_its_rudder(noisy_map):
     from sptoc.verify.gap import Case
-    from sptoc.verify.gapmap import SETTINGS
-    from sptoc.verify.optimum import model_from_scenario, solve_optimum
+    from sptoc.verify.gapmap import SETTINGS, model_from_scenario
+    from sptoc.verify.optimum import solve_optimum
 
     real = Case("nomoto", 3.0, 30.0).scenario()
     real = real.with_(rudder_rate_max_deg_s=RATE, servo_lag_s=LAG)
@@ -292,8 +292,8 @@ def test_the_ideal_map_is_asked_for_without_the_new_options():
 @pytest.mark.slow
 def test_design_reports_the_gap_on_the_vehicle_own_rudder(tmp_path):
     from sptoc.verify.design import design
-    from sptoc.verify.gapmap import SETTINGS
-    from sptoc.verify.optimum import model_from_scenario, solve_optimum
+    from sptoc.verify.gapmap import SETTINGS, model_from_scenario
+    from sptoc.verify.optimum import solve_optimum
 
     servo = 'rate_max = { value = 30.0, unit = "deg/s", source = "test" }\n'
     servo += 'servo_lag = { value = 0.05, unit = "s", source = "test" }'
