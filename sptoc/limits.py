@@ -131,6 +131,14 @@ LIMITS: dict[str, Range] = {
         integer=True,
     ),
     "seed": Range(0, 2**63 - 1, "", "a seed of numpy's random generator", integer=True),
+    "noise_seeds": Range(
+        1,
+        1000,
+        "seeds",
+        "sensor-noise seeds of a real-rudder map: each seed is one more run of every controller "
+        "on every cell",
+        integer=True,
+    ),
     "substeps": Range(1, 1000, "", "RK4 steps of the plant per controller sample", integer=True),
     "samples": Range(
         1,
@@ -247,6 +255,10 @@ SCENARIO_FIELDS: dict[str, str] = {
     "delay_samples": "delay_samples",
     "sensor_seed": "seed",
 }
+
+#: A vehicle file's rudder servo entry (``[rudder]``, :data:`sptoc.vehicle.SERVO`) -> its range
+#: in :data:`LIMITS`: the same ranges as the command line's --rudder-rate-max and --servo-lag.
+VEHICLE_FIELDS: dict[str, str] = {"rate_max": "rudder_rate_deg_s", "servo_lag": "servo_lag_s"}
 
 
 #: Vehicle-file key -> its range in :data:`LIMITS`, checked by :func:`sptoc.vehicle.parse_vehicle`
