@@ -256,14 +256,11 @@ SCENARIO_FIELDS: dict[str, str] = {
     "sensor_seed": "seed",
 }
 
-#: A vehicle file's rudder servo entry (``[rudder]``, :data:`sptoc.vehicle.SERVO`) -> its range
-#: in :data:`LIMITS`: the same ranges as the command line's --rudder-rate-max and --servo-lag.
-VEHICLE_FIELDS: dict[str, str] = {"rate_max": "rudder_rate_deg_s", "servo_lag": "servo_lag_s"}
-
-
 #: Vehicle-file key -> its range in :data:`LIMITS`, checked by :func:`sptoc.vehicle.parse_vehicle`
 #: in SI units (``delta_max`` in deg, ``xG`` in hull lengths: the units of their ranges; every
-#: coefficient of (3) in the prime system, ``coefficient_primed``).
+#: coefficient of (3) in the prime system, ``coefficient_primed``). The rudder servo's entries
+#: (``[rudder]`` rate_max, servo_lag: :data:`sptoc.vehicle.SERVO`) have the ranges of the
+#: command line's --rudder-rate-max and --servo-lag.
 VEHICLE_FIELDS: dict[str, str] = {
     "L": "hull_length",
     "D": "hull_diameter",
@@ -276,6 +273,8 @@ VEHICLE_FIELDS: dict[str, str] = {
     "cruise_volt": "volt",
     "speed_m_s": "speed_m_s",
     "volts": "volt",
+    "rate_max": "rudder_rate_deg_s",
+    "servo_lag": "servo_lag_s",
 }
 
 
