@@ -96,7 +96,8 @@ class Optimum:
     model: HeadingModel
     metric: str
     n: int
-    direct: Trajectory
+    #: the direct solution (None for a switching-time solve, sptoc.verify.structured)
+    direct: Trajectory | None
     refined: Trajectory
     certified: Trajectory
     certificate: dict[str, Check]
@@ -207,6 +208,8 @@ class Optimum:
 
     def as_json(self) -> dict:
         solves = {"direct": self.direct, "refined": self.refined}
+        if self.direct is None:  # a switching-time solve (sptoc.verify.structured)
+            del solves["direct"]
         if self.certified is not self.refined:
             solves["certified"] = self.certified
         out = {
@@ -230,7 +233,7 @@ class Optimum:
                 }
                 for k, v in solves.items()
             },
-            "direct_tf_s": float(self.direct.cost),
+            "direct_tf_s": None if self.direct is None else float(self.direct.cost),
             "solve_s": self.elapsed_s,
             **self.model.params,
             "certificate": {k: c.as_json() for k, c in self.certificate.items()},

@@ -1,0 +1,122 @@
+"""The switching-time solver (verify/structured.py) against the direct method and closed forms.
+
+What is expected and why:
+- Nomoto plant, rest-to-rest, ideal rudder, from the guess's one-switch manoeuvre: the closed
+  form ``toc_times`` (generated from derivations/toc.py) to 1e-8 relative, the bound the direct
+  method's own ``closed_form_tf`` check uses for RK4 on bang arcs with the switch placed
+  exactly; and the direct method's refined optimum (the same discrete problem) to 1e-7.
+- Rate-limited rudder (10 deg/s), rest: the closed-form-in-arcs shooting
+  ``verify.adjusting.rate_limited_rest`` (no transcription, no IPOPT) to 1e-8, and the direct
+  method to 1e-7.
+- The costates by the discrete adjoint are the direct method's NLP multipliers: the same
+  discrete problem, so the certificate's values agree (relative 1e-4 on the checks that are
+  residuals, each ~1e-9 and rounding-limited).
+- WL-3, adjusting (the gap map's cells, steps and voltages as verify/gapmap.py poses them),
+  each cell started from its certified neighbour's optimum: the optimal time equals the
+  direct method's to 1e-7 relative and the optimum is certified (slow: a few cells).
+- Bad input: an unknown method, ``structured`` with no arc sequence: InputError, before work.
+"""
+
+import math
+
+import pytest
+
+from sptoc.errors import InputError
+from sptoc.laws.toc import toc_times
+from sptoc.ops import FLOAT
+from sptoc.units import rad
+from sptoc.verify import structured as st
+from sptoc.verify.adjusting import rate_limited_rest
+from sptoc.verify.gap import Case
+from sptoc.verify.gapmap import SETTINGS, solve_cell
+from sptoc.verify.model import nomoto_model, rate_limited
+from sptoc.verify.optimum import model_from_scenario, solve_optimum
+
+K, T, DM, STEP = 0.5, 0.7, rad(35.0), rad(30.0)
+
+
+def nomoto(rate=None):
+    model = nomoto_model(K, T, DM, STEP)
+    return model if rate is None else rate_limited(model, rad(rate))
+
+
+def rel(a, b):
+    return abs(a - b) / abs(b)
+
+
+def test_ideal_rest_from_the_guess_is_the_closed_form():
+    model = nomoto()
+    opt = st.solve_structured(model, "rest", st.from_guess(model, "rest"))
+    t_s, t_f = (float(v) for v in toc_times(FLOAT, STEP, K, T, DM))
+    assert rel(opt.tf, t_f) <= 1e-8
+    assert rel(opt.switch_times[0], t_s) <= 1e-8
+    assert opt.ok and opt.direct is None
+    assert rel(opt.tf, solve_optimum(model, "rest").tf) <= 1e-7
+
+
+def test_rate_limited_rest_from_the_guess_is_the_closed_form_shooting():
+    model = nomoto(10.0)
+    opt = st.solve_structured(model, "rest", st.from_guess(model, "rest"))
+    corners, t_f = rate_limited_rest(model)[:2]
+    assert rel(opt.tf, t_f) <= 1e-8
+    assert len(opt.switch_times) == len(corners)
+    assert opt.ok
+    assert rel(opt.tf, solve_optimum(model, "rest").tf) <= 1e-7
+
+
+def test_the_adjoint_costates_give_the_direct_methods_certificate():
+    model = nomoto()
+    direct = solve_optimum(model, "rest")
+    opt = st.solve_structured(model, "rest", st.from_optimum(model, "rest", direct))
+    for name in ("hamiltonian_zero", "switching_function_at_switches", "costates_11"):
+        assert rel(opt.certificate[name].value, direct.certificate[name].value) <= 1e-4, name
+    assert "direct_vs_refined" not in opt.certificate
+
+
+def test_auto_without_a_start_is_the_direct_method():
+    model = nomoto()
+    solved = st.solve(model, "rest", "auto")
+    assert solved.method == "direct" and solved.reason is None
+    assert solved.optimum.tf == solve_optimum(model, "rest").tf
+
+
+@pytest.mark.slow
+def test_a_structure_that_does_not_hold_falls_back_to_the_direct_method():
+    # the 1000 deg/s rudder's optimum is + =+ - =- + (five arcs); started from the 10 deg/s
+    # optimum's four arcs (+ =+ - +) the structure cannot end at rest: the direct method runs
+    fast = nomoto(1000.0)
+    start = solve_optimum(nomoto(10.0), "rest")
+    solved = st.solve(fast, "rest", "auto", start=start)
+    assert solved.method == "direct"
+    assert solved.reason.startswith("structured solve fell back")
+    assert solved.optimum.tf == solve_optimum(fast, "rest").tf
+
+
+@pytest.mark.parametrize("method", ["fast", "", "Direct"])
+def test_an_unknown_method_is_refused(method):
+    with pytest.raises(InputError, match="--method"):
+        st.solve(nomoto(), "rest", method)
+
+
+def test_structured_needs_an_arc_sequence():
+    with pytest.raises(InputError, match="arc sequence"):
+        st.solve(nomoto(), "adjusting", "structured")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("step", [5.0, 30.0])
+def test_wl3_adjusting_cells_chained_agree_with_the_direct_method(step):
+    # the direct chain as the gap map runs it (each direct solve warm-started from the previous
+    # voltage's), the structured one from the previous voltage's structured optimum
+    record, warm = solve_cell(Case("wl3", 1.0, step))
+    assert record.certified
+    prev = warm
+    for volt in (2.0, 3.0):
+        direct, warm = solve_cell(Case("wl3", volt, step), warm=warm)
+        model = model_from_scenario(Case("wl3", volt, step).scenario())
+        structure = st.from_optimum(model, "adjusting", prev)
+        opt = st.solve_structured(model, "adjusting", structure, settings=SETTINGS)
+        assert opt.ok and direct.certified
+        assert rel(opt.tf, direct.tf_s) <= 1e-7
+        assert math.isclose(opt.switch_times[0], direct.switch_times_s[0], rel_tol=1e-6)
+        prev = opt

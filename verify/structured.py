@@ -1,0 +1,539 @@
+"""The optimum from a known arc sequence: switching-time optimisation on the refinement's grid.
+
+:func:`sptoc.verify.optimum.solve_optimum` finds the arcs of the optimum from a direct solution
+on a uniform grid and then solves the switch-time refinement (:mod:`sptoc.verify.multiphase`):
+one phase per arc, each of free duration, every node state a decision variable (multiple
+shooting). When the arc sequence is already known (a certified neighbour's :class:`Optimum`,
+or the guess's one-switch manoeuvre) the same discrete problem is posed here by single
+shooting (Stellato, Ober-Bloebaum, Goulart, IEEE TAC 2017: switching-time optimisation): the
+decision variables are the arc durations (and the free controls of the band phases of the
+adjusting metric and of interior arcs), the states are the RK4 roll-out of the model's own
+``rk4`` (:meth:`sptoc.verify.model.HeadingModel.rk4`: the plant's right-hand side as the direct
+method has it) on the same phases, intervals and substep rule as the refinement, and CasADi
+gives the exact sensitivities of the roll-out; IPOPT solves the NLP to the refinement's
+tolerance :data:`sptoc.verify.phases.TOL_FIXED`. Where free controls remain (the band phases of
+the adjusting and settle metrics, interior arcs) single shooting is no small NLP (the exact
+Hessian through the roll-out: 11-15 s of IPOPT on a WL-3 adjusting cell), so those structures
+are solved in the refinement's own multiple-shooting transcription
+(:func:`sptoc.verify.phases.solve`, :data:`~sptoc.verify.phases.TOL_FREE`) from the roll-out
+of the guess: what is saved there is the direct solve that finds the arcs.
+
+Single and multiple shooting of one transcription have the same feasible set in (durations,
+controls) and the same optimum; at a KKT point of the single-shooting NLP the costates of the
+multiple-shooting one are its discrete adjoint, run backwards from the multipliers of the end
+conditions and the node bounds: lambda_{k-1} = (dF_k/dx)^T lambda_k + nu_k, lambda_{N-1} = nu_N
+(the relation :mod:`sptoc.verify.phases` derives). So the result is a
+:class:`~sptoc.verify.phases.Trajectory` like the refinement's and the certificate is the very
+one of the direct method (:func:`sptoc.verify.certificate.certify`, on the smoothed twin when the
+plant has |.|, with ``smoothing_shift`` and, on the Nomoto plant, ``closed_form_tf``). The check
+``direct_vs_refined`` has no direct solution to compare and is absent.
+
+The structure is taken as given; when it does not hold (IPOPT fails, a duration collapses to
+zero, a certificate check fails, the model is one this solver does not pose: a servo lag) the
+solve raises :class:`NotStructured` with the reason, and :func:`solve` falls back to the direct
+method and says so (:class:`Solved`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from sptoc.errors import InputError, SolverFailed
+from sptoc.verify.certificate import Check, certify
+from sptoc.verify.model import HeadingModel, bang_bang, ramped_bang_bang
+from sptoc.verify.multiphase import Arc
+from sptoc.verify.ocp import METRICS, band_phases
+from sptoc.verify.optimum import SMOOTHING, SMOOTHING_TOL, Optimum, closed_form, solve_optimum
+from sptoc.verify.phases import (
+    CONVERGED,
+    DEFAULT,
+    TOL_FIXED,
+    TOL_FREE,
+    Guess,
+    Phase,
+    Settings,
+    Trajectory,
+)
+from sptoc.verify.phases import solve as solve_phases
+
+#: the solve methods of :func:`solve` (``auto``: structured from a start, else direct)
+METHODS = ("direct", "structured", "auto")
+
+#: an arc whose duration falls below this fraction of the counted time has collapsed: the
+#: structure has changed
+COLLAPSED = 1e-6
+
+
+class NotStructured(Exception):
+    """The arc sequence does not carry the optimum (the reason is the message)."""
+
+
+@dataclass(frozen=True)
+class Solved:
+    """An optimum and how it was found: ``method`` ``structured`` or ``direct``, and
+    ``reason`` why the direct method ran when ``structured`` was asked for or tried (None when
+    it was not)."""
+
+    optimum: Optimum
+    method: str
+    reason: str | None = None
+
+    def as_json(self) -> dict:
+        """``solve_method`` and ``fallback_reason`` (an optimum's JSON has ``method`` already:
+        the text that describes its transcription)."""
+        return {"solve_method": self.method, "fallback_reason": self.reason}
+
+
+class StructuredOptimum(Optimum):
+    """An :class:`Optimum` solved by :func:`solve_structured`: ``direct`` is None."""
+
+    def method(self) -> str:
+        labels = " ".join(_label(a) for a in self.arcs) or "-"
+        return (
+            f"switching-time optimisation on a known arc sequence ({labels}): the arc durations "
+            "(and the band phase's free rudder) as the decision variables, single shooting with "
+            "the refinement's RK4 grid, exact sensitivities (CasADi), IPOPT; costates by the "
+            "discrete adjoint"
+        )
+
+
+def _label(a: Arc) -> str:
+    sign = {1.0: "+", -1.0: "-", 0.0: "i"}[a.sign]
+    return ("=" + sign) if a.bound else sign
+
+
+@dataclass(frozen=True)
+class Structure:
+    """The phases of a switching-time problem and the guess: durations (s), the control on the
+    free intervals, whether the end is the target (rest) or the band (adjusting, settle)."""
+
+    phases: tuple[Phase, ...]
+    durations: np.ndarray
+    free_u: np.ndarray
+    hit_target: bool
+
+
+def _substeps(model: HeadingModel, duration: float, phase: Phase) -> int:
+    """The refinement's substep rule (:func:`sptoc.verify.multiphase.refine`): steps of at most
+    T/5 (the lag's step where the rudder follows a held command)."""
+    follows = phase.hold is not None and model.servo_lag is not None
+    h_max = model.lag_step if follows else model.max_step
+    return max(1, math.ceil(duration / phase.intervals / h_max))
+
+
+def from_optimum(model: HeadingModel, metric: str, start: Optimum) -> Structure:
+    """The structure of ``start`` (a certified optimum of the same metric on a neighbouring
+    model) on ``model``: its counted arcs with their intervals, durations stretched by the ratio
+    of the Nomoto time constants (as the gap map's warm start), the band phases of ``model``
+    (:func:`sptoc.verify.ocp.band_phases`) with ``start``'s rudder on them as the guess."""
+    if start.metric != metric:
+        raise InputError(f"a structured start needs an optimum of metric {metric!r}")
+    if (start.model.rudder_rate is None) != (model.rudder_rate is None):
+        raise InputError("a structured start needs an optimum with the same rudder")
+    ref = start.refined
+    scale = model.nomoto_KT[1] / start.model.nomoto_KT[1]
+    counted = [p for p, ph in enumerate(ref.phases) if ph.counted]
+    durations = [scale * float(ref.durations[p]) for p in counted]
+    phases = []
+    for p, d in zip(counted, durations, strict=True):
+        ph = ref.phases[p]
+        control = ph.control
+        if control is not None and ph.hold is None:  # a bang arc at this model's bound
+            control = math.copysign(model.u_max, control)
+        hold = None if ph.hold is None else math.copysign(model.delta_max, ph.hold)
+        if hold is not None and model.servo_lag is None:
+            control = 0.0
+        arc = Phase(ph.intervals, control=control, hold=hold)
+        phases.append(
+            Phase(ph.intervals, control=control, hold=hold, substeps=_substeps(model, d, arc))
+        )
+    free_u = [ref.u[ref.phase_of == p] for p in counted if ref.phases[p].control is None]
+    if metric != "rest":
+        band, lengths, _ = band_phases(model, start.n, metric, sum(durations))
+        for ph, length, p in zip(
+            band[1:], lengths[1:], range(len(counted), len(ref.phases)), strict=True
+        ):
+            phases.append(
+                Phase(
+                    ph.intervals,
+                    band=ph.band,
+                    rate_band=ph.rate_band,
+                    counted=False,
+                    duration=length,
+                    substeps=_substeps(model, length, ph),
+                )
+            )
+            free_u.append(np.clip(ref.u[ref.phase_of == p], -model.u_max, model.u_max))
+            durations.append(length)
+    return Structure(
+        tuple(phases),
+        np.array(durations),
+        np.concatenate(free_u) if free_u else np.zeros(0),
+        metric == "rest",
+    )
+
+
+def from_guess(model: HeadingModel, metric: str, intervals: int = 100) -> Structure:
+    """The structure of the direct method's initial guess for ``rest`` (the one-switch bang-bang
+    manoeuvre, :func:`sptoc.verify.model.bang_bang`; with a rate-limited rudder its trapezoid,
+    :func:`sptoc.verify.model.ramped_bang_bang`, as ramps and holds), ``intervals`` per arc.
+    InputError for the other metrics: their band phase has no arc sequence in the guess."""
+    if metric != "rest":
+        raise InputError(
+            f"--method structured needs an arc sequence to start from: the guess gives one for "
+            f"the rest metric only, not {metric!r} (use --method direct or auto)"
+        )
+    if model.servo_lag is not None:
+        raise InputError("--method structured does not pose a servo lag (use direct or auto)")
+    if model.rudder_rate is None:
+        bb = bang_bang(model)
+        s = bb.sign * model.delta_max
+        spans = [(s, None, bb.t_s), (-s, None, bb.t_f - bb.t_s)]
+    else:
+        times, rudder = ramped_bang_bang(model, crossing=True).corners
+        spans = []
+        for k, dur in enumerate(np.diff(times)):
+            slope = rudder[k + 1] - rudder[k]
+            if slope == 0.0:
+                arc = (0.0, math.copysign(model.delta_max, rudder[k]))
+            else:
+                arc = (math.copysign(model.u_max, slope), None)
+            if dur <= 0.0:
+                continue
+            if spans and spans[-1][:2] == arc:  # a ramp through amidships: one arc
+                spans[-1] = (*arc, spans[-1][2] + float(dur))
+            else:
+                spans.append((*arc, float(dur)))
+    phases = tuple(
+        Phase(intervals, control=c, hold=hold, substeps=_substeps(model, d, Phase(intervals)))
+        for c, hold, d in spans
+    )
+    return Structure(phases, np.array([d for *_, d in spans]), np.zeros(0), True)
+
+
+def solve_structured(
+    model: HeadingModel,
+    metric: str,
+    structure: Structure,
+    n: int = 100,
+    settings: Settings = DEFAULT,
+) -> StructuredOptimum:
+    """The optimum of ``metric`` on ``model`` with the arc sequence of ``structure``, certified
+    (module docstring); ``n`` is recorded as the optimum's N, ``settings`` builds the NLPs that
+    keep free controls. Raises :class:`NotStructured` (the reason) when the structure does not
+    carry a certified optimum or the model has a servo lag (not posed here)."""
+    if model.servo_lag is not None:
+        raise NotStructured("a servo lag is not posed by the switching-time solver")
+    start = time.perf_counter()
+    refined = shoot(model, structure, settings)
+    checks, certified = _certificate(model, refined, settings)
+    tf = float(refined.cost)
+    cf = closed_form(model, metric)
+    if cf is not None:
+        checks["closed_form_tf"] = closed_form_check(refined, tf, cf, metric, model)
+    opt = StructuredOptimum(
+        model, metric, n, None, refined, certified, checks, cf, time.perf_counter() - start
+    )
+    if opt.failed_checks:
+        raise NotStructured(f"certificate check(s) {', '.join(opt.failed_checks)} failed")
+    return opt
+
+
+def closed_form_check(
+    refined: Trajectory, tf: float, cf: tuple[list[float], float], metric: str, model
+) -> Check:
+    """``closed_form_tf`` as :func:`sptoc.verify.optimum.solve_optimum` states it: relative
+    1e-8 for ``rest``, for ``adjusting`` the O(h_2^2) of phase 2's grid, h_2^2 / T / t_a."""
+    err = abs(tf - cf[1]) / cf[1]
+    if metric == "rest":
+        tol = 1e-8
+    else:
+        p = next(i for i, ph in enumerate(refined.phases) if not ph.counted)
+        h2 = float(refined.durations[p]) / refined.phases[p].intervals
+        tol = max(1e-8, h2 * h2 / model.nomoto_KT[1] / cf[1])
+    return Check(err, tol, err <= tol, "|t_f - closed form| / closed form")
+
+
+def _certificate(
+    model: HeadingModel, refined: Trajectory, settings: Settings
+) -> tuple[dict[str, Check], Trajectory]:
+    """The certificate (on the smoothed twin, re-shot from ``refined``, when the model has
+    |.|) and the trajectory it was computed on."""
+    if model.smoothed is None:
+        return certify(model, refined), refined
+    twin = model.smoothed(SMOOTHING * np.maximum(np.max(np.abs(refined.x), axis=1), 1e-9))
+    free = np.array([refined.phases[p].control is None for p in refined.phase_of])
+    again = Structure(refined.phases, refined.durations, refined.u[free], refined.hit_target)
+    certified = shoot(twin, again, settings)
+    checks = certify(twin, certified)
+    shift = abs(float(certified.cost) - float(refined.cost)) / float(refined.cost)
+    checks["smoothing_shift"] = Check(
+        shift, SMOOTHING_TOL, shift <= SMOOTHING_TOL, "|t_f(smoothed twin) - t_f| / t_f"
+    )
+    return checks, certified
+
+
+def _node_bounds(model: HeadingModel, phases, first, hit_target) -> list[tuple]:
+    """The finite node bounds of the refinement's transcription (:func:`sptoc.verify.phases.solve`)
+    as rows (node, state, lower, upper): the end conditions, the band phases' bands, and on a
+    rate-limited rudder |delta| <= delta_max at every node but a hold's inner ones, its first
+    node pinned to the hold."""
+    n_nodes = int(first[-1]) + 1
+    lo = np.full((model.nx, n_nodes), -np.inf)
+    hi = np.full((model.nx, n_nodes), np.inf)
+    if model.rudder is not None:
+        i = model.rudder
+        lo[i, 1:], hi[i, 1:] = -model.delta_max, model.delta_max
+        for p, ph in enumerate(phases):
+            if ph.hold is not None:
+                lo[i, first[p] + 1 : first[p + 1] + 1] = -np.inf
+                hi[i, first[p] + 1 : first[p + 1] + 1] = np.inf
+                lo[i, first[p]] = hi[i, first[p]] = ph.hold
+    for i in model.rest:
+        lo[i, -1] = hi[i, -1] = 0.0
+    for p, ph in enumerate(phases):
+        nodes = slice(first[p], first[p + 1] + 1)
+        rows = []
+        if ph.band is not None:
+            rows.append((model.heading, *model.band_bounds(ph.band)))
+        if ph.rate_band is not None:
+            rows.append((model.rate, -ph.rate_band, ph.rate_band))
+        for i, a, b in rows:
+            lo[i, nodes] = np.maximum(lo[i, nodes], a)
+            hi[i, nodes] = np.minimum(hi[i, nodes], b)
+    if hit_target:
+        lo[model.heading, -1] = hi[model.heading, -1] = model.heading_bounds(0.0, 0.0)[0]
+    lo[:, 0], hi[:, 0] = -np.inf, np.inf  # the initial state is given, not a row
+    return [
+        (k, i, lo[i, k], hi[i, k])
+        for k in range(n_nodes)
+        for i in range(model.nx)
+        if np.isfinite(lo[i, k]) or np.isfinite(hi[i, k])
+    ]
+
+
+def shoot(model: HeadingModel, structure: Structure, settings: Settings = DEFAULT) -> Trajectory:
+    """Solve the switching-time NLP of ``structure`` on ``model`` by single shooting (module
+    docstring). Raises :class:`NotStructured` when IPOPT does not converge, the guess does not
+    integrate, or an arc's duration collapses."""
+    t_build = time.perf_counter()
+    phases, nx, dm = structure.phases, model.nx, model.u_max
+    n_ph = len(phases)
+    sizes = np.array([p.intervals for p in phases])
+    first = np.concatenate([[0], np.cumsum(sizes)])
+    n_int = int(first[-1])
+    phase_of = np.repeat(np.arange(n_ph), sizes)
+    free = np.array([phases[p].control is None for p in phase_of])
+    n_free = int(free.sum())
+    tau = ca.MX.sym("tau", n_ph)
+    v = ca.MX.sym("u", n_free)
+    commanded = model.commanded(phases, phase_of)
+    cols, k_free = [], 0
+    x = ca.DM(model.x0)
+    steppers: dict = {}
+    for p, ph in enumerate(phases):
+        m = ph.intervals
+        key = (ph.substeps, bool(commanded[first[p]]))
+        if key not in steppers:
+            steppers[key] = {}
+        acc = steppers[key].get(m) or model.rk4(*key).mapaccum(m)
+        steppers[key][m] = acc
+        if ph.control is None:
+            u = v[k_free : k_free + m].T
+            k_free += m
+        else:
+            u = ca.DM.ones(1, m) * ph.control
+        xs = acc(x, u, ca.repmat(tau[p] / m, 1, m))
+        cols.append(xs)
+        x = xs[:, -1]
+    X = ca.horzcat(ca.DM(model.x0), *cols)
+    nodes_of = ca.Function("nodes", [tau, v], [X])
+    with np.errstate(all="ignore"):
+        x_guess = np.asarray(nodes_of(structure.durations, structure.free_u))
+    if not np.all(np.isfinite(x_guess)):
+        raise NotStructured("the arc sequence's guess does not integrate (not finite)")
+    if n_free:
+        return _multiple_shooting(model, structure, x_guess, settings)
+    scale = np.maximum(np.max(np.abs(x_guess), axis=1), 1e-3)
+    t_ref = np.maximum(structure.durations, 1e-3 * float(np.sum(structure.durations)))
+    rows = _node_bounds(model, phases, first, structure.hit_target)
+    s = ca.MX.sym("s", n_ph)
+    w = ca.MX.sym("w", n_free)
+    Xs = nodes_of(s * ca.DM(t_ref), w * dm)
+    g = ca.vertcat(*[Xs[i, k] / scale[i] for k, i, _, _ in rows])
+    lbg = np.array([a / scale[i] for _, i, a, _ in rows])
+    ubg = np.array([b / scale[i] for _, i, _, b in rows])
+    cost = sum(t_ref[p] * s[p] for p in range(n_ph) if phases[p].counted)
+    tol = TOL_FREE if n_free else TOL_FIXED
+    opts = {
+        "print_time": False,
+        "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": 200},
+    }
+    solver = ca.nlpsol("switching", "ipopt", {"x": ca.vertcat(s, w), "f": cost, "g": g}, opts)
+    lbs = np.zeros(n_ph)
+    ubs = np.full(n_ph, np.inf)
+    for p, ph in enumerate(phases):
+        if ph.duration is not None:
+            lbs[p] = ubs[p] = ph.duration / t_ref[p]
+    lbx = np.concatenate([lbs, -np.ones(n_free)])
+    ubx = np.concatenate([ubs, np.ones(n_free)])
+    w0 = np.clip(np.concatenate([structure.durations / t_ref, structure.free_u / dm]), lbx, ubx)
+    build_s = time.perf_counter() - t_build
+    t_solve = time.perf_counter()
+    try:
+        sol = solver(x0=w0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
+    except RuntimeError as exc:
+        raise NotStructured(f"IPOPT stopped with an error: {exc}") from None
+    solve_s = time.perf_counter() - t_solve
+    stats = solver.stats()
+    status = str(stats.get("return_status", "unknown"))
+    if status not in CONVERGED:
+        raise NotStructured(f"IPOPT status {status}")
+    wopt = np.asarray(sol["x"]).ravel()
+    durations = wopt[:n_ph] * t_ref
+    _check_durations(phases, durations)
+    u = np.array([0.0 if phases[p].control is None else phases[p].control for p in phase_of])
+    u[free] = wopt[n_ph:] * dm
+    xn = np.asarray(nodes_of(durations, u[free]))
+    h = durations[phase_of] / sizes[phase_of]
+    nu = np.zeros((nx, n_int + 1))
+    lam_g = np.asarray(sol["lam_g"]).ravel()
+    for (k, i, _, _), mult in zip(rows, lam_g, strict=True):
+        nu[i, k] = mult / scale[i]
+    lam = _adjoint(model, phases, phase_of, commanded, xn, u, h, nu)
+    return Trajectory(
+        phases=tuple(phases),
+        durations=durations,
+        t=np.concatenate([[0.0], np.cumsum(h)]),
+        x=xn,
+        u=u,
+        lam=lam,
+        nu=nu,
+        phase_of=phase_of,
+        hit_target=structure.hit_target,
+        cost=float(sol["f"]),
+        status=status,
+        iterations=int(stats.get("iter_count", -1)),
+        build_s=build_s,
+        solve_s=solve_s,
+    )
+
+
+def _check_durations(phases, durations) -> None:
+    """NotStructured when an arc's duration has collapsed (:data:`COLLAPSED`)."""
+    counted_t = sum(d for ph, d in zip(phases, durations, strict=True) if ph.counted)
+    short = [p for p, d in enumerate(durations) if d <= COLLAPSED * counted_t]
+    if short:
+        raise NotStructured(f"arc {short[0] + 1} of {len(phases)} collapsed to zero duration")
+
+
+def _multiple_shooting(model, structure: Structure, x_guess, settings: Settings) -> Trajectory:
+    """The structure's NLP in the refinement's own multiple-shooting transcription
+    (:func:`sptoc.verify.phases.solve`), from the roll-out ``x_guess`` of its guess: where free
+    controls remain (the band phases of the adjusting metric, interior arcs) single shooting
+    is no small NLP (measured on WL-3 30 deg at 2 and 3 V, adjusting: 11-15 s of IPOPT with the
+    exact Hessian through the roll-out, against about 2 s here)."""
+    phases = structure.phases
+    sizes = np.array([p.intervals for p in phases])
+    phase_of = np.repeat(np.arange(len(phases)), sizes)
+    u = np.array([0.0 if phases[p].control is None else phases[p].control for p in phase_of])
+    u[[phases[p].control is None for p in phase_of]] = structure.free_u
+    guess = Guess(structure.durations, x_guess, u)
+    try:
+        traj = solve_phases(model, phases, guess, structure.hit_target, settings=settings)
+    except SolverFailed as exc:
+        raise NotStructured(f"IPOPT status {exc.status}") from None
+    _check_durations(phases, traj.durations)
+    return traj
+
+
+def _adjoint(model, phases, phase_of, commanded, x, u, h, nu) -> np.ndarray:
+    """The costates at the right node of each interval by the discrete adjoint of the RK4
+    roll-out: lambda_{N-1} = nu_N, lambda_{k-1} = (dF_k/dx)^T lambda_k + nu_k; and nu at node 0
+    set to -(dF_0/dx)^T lambda_0 (the initial state's multiplier)."""
+    n = len(u)
+    jac = np.zeros((n, model.nx, model.nx))
+    xs, d, hs = ca.SX.sym("x", model.nx), ca.SX.sym("d"), ca.SX.sym("h")
+    for key in sorted(
+        {(phases[p].substeps, bool(c)) for p, c in zip(phase_of, commanded, strict=True)}
+    ):
+        idx = np.flatnonzero(
+            [(phases[p].substeps, bool(c)) == key for p, c in zip(phase_of, commanded, strict=True)]
+        )
+        F = model.rk4(*key)
+        J = ca.Function("J", [xs, d, hs], [ca.jacobian(F(xs, d, hs), xs)]).map(len(idx))
+        block = np.asarray(J(x[:, idx], u[idx], h[idx]))  # (nx, nx * len(idx))
+        jac[idx] = block.reshape(model.nx, len(idx), model.nx).transpose(1, 0, 2)
+    lam = np.zeros((model.nx, n))
+    lam[:, n - 1] = nu[:, n]
+    for k in range(n - 1, 0, -1):
+        lam[:, k - 1] = jac[k].T @ lam[:, k] + nu[:, k]
+    nu[:, 0] = -(jac[0].T @ lam[:, 0])
+    return lam
+
+
+def solve(
+    model: HeadingModel,
+    metric: str = "rest",
+    method: str = "auto",
+    start: Optimum | None = None,
+    n: int = 100,
+    settings: Settings = DEFAULT,
+    direct=None,
+) -> Solved:
+    """The optimum of ``metric`` on ``model`` by ``method``.
+
+    Parameters
+    ----------
+    model, metric, n, settings
+        As :func:`sptoc.verify.optimum.solve_optimum` takes them.
+    method
+        One of :data:`METHODS`: ``direct`` the direct method; ``structured`` the switching-time
+        solve from ``start``'s arcs or, without a start, the guess's (:func:`from_guess`);
+        ``auto`` structured from ``start``, the direct method without one.
+    start
+        A certified optimum of the same metric on a neighbouring model, or None.
+    direct
+        The direct solve, called without arguments (default: ``solve_optimum(model, metric, n,
+        settings=settings)``); a caller with a warm start passes its own.
+
+    Returns
+    -------
+    Solved
+        The optimum and the method that found it; a structured solve that fails (IPOPT, a
+        collapsed arc, a certificate check) is never returned: the direct method runs and
+        :attr:`Solved.reason` says why.
+
+    Raises
+    ------
+    InputError
+        An unknown method or metric, or ``structured`` with no arc sequence to start from.
+    """
+    check_method(method)
+    if metric not in METRICS:
+        raise InputError(f"unknown metric {metric!r}; choose one of: {', '.join(METRICS)}")
+    if direct is None:
+
+        def direct():
+            return solve_optimum(model, metric, n, settings=settings)
+
+    if method == "direct" or (method == "auto" and start is None):
+        return Solved(direct(), "direct")
+    structure = from_guess(model, metric) if start is None else None
+    try:
+        if structure is None:
+            structure = from_optimum(model, metric, start)
+        return Solved(solve_structured(model, metric, structure, n, settings), "structured")
+    except (NotStructured, SolverFailed) as exc:
+        return Solved(direct(), "direct", f"structured solve fell back: {exc}")
+
+
+def check_method(method: str) -> None:
+    """InputError unless ``method`` is one of :data:`METHODS`."""
+    if method not in METHODS:
+        raise InputError(f"unknown --method {method!r}; choose one of: {', '.join(METHODS)}")
