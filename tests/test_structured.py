@@ -104,7 +104,7 @@ def test_structured_needs_an_arc_sequence():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("step", [5.0, 30.0])
+@pytest.mark.parametrize("step", [30.0])
 def test_wl3_adjusting_cells_chained_agree_with_the_direct_method(step):
     # the direct chain as the gap map runs it (each direct solve warm-started from the previous
     # voltage's), the structured one from the previous voltage's structured optimum

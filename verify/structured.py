@@ -10,13 +10,16 @@ decision variables are the arc durations (and the free controls of the band phas
 adjusting metric and of interior arcs), the states are the RK4 roll-out of the model's own
 ``rk4`` (:meth:`sptoc.verify.model.HeadingModel.rk4`: the plant's right-hand side as the direct
 method has it) on the same phases, intervals and substep rule as the refinement, and CasADi
-gives the exact sensitivities of the roll-out; IPOPT solves the NLP to the refinement's
-tolerance :data:`sptoc.verify.phases.TOL_FIXED`. Where free controls remain (the band phases of
-the adjusting and settle metrics, interior arcs) single shooting is no small NLP (the exact
-Hessian through the roll-out: 11-15 s of IPOPT on a WL-3 adjusting cell), so those structures
-are solved in the refinement's own multiple-shooting transcription
-(:func:`sptoc.verify.phases.solve`, :data:`~sptoc.verify.phases.TOL_FREE`) from the roll-out
-of the guess: what is saved there is the direct solve that finds the arcs.
+gives the exact sensitivities of the roll-out. Where the structure is square (as many end
+conditions and hold pins as arcs: the rest metric) the optimum is the root of the end conditions
+in the durations, found by Newton's method with the exact Jacobian (:func:`_newton`, residual
+:data:`NEWTON_TOL`; the multipliers from stationarity in the durations); otherwise IPOPT solves
+the NLP to the refinement's tolerance :data:`sptoc.verify.phases.TOL_FIXED`. Where free
+controls remain (the band phases of the adjusting and settle metrics, interior arcs) single
+shooting is no small NLP (a dense Hessian through the whole roll-out; docs/performance.md,
+"Structured solves"), so those structures are solved in the refinement's own multiple-shooting
+transcription (:func:`sptoc.verify.phases.solve`, :data:`~sptoc.verify.phases.TOL_FREE`) from
+the roll-out of the guess: what is saved there is the direct solve that finds the arcs.
 
 Single and multiple shooting of one transcription have the same feasible set in (durations,
 controls) and the same optimum; at a KKT point of the single-shooting NLP the costates of the
@@ -53,7 +56,6 @@ from sptoc.verify.phases import (
     CONVERGED,
     DEFAULT,
     TOL_FIXED,
-    TOL_FREE,
     Guess,
     Phase,
     Settings,
@@ -67,6 +69,17 @@ METHODS = ("direct", "structured", "auto")
 #: an arc whose duration falls below this fraction of the counted time has collapsed: the
 #: structure has changed
 COLLAPSED = 1e-6
+
+
+#: the status of a square structure solved by Newton's method (:func:`_newton`), its residual
+#: tolerance (the end conditions over the state scales) and iteration cap
+NEWTON = "Newton_Converged"
+NEWTON_TOL = 1e-12
+NEWTON_ITER = 50
+
+#: the share of the braking arc that each further arc of the guess's structure takes (WL-3: the
+#: third arc the sway's end condition needs)
+GUESS_ARC = 0.1
 
 
 class NotStructured(Exception):
@@ -194,6 +207,13 @@ def from_guess(model: HeadingModel, metric: str, intervals: int = 100) -> Struct
         bb = bang_bang(model)
         s = bb.sign * model.delta_max
         spans = [(s, None, bb.t_s), (-s, None, bb.t_f - bb.t_s)]
+        # one arc per end condition (psi_e, r and the other rest states: Feldbaum's n - 1
+        # switches), the extra ones short, cut from the braking arc
+        extra = len(model.rest) + 1 - len(spans)
+        for _ in range(extra):
+            cut = GUESS_ARC * spans[-1][2]
+            spans[-1] = (spans[-1][0], None, spans[-1][2] - cut)
+            spans.append((-spans[-1][0], None, cut))
     else:
         times, rudder = ramped_bang_bang(model, crossing=True).corners
         spans = []
@@ -322,7 +342,7 @@ def shoot(model: HeadingModel, structure: Structure, settings: Settings = DEFAUL
     docstring). Raises :class:`NotStructured` when IPOPT does not converge, the guess does not
     integrate, or an arc's duration collapses."""
     t_build = time.perf_counter()
-    phases, nx, dm = structure.phases, model.nx, model.u_max
+    phases, nx = structure.phases, model.nx
     n_ph = len(phases)
     sizes = np.array([p.intervals for p in phases])
     first = np.concatenate([[0], np.cumsum(sizes)])
@@ -363,46 +383,44 @@ def shoot(model: HeadingModel, structure: Structure, settings: Settings = DEFAUL
     t_ref = np.maximum(structure.durations, 1e-3 * float(np.sum(structure.durations)))
     rows = _node_bounds(model, phases, first, structure.hit_target)
     s = ca.MX.sym("s", n_ph)
-    w = ca.MX.sym("w", n_free)
-    Xs = nodes_of(s * ca.DM(t_ref), w * dm)
+    Xs = nodes_of(s * ca.DM(t_ref), ca.DM.zeros(0))
     g = ca.vertcat(*[Xs[i, k] / scale[i] for k, i, _, _ in rows])
     lbg = np.array([a / scale[i] for _, i, a, _ in rows])
     ubg = np.array([b / scale[i] for _, i, _, b in rows])
-    cost = sum(t_ref[p] * s[p] for p in range(n_ph) if phases[p].counted)
-    tol = TOL_FREE if n_free else TOL_FIXED
-    opts = {
-        "print_time": False,
-        "ipopt": {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": 200},
-    }
-    solver = ca.nlpsol("switching", "ipopt", {"x": ca.vertcat(s, w), "f": cost, "g": g}, opts)
-    lbs = np.zeros(n_ph)
-    ubs = np.full(n_ph, np.inf)
-    for p, ph in enumerate(phases):
-        if ph.duration is not None:
-            lbs[p] = ubs[p] = ph.duration / t_ref[p]
-    lbx = np.concatenate([lbs, -np.ones(n_free)])
-    ubx = np.concatenate([ubs, np.ones(n_free)])
-    w0 = np.clip(np.concatenate([structure.durations / t_ref, structure.free_u / dm]), lbx, ubx)
-    build_s = time.perf_counter() - t_build
-    t_solve = time.perf_counter()
-    try:
-        sol = solver(x0=w0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
-    except RuntimeError as exc:
-        raise NotStructured(f"IPOPT stopped with an error: {exc}") from None
+    weights = np.array([t_ref[p] if phases[p].counted else 0.0 for p in range(n_ph)])
+    s0 = structure.durations / t_ref
+    equal = lbg == ubg
+    if int(equal.sum()) == n_ph:
+        build_s = time.perf_counter() - t_build
+        t_solve = time.perf_counter()
+        s_opt, lam_g, iterations = _newton(s, g, s0, lbg, ubg, equal, weights)
+        status = NEWTON
+    else:
+        opts = {
+            "print_time": False,
+            "ipopt": {"print_level": 0, "sb": "yes", "tol": TOL_FIXED, "max_iter": 200},
+        }
+        cost = ca.dot(ca.DM(weights), s)
+        solver = ca.nlpsol("switching", "ipopt", {"x": s, "f": cost, "g": g}, opts)
+        build_s = time.perf_counter() - t_build
+        t_solve = time.perf_counter()
+        try:
+            sol = solver(x0=s0, lbx=np.zeros(n_ph), ubx=np.inf, lbg=lbg, ubg=ubg)
+        except RuntimeError as exc:
+            raise NotStructured(f"IPOPT stopped with an error: {exc}") from None
+        stats = solver.stats()
+        status = str(stats.get("return_status", "unknown"))
+        if status not in CONVERGED:
+            raise NotStructured(f"IPOPT status {status}")
+        s_opt, lam_g = np.asarray(sol["x"]).ravel(), np.asarray(sol["lam_g"]).ravel()
+        iterations = int(stats.get("iter_count", -1))
     solve_s = time.perf_counter() - t_solve
-    stats = solver.stats()
-    status = str(stats.get("return_status", "unknown"))
-    if status not in CONVERGED:
-        raise NotStructured(f"IPOPT status {status}")
-    wopt = np.asarray(sol["x"]).ravel()
-    durations = wopt[:n_ph] * t_ref
+    durations = s_opt * t_ref
     _check_durations(phases, durations)
-    u = np.array([0.0 if phases[p].control is None else phases[p].control for p in phase_of])
-    u[free] = wopt[n_ph:] * dm
-    xn = np.asarray(nodes_of(durations, u[free]))
+    u = np.array([phases[p].control for p in phase_of], dtype=float)
+    xn = np.asarray(nodes_of(durations, np.zeros(0)))
     h = durations[phase_of] / sizes[phase_of]
     nu = np.zeros((nx, n_int + 1))
-    lam_g = np.asarray(sol["lam_g"]).ravel()
     for (k, i, _, _), mult in zip(rows, lam_g, strict=True):
         nu[i, k] = mult / scale[i]
     lam = _adjoint(model, phases, phase_of, commanded, xn, u, h, nu)
@@ -416,12 +434,44 @@ def shoot(model: HeadingModel, structure: Structure, settings: Settings = DEFAUL
         nu=nu,
         phase_of=phase_of,
         hit_target=structure.hit_target,
-        cost=float(sol["f"]),
+        cost=float(np.dot(weights, s_opt)),
         status=status,
-        iterations=int(stats.get("iter_count", -1)),
+        iterations=iterations,
         build_s=build_s,
         solve_s=solve_s,
     )
+
+
+def _newton(s, g, s0, lbg, ubg, equal, weights) -> tuple[np.ndarray, np.ndarray, int]:
+    """The square case (as many equality rows as durations: the rest metric's arcs, one per end
+    condition and pin): Newton's method on the equality rows g(s) = lbg with the exact Jacobian,
+    from ``s0``, to :data:`NEWTON_TOL`; the multipliers from stationarity, weights + J^T mu = 0,
+    zero on the inequality rows, which must hold (within :data:`NEWTON_TOL`). Returns (s,
+    multipliers, iterations); NotStructured when it does not converge or a row is violated."""
+    both = ca.Function("g", [s], [g, ca.jacobian(g, s)])
+    x = np.array(s0, dtype=float)
+    it = 0
+    for it in range(NEWTON_ITER):  # noqa: B007  (the count is returned)
+        gk, jk = (np.asarray(v) for v in both(x))
+        gk = gk.ravel()
+        r = gk[equal] - lbg[equal]
+        if np.max(np.abs(r)) <= NEWTON_TOL:
+            break
+        try:
+            step = np.linalg.solve(jk[equal], -r)
+        except np.linalg.LinAlgError:
+            raise NotStructured("the arc durations' Jacobian is singular") from None
+        while np.any(x + step <= 0.0) and np.max(np.abs(step)) > NEWTON_TOL:
+            step = step / 2.0  # durations stay positive
+        x = x + step
+    else:
+        raise NotStructured(f"Newton's method on the arc durations: no convergence in {it + 1}")
+    off = ~equal
+    if np.any(gk[off] < lbg[off] - NEWTON_TOL) or np.any(gk[off] > ubg[off] + NEWTON_TOL):
+        raise NotStructured("a node bound is violated between the arcs: the structure changed")
+    mult = np.zeros(len(gk))
+    mult[equal] = -np.linalg.solve(jk[equal].T, weights)
+    return x, mult, it
 
 
 def _check_durations(phases, durations) -> None:
@@ -434,10 +484,8 @@ def _check_durations(phases, durations) -> None:
 
 def _multiple_shooting(model, structure: Structure, x_guess, settings: Settings) -> Trajectory:
     """The structure's NLP in the refinement's own multiple-shooting transcription
-    (:func:`sptoc.verify.phases.solve`), from the roll-out ``x_guess`` of its guess: where free
-    controls remain (the band phases of the adjusting metric, interior arcs) single shooting
-    is no small NLP (measured on WL-3 30 deg at 2 and 3 V, adjusting: 11-15 s of IPOPT with the
-    exact Hessian through the roll-out, against about 2 s here)."""
+    (:func:`sptoc.verify.phases.solve`), from the roll-out ``x_guess`` of its guess (free
+    controls remain: see the module docstring)."""
     phases = structure.phases
     sizes = np.array([p.intervals for p in phases])
     phase_of = np.repeat(np.arange(len(phases)), sizes)
