@@ -14,19 +14,28 @@ What is expected and why:
 - WL-3, adjusting (the gap map's cells, steps and voltages as verify/gapmap.py poses them),
   each cell started from its certified neighbour's optimum: the optimal time equals the
   direct method's to 1e-7 relative and the optimum is certified (slow: a few cells).
+- The mixed constraint's multipliers on a lagged, rate-limited rudder's free intervals (the check
+  ``mixed_constraint_multiplier`` added to verify/certificate.py): they hold on an optimum and
+  fail when a multiplier is put where the command is off its bound (complementarity).
 - Bad input: an unknown method, ``structured`` with no arc sequence: InputError, before work.
 """
 
+import dataclasses
+import json
 import math
 
+import numpy as np
 import pytest
 
+from sptoc.cli import main
 from sptoc.errors import InputError
 from sptoc.laws.toc import toc_times
 from sptoc.ops import FLOAT
+from sptoc.scenarios import Scenario
 from sptoc.units import rad
 from sptoc.verify import structured as st
 from sptoc.verify.adjusting import rate_limited_rest
+from sptoc.verify.certificate import MIXED_TOL, Evaluated, mixed_constraint_multipliers
 from sptoc.verify.gap import Case
 from sptoc.verify.gapmap import SETTINGS, solve_cell
 from sptoc.verify.model import nomoto_model, rate_limited
@@ -120,3 +129,57 @@ def test_wl3_adjusting_cells_chained_agree_with_the_direct_method(step):
         assert rel(opt.tf, direct.tf_s) <= 1e-7
         assert math.isclose(opt.switch_times[0], direct.switch_times_s[0], rel_tol=1e-6)
         prev = opt
+
+
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["optimum", "--plant", "nomoto", "--method", "fast"], "unknown --method 'fast'"),
+        (
+            ["optimum", "--plant", "nomoto", "--metric", "adjusting", "--method", "structured"],
+            "needs an arc sequence",
+        ),
+        (["verify", "--map", "--method", "fast", "--out", "MAP"], "unknown --method 'fast'"),
+    ],
+)
+def test_the_cli_refuses_a_bad_method_with_exit_2(capsys, tmp_path, argv, needle):
+    argv = [str(tmp_path / a) if a == "MAP" else a for a in argv]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert needle in err and "Traceback" not in err
+    assert not (tmp_path / "MAP").exists()
+
+
+def test_the_optimum_cli_says_its_method(capsys):
+    assert main(["optimum", "--plant", "nomoto", "--method", "structured", "--json", "-"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["solve_method"] == "structured" and doc["fallback_reason"] is None
+    assert doc["direct_tf_s"] is None and doc["certificate_ok"]
+    t_f = float(
+        toc_times(FLOAT, abs(rad(doc["step_deg"])), doc["K"], doc["T"], rad(doc["delta_max_deg"]))[
+            1
+        ]
+    )
+    assert rel(doc["tf_s"], t_f) <= 1e-8
+
+
+@pytest.fixture(scope="module")
+def lagged_adjusting():
+    # a lagged, rate-limited rudder's adjusting time: its band phases are free intervals
+    scenario = Scenario(
+        plant="nomoto", step_deg=10.0, volt=3.0, rudder_rate_max_deg_s=10.0, servo_lag_s=0.05
+    )
+    model = model_from_scenario(scenario)
+    return model, solve_optimum(model, "adjusting")
+
+
+@pytest.mark.slow
+def test_the_mixed_constraints_multipliers_are_checked_on_free_intervals(lagged_adjusting):
+    model, opt = lagged_adjusting
+    check = opt.certificate["mixed_constraint_multiplier"]
+    assert check.ok and check.tolerance == MIXED_TOL
+    # a multiplier where the command is off its bound breaks complementarity: the check fails
+    traj = opt.certified
+    wrong = dataclasses.replace(traj, mu=traj.mu + 1e-3 * float(np.max(np.abs(traj.mu)) + 1.0))
+    bad = mixed_constraint_multipliers(Evaluated(model, wrong))["mixed_constraint_multiplier"]
+    assert not bad.ok

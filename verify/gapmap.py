@@ -25,6 +25,11 @@ the shooting of the bang-bang guess; the refinement and the certificate's twin s
 direct solution as always. The map's NLPs are built as MX
 (:class:`sptoc.verify.phases.Settings`): the build, not IPOPT, dominates an SX-expanded solve.
 
+With ``method`` ``auto`` (or ``structured``) a cell whose previous voltage has a certified
+optimum is solved from that optimum's arcs by the switching-time solver
+(:mod:`sptoc.verify.structured`: no direct solve), the direct method otherwise or when the
+structure does not hold; each optimum's record says which (``method``, ``fallback_reason``).
+
 The chains are the tasks of :mod:`sptoc.executor` (local processes or Dask), one per step.
 """
 
@@ -36,6 +41,7 @@ from dataclasses import asdict, dataclass, field
 
 import sptoc.verify.nmpc  # noqa: F401  (registers the NMPC peer: --controllers may name it)
 from sptoc.errors import InputError, SolverFailed
+from sptoc.verify import structured
 from sptoc.verify.gap import (
     CONTROLLERS,
     NEVER_KEEPS_BAND,
@@ -80,6 +86,10 @@ class CellOptimum:
     #: wall seconds of IPOPT alone in the direct solve (where the warm start acts)
     direct_solve_s: float | None = None
     warm_started: bool = False
+    #: how the optimum was solved (sptoc.verify.structured): ``direct`` or ``structured``, and
+    #: why the direct method ran where a structured solve was tried (None otherwise)
+    method: str = "direct"
+    fallback_reason: str | None = None
 
 
 @dataclass(frozen=True)
@@ -111,16 +121,29 @@ def solve_cell(
     n: int = 100,
     settings: Settings = SETTINGS,
     warm: Optimum | None = None,
+    method: str = "direct",
+    start_from: Optimum | None = None,
 ) -> tuple[CellOptimum, Optimum | None]:
     """The certified optimum of ``case`` (adjusting metric), warm-started from ``warm``, the
-    optimum of a neighbouring cell (see the module docstring); the record and the optimum
-    (None when a solve failed)."""
+    optimum of a neighbouring cell with a direct solution (see the module docstring), or with
+    ``method`` ``structured``/``auto`` solved from the arcs of ``start_from``, a certified
+    neighbour (:func:`sptoc.verify.structured.solve`); the record and the optimum (None when a
+    solve failed)."""
     model = model_from_scenario(case.scenario())
     start, cpu = time.perf_counter(), time.process_time()
     guess = None if warm is None else (warm.direct, model.nomoto_KT[1] / warm.model.nomoto_KT[1])
     where = {"plant": case.plant, "volt": case.volt, "step_deg": case.step_deg}
     try:
-        opt = solve_optimum(model, "adjusting", n, settings=settings, warm=guess)
+        solved = structured.solve(
+            model,
+            "adjusting",
+            method,
+            start_from,
+            n,
+            settings,
+            direct=lambda: solve_optimum(model, "adjusting", n, settings=settings, warm=guess),
+        )
+        opt = solved.optimum
     except SolverFailed as exc:
         detail = "" if exc.status in str(exc) else f": {exc}"
         reason = f"optimum not solved: IPOPT status {exc.status}{detail}"
@@ -137,6 +160,8 @@ def solve_cell(
         return failed, None
     bad = opt.failed_checks
     solves = {"direct": opt.direct, "refined": opt.refined, "certified": opt.certified}
+    if opt.direct is None:
+        del solves["direct"]
     record = CellOptimum(
         **where,
         optimal_s=None if bad else opt.tf,
@@ -154,8 +179,10 @@ def solve_cell(
             for k, t in solves.items()
             if k != "certified" or opt.certified is not opt.refined
         },
-        direct_solve_s=opt.direct.solve_s,
+        direct_solve_s=None if opt.direct is None else opt.direct.solve_s,
         warm_started=warm is not None,
+        method=solved.method,
+        fallback_reason=solved.reason,
     )
     return record, opt
 
@@ -205,10 +232,12 @@ def map_cell(
     n: int = 100,
     settings: Settings = SETTINGS,
     warm: Optimum | None = None,
+    method: str = "direct",
+    start_from: Optimum | None = None,
 ) -> tuple[CellOptimum, list[Cell], Optimum | None]:
     """One cell: its optimum (:func:`solve_cell`) and the rows of ``controllers``
     (:func:`run_cell`); any controller of the registry or a registered peer."""
-    record, opt = solve_cell(case, n, settings, warm)
+    record, opt = solve_cell(case, n, settings, warm, method, start_from)
     return record, run_cell(case, record, controllers), opt
 
 
@@ -226,24 +255,38 @@ class Chain:
     warm: bool = True
     #: say each cell on stderr when it is done (from the worker)
     progress: bool = False
+    #: how each optimum is solved (:data:`sptoc.verify.structured.METHODS`): with
+    #: ``structured``/``auto`` from the previous voltage's certified optimum
+    method: str = "direct"
 
 
 def run_chain(chain: Chain) -> tuple[list[CellOptimum], list[Cell]]:
-    """The optima and the rows of one chain (a pure function of it: an executor's task)."""
-    optima, cells, prev = [], [], None
+    """The optima and the rows of one chain (a pure function of it: an executor's task). The
+    direct method's warm start is the last optimum with a direct solution, a structured solve's
+    start the last certified optimum."""
+    optima, cells, prev, certified = [], [], None, None
     for volt in chain.volts:
         case = Case(chain.plant, volt, chain.step_deg)
         record, rows, opt = map_cell(
-            case, chain.controllers, chain.n, chain.settings, prev if chain.warm else None
+            case,
+            chain.controllers,
+            chain.n,
+            chain.settings,
+            prev if chain.warm else None,
+            chain.method,
+            certified,
         )
         optima.append(record)
         cells += rows
-        prev = opt if opt is not None else prev
+        if opt is not None and opt.direct is not None:
+            prev = opt
+        if record.certified:
+            certified = opt
         if chain.progress:
             what = "certified" if record.certified else record.reason
             print(
                 f"sptoc verify --map: {case.plant} {volt:g} V {case.step_deg:g} deg: optimum "
-                f"{what} ({record.solve_s:.1f} s)",
+                f"{what} ({record.method}, {record.solve_s:.1f} s)",
                 file=sys.stderr,
                 flush=True,
             )
@@ -350,10 +393,11 @@ def gap_map(
     settings: Settings = SETTINGS,
     warm: bool = True,
     progress: bool = False,
+    method: str = "direct",
 ) -> GapMap:
     """The map of ``plant`` over ``steps`` x ``volts`` for ``controllers``, the chains run on
     ``executor`` (:func:`sptoc.executor.open_executor`; None: this process); ``progress``: each
-    cell said on stderr as it is done."""
+    cell said on stderr as it is done; ``method``: how each optimum is solved (:class:`Chain`)."""
     from sptoc.executor import LocalExecutor
 
     check_axes(steps, volts)
@@ -369,6 +413,7 @@ def gap_map(
             settings,
             warm,
             progress,
+            method,
         )
         for s in steps
     ]

@@ -5,7 +5,8 @@ DIR/map.json, and DIR/gapmap-CONTROLLER.png and .svg (the heat maps of
 controller and cell: plant, controller, volt, step_deg, controller_s, optimal_s, ratio,
 overshoot_deg, rudder_reversals_in_band, certified, reason where a value is missing), ``optima``
 (one per cell: the optimum's time, switch times, IPOPT status and iterations, solve seconds, CPU
-seconds, certificate verdict), the map's wall time and workers, failures, ok. The folder's files
+seconds, certificate verdict, ``method`` (direct or structured, ``--method``) and
+``fallback_reason``), the map's wall time and workers, failures, ok. The folder's files
 appear together (:func:`sptoc.cli.outputs.staged_dir`).
 """
 
@@ -28,7 +29,21 @@ def add_map_arguments(p) -> None:
     g.add_argument("--jobs", type=ranged("jobs"), default=2, metavar="N", help="processes (2)")
     g.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (tcp://host:8786)")
     g.add_argument("--cold", action="store_true", help="no warm starts (to measure them)")
+    add_method_argument(g)
     outputs.add_dir_argument(p, "--out", None, "folder of map.json and the heat maps")
+
+
+def add_method_argument(p) -> None:
+    """``--method direct|structured|auto`` (checked by :func:`sptoc.verify.structured.check_method`
+    before any work: exit 2 with the reason)."""
+    p.add_argument(
+        "--method",
+        default="direct",
+        metavar="M",
+        help="how each optimum is solved: direct (the default), structured (the switching-time "
+        "solver from the arcs of a certified neighbour or the guess), auto (structured where a "
+        "certified neighbour exists, else direct; direct on a fallback)",
+    )
 
 
 def _numbers(text: str | None, option: str, default) -> tuple[float, ...]:
@@ -51,7 +66,9 @@ def map_inputs(args):
     from sptoc.runsetup import build
     from sptoc.verify.gap import CONTROLLERS, Case
     from sptoc.verify.gapmap import STEPS_DEG, VOLTS, check_axes
+    from sptoc.verify.structured import check_method
 
+    check_method(args.method)
     plant = registry.lookup(registry.PLANTS, "plant", args.plant).name
     names = CONTROLLERS if args.controllers is None else tuple(args.controllers.split(","))
     for name in names:
@@ -77,7 +94,18 @@ def run_map(args) -> int:
         raise InputError("--map writes DIR/map.json: give neither --json nor --quick with it")
     plant, names, steps, volts = map_inputs(args)
     with open_executor(args.jobs, args.scheduler) as ex:
-        m = gap_map(plant, names, steps, volts, ex, args.n, SETTINGS, not args.cold, not args.quiet)
+        m = gap_map(
+            plant,
+            names,
+            steps,
+            volts,
+            ex,
+            args.n,
+            SETTINGS,
+            not args.cold,
+            not args.quiet,
+            args.method,
+        )
     from sptoc.reproduction import mapfigure
 
     doc = m.as_json()

@@ -27,7 +27,15 @@ bound, the rudder approaching it; delta_dot=+rate, delta_dot=-rate: a ramp), com
 delta_dot_deg_s, and the certificate adds command_side, command_at_bound and, with a rate limit,
 mixed_constraint_sign. A lag the simulator refuses (beyond 10 T, or shorter than the integration
 step) exits 2. Exit 1 if a check fails; a solve that does not converge exits 2 with IPOPT's
-status."""
+status.
+
+--method: direct (the default; the above), structured (the switching-time solver of
+sptoc.verify.structured: the arc durations of the guess's manoeuvre as the unknowns, rest metric
+only; exit 2 for the others, which have no arc sequence to start from) or auto (here, with no
+certified neighbour, the direct method). JSON: also solve_method (direct or structured) and
+fallback_reason (why the direct method ran where a structured solve was tried, else null); a
+structured optimum has no direct solution (direct_tf_s null, no solves.direct, no check
+direct_vs_refined)."""
 
 from __future__ import annotations
 
@@ -35,6 +43,7 @@ import sys
 
 from sptoc.cli import outputs
 from sptoc.cli.common import add_json_arg, add_vehicle_arg, ranged, write_json
+from sptoc.cli.gapmap import add_method_argument
 from sptoc.cli.simulate import add_heading_args, say_turn
 
 
@@ -85,6 +94,7 @@ def add_arguments(p):
         action="store_true",
         help="also solve the direct method at N = 25, 50, 100, 200, 400",
     )
+    add_method_argument(p)
     add_json_arg(p)
     outputs.add_argument(
         p,
@@ -98,15 +108,18 @@ def add_arguments(p):
 def run(args) -> int:
     from sptoc.cli.simulate import scenario_from_args
     from sptoc.units import deg
-    from sptoc.verify.optimum import convergence, model_from_scenario, solve_optimum
+    from sptoc.verify import structured
+    from sptoc.verify.optimum import convergence, model_from_scenario
 
+    structured.check_method(args.method)
     scenario = scenario_from_args(args)
     model = model_from_scenario(scenario)
     say_turn(
         "sptoc optimum", scenario.name, scenario.step_deg, deg(model.step), "step_deg in the JSON"
     )
-    opt = solve_optimum(model, args.metric, args.n)
-    out = {"scenario": scenario.name, **opt.as_json()}
+    solved = structured.solve(model, args.metric, args.method, None, args.n)
+    opt = solved.optimum
+    out = {"scenario": scenario.name, **opt.as_json(), **solved.as_json()}
     if args.convergence:
         out["convergence"] = convergence(model, metric=args.metric)
     if args.plot:
