@@ -41,7 +41,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import casadi as ca
 import numpy as np
@@ -76,6 +76,9 @@ COLLAPSED = 1e-6
 NEWTON = "Newton_Converged"
 NEWTON_TOL = 1e-12
 NEWTON_ITER = 50
+
+#: how many times a solve is repeated with the substeps of its solution (:func:`resubstepped`)
+RESUBSTEP = 2
 
 #: the share of the braking arc that each further arc of the guess's structure takes (WL-3: the
 #: third arc the sway's end condition needs)
@@ -251,6 +254,11 @@ def solve_structured(
         raise NotStructured("a servo lag is not posed by the switching-time solver")
     start = time.perf_counter()
     refined = shoot(model, structure, settings)
+    for _ in range(RESUBSTEP):
+        again = resubstepped(model, structure, refined)
+        if again is None:
+            break
+        structure, refined = again, shoot(model, again, settings)
     checks, certified = _certificate(model, refined, settings)
     tf = float(refined.cost)
     cf = closed_form(model, metric)
@@ -262,6 +270,23 @@ def solve_structured(
     if opt.failed_checks:
         raise NotStructured(f"certificate check(s) {', '.join(opt.failed_checks)} failed")
     return opt
+
+
+def resubstepped(model: HeadingModel, structure: Structure, refined: Trajectory):
+    """``structure`` with the substeps the refinement's rule gives the durations of ``refined``
+    and ``refined`` as the guess, or None when they are the substeps it was solved with. The
+    rule is applied to the guess's durations before the solve; where a duration moves across a
+    step boundary (WL-3 3 V rest from 50 to 60 deg: the first arc 13.05 s guessed, 15.57 s
+    solved, T/5 = 0.139 s per step, 1 then 2 substeps) the direct method, whose arcs are close to
+    the solution's, integrates with the other count."""
+    phases = tuple(
+        replace(ph, substeps=_substeps(model, float(d), ph)) if ph.duration is None else ph
+        for ph, d in zip(structure.phases, refined.durations, strict=True)
+    )
+    if phases == structure.phases:
+        return None
+    free = np.array([refined.phases[p].control is None for p in refined.phase_of])
+    return Structure(phases, refined.durations, refined.u[free], structure.hit_target)
 
 
 def closed_form_check(
@@ -329,12 +354,9 @@ def _node_bounds(model: HeadingModel, phases, first, hit_target) -> list[tuple]:
     if hit_target:
         lo[model.heading, -1] = hi[model.heading, -1] = model.heading_bounds(0.0, 0.0)[0]
     lo[:, 0], hi[:, 0] = -np.inf, np.inf  # the initial state is given, not a row
-    return [
-        (k, i, lo[i, k], hi[i, k])
-        for k in range(n_nodes)
-        for i in range(model.nx)
-        if np.isfinite(lo[i, k]) or np.isfinite(hi[i, k])
-    ]
+    i, k = np.nonzero(np.isfinite(lo) | np.isfinite(hi))
+    order = np.lexsort((i, k))  # node by node, the states of a node in order
+    return [(int(k[j]), int(i[j]), lo[i[j], k[j]], hi[i[j], k[j]]) for j in order]
 
 
 def shoot(model: HeadingModel, structure: Structure, settings: Settings = DEFAULT) -> Trajectory:
@@ -350,52 +372,33 @@ def shoot(model: HeadingModel, structure: Structure, settings: Settings = DEFAUL
     phase_of = np.repeat(np.arange(n_ph), sizes)
     free = np.array([phases[p].control is None for p in phase_of])
     n_free = int(free.sum())
-    tau = ca.MX.sym("tau", n_ph)
-    v = ca.MX.sym("u", n_free)
     commanded = model.commanded(phases, phase_of)
-    cols, k_free = [], 0
-    x = ca.DM(model.x0)
-    steppers: dict = {}
-    for p, ph in enumerate(phases):
-        m = ph.intervals
-        key = (ph.substeps, bool(commanded[first[p]]))
-        if key not in steppers:
-            steppers[key] = {}
-        acc = steppers[key].get(m) or model.rk4(*key).mapaccum(m)
-        steppers[key][m] = acc
-        if ph.control is None:
-            u = v[k_free : k_free + m].T
-            k_free += m
-        else:
-            u = ca.DM.ones(1, m) * ph.control
-        xs = acc(x, u, ca.repmat(tau[p] / m, 1, m))
-        cols.append(xs)
-        x = xs[:, -1]
-    X = ca.horzcat(ca.DM(model.x0), *cols)
-    nodes_of = ca.Function("nodes", [tau, v], [X])
-    with np.errstate(all="ignore"):
-        x_guess = np.asarray(nodes_of(structure.durations, structure.free_u))
-    if not np.all(np.isfinite(x_guess)):
-        raise NotStructured("the arc sequence's guess does not integrate (not finite)")
     if n_free:
+        nodes_of = _free_rollout(model, phases, commanded, first)
+        x_guess = _finite(nodes_of(structure.durations, structure.free_u))
         return _multiple_shooting(model, structure, x_guess, settings)
+    roll = _Rollout(model, phases, commanded, first)
+    x_guess = _finite(roll.nodes(structure.durations))
     scale = np.maximum(np.max(np.abs(x_guess), axis=1), 1e-3)
     t_ref = np.maximum(structure.durations, 1e-3 * float(np.sum(structure.durations)))
     rows = _node_bounds(model, phases, first, structure.hit_target)
-    s = ca.MX.sym("s", n_ph)
-    Xs = nodes_of(s * ca.DM(t_ref), ca.DM.zeros(0))
-    g = ca.vertcat(*[Xs[i, k] / scale[i] for k, i, _, _ in rows])
     lbg = np.array([a / scale[i] for _, i, a, _ in rows])
     ubg = np.array([b / scale[i] for _, i, _, b in rows])
     weights = np.array([t_ref[p] if phases[p].counted else 0.0 for p in range(n_ph)])
     s0 = structure.durations / t_ref
     equal = lbg == ubg
+    u = np.array([phases[p].control for p in phase_of], dtype=float)
     if int(equal.sum()) == n_ph:
         build_s = time.perf_counter() - t_build
         t_solve = time.perf_counter()
-        s_opt, lam_g, iterations = _newton(s, g, s0, lbg, ubg, equal, weights)
+        s_opt, lam_g, iterations = _newton(
+            lambda s: roll.rows(s, rows, scale, t_ref), s0, lbg, ubg, equal, weights
+        )
         status = NEWTON
     else:
+        s = ca.MX.sym("s", n_ph)
+        Xs = roll.roll(s * ca.DM(t_ref))[:nx, :]
+        g = ca.vertcat(*[Xs[i, k] / scale[i] for k, i, _, _ in rows])
         opts = {
             "print_time": False,
             "ipopt": {"print_level": 0, "sb": "yes", "tol": TOL_FIXED, "max_iter": 200},
@@ -417,13 +420,13 @@ def shoot(model: HeadingModel, structure: Structure, settings: Settings = DEFAUL
     solve_s = time.perf_counter() - t_solve
     durations = s_opt * t_ref
     _check_durations(phases, durations)
-    u = np.array([phases[p].control for p in phase_of], dtype=float)
-    xn = np.asarray(nodes_of(durations, np.zeros(0)))
+    xn = roll.nodes(durations)
     h = durations[phase_of] / sizes[phase_of]
     nu = np.zeros((nx, n_int + 1))
     for (k, i, _, _), mult in zip(rows, lam_g, strict=True):
         nu[i, k] = mult / scale[i]
-    lam = _adjoint(model, phases, phase_of, commanded, xn, u, h, nu)
+    jac = _StepJacobians(model, phases, phase_of, commanded, u)(xn, h)
+    lam = _adjoint(jac, nu)
     return Trajectory(
         phases=tuple(phases),
         durations=durations,
@@ -442,18 +445,122 @@ def shoot(model: HeadingModel, structure: Structure, settings: Settings = DEFAUL
     )
 
 
-def _newton(s, g, s0, lbg, ubg, equal, weights) -> tuple[np.ndarray, np.ndarray, int]:
+class _StepJacobians:
+    """dF/dx of each interval's RK4 step (the model's own ``rk4``, per substep count
+    and kind of control) at given nodes: one mapped evaluation per kind."""
+
+    def __init__(self, model, phases, phase_of, commanded, u):
+        kinds = [(phases[p].substeps, bool(c)) for p, c in zip(phase_of, commanded, strict=True)]
+        xs, d, hs = ca.SX.sym("x", model.nx), ca.SX.sym("d"), ca.SX.sym("h")
+        self.u, self.nx, self.groups = u, model.nx, []
+        for key in sorted(set(kinds)):
+            idx = np.flatnonzero([k == key for k in kinds])
+            y = model.rk4(*key)(xs, d, hs)
+            J = ca.Function("J", [xs, d, hs], [ca.jacobian(y, xs)])
+            self.groups.append((idx, J.map(len(idx))))
+
+    def __call__(self, x: np.ndarray, h: np.ndarray) -> np.ndarray:
+        """dF/dx of every interval, shape (n, nx, nx), at the nodes x (nx, n + 1) with the
+        steps h (n,)."""
+        n, nx = len(h), self.nx
+        jx = np.zeros((n, nx, nx))
+        for idx, J in self.groups:
+            jx[idx] = (
+                np.asarray(J(x[:, idx], self.u[idx], h[idx]))
+                .reshape(nx, len(idx), nx)
+                .transpose(1, 0, 2)
+            )
+        return jx
+
+
+class _Rollout:
+    """The rows of a square structure (node, state) as a function of the scaled durations s,
+    and their Jacobian by the forward sensitivity of the roll-out, Z_{k+1} = (dF_k/dx) Z_k +
+    (dF_k/dh) e_p^T / M_p (Z_k = dx_k / d tau, interval k in phase p of M_p intervals),
+    integrated with the states in one compiled roll-out per phase (CasADi ``mapaccum``)."""
+
+    def __init__(self, model, phases, commanded, first):
+        nx, n_ph = model.nx, len(phases)
+        xz, d, h = ca.SX.sym("xz", nx * (1 + n_ph)), ca.SX.sym("d"), ca.SX.sym("h")
+        x, z = xz[:nx], ca.reshape(xz[nx:], nx, n_ph)
+        tau = ca.MX.sym("tau", n_ph)
+        state = ca.DM(np.concatenate([model.x0, np.zeros(nx * n_ph)]))
+        cols = [state]
+        for p, ph in enumerate(phases):
+            y = model.rk4(ph.substeps, bool(commanded[first[p]]))(x, d, h)
+            dh = ca.jacobian(y, h) / ph.intervals
+            moved = [dh if q == p else ca.DM.zeros(nx, 1) for q in range(n_ph)]
+            step_z = ca.mtimes(ca.jacobian(y, x), z) + ca.horzcat(*moved)
+            step = ca.Function("step", [xz, d, h], [ca.vertcat(y, ca.vec(step_z))])
+            m = ph.intervals
+            out = step.mapaccum(m)(
+                state, ca.DM.ones(1, m) * ph.control, ca.repmat(tau[p] / m, 1, m)
+            )
+            cols.append(out)
+            state = out[:, -1]
+        #: tau -> the states and their sensitivities Z at every node, (nx (1 + n_ph), n + 1)
+        self.roll = ca.Function("roll", [tau], [ca.horzcat(*cols)])
+        self.nx, self.n_ph = nx, n_ph
+
+    def nodes(self, tau: np.ndarray) -> np.ndarray:
+        """The states at the nodes, (nx, n + 1), for the durations ``tau`` (s)."""
+        with np.errstate(all="ignore"):
+            return np.asarray(self.roll(tau))[: self.nx]
+
+    def rows(self, s, rows, scale, t_ref) -> tuple[np.ndarray, np.ndarray]:
+        """(the values of ``rows`` (node, state, lower, upper) over ``scale``, their Jacobian
+        in the scaled durations s = tau / t_ref) at ``s``."""
+        out = np.asarray(self.roll(s * t_ref))
+        k = np.array([r[0] for r in rows], dtype=int)
+        i = np.array([r[1] for r in rows], dtype=int)
+        g = out[i, k] / scale[i]
+        z = out[self.nx :, k].reshape(self.n_ph, self.nx, len(k))  # (phase, state, row)
+        jac = z[:, i, np.arange(len(k))].T * t_ref / scale[i, None]
+        return g, jac
+
+
+def _free_rollout(model, phases, commanded, first) -> ca.Function:
+    """(tau, the free controls) -> the states at the nodes: the roll-out of a structure with
+    free controls (its guess for :func:`_multiple_shooting`)."""
+    n_ph = len(phases)
+    tau = ca.MX.sym("tau", n_ph)
+    v = ca.MX.sym("u", sum(ph.intervals for ph in phases if ph.control is None))
+    cols, k_free, x = [], 0, ca.DM(model.x0)
+    for p, ph in enumerate(phases):
+        m = ph.intervals
+        if ph.control is None:
+            u = v[k_free : k_free + m].T
+            k_free += m
+        else:
+            u = ca.DM.ones(1, m) * ph.control
+        xs = model.rk4(ph.substeps, bool(commanded[first[p]])).mapaccum(m)(
+            x, u, ca.repmat(tau[p] / m, 1, m)
+        )
+        cols.append(xs)
+        x = xs[:, -1]
+    return ca.Function("nodes", [tau, v], [ca.horzcat(ca.DM(model.x0), *cols)])
+
+
+def _finite(x) -> np.ndarray:
+    """``x`` as an array; NotStructured unless it is finite (a guess that does not integrate)."""
+    with np.errstate(all="ignore"):
+        x = np.asarray(x)
+    if not np.all(np.isfinite(x)):
+        raise NotStructured("the arc sequence's guess does not integrate (not finite)")
+    return x
+
+
+def _newton(roll, s0, lbg, ubg, equal, weights):
     """The square case (as many equality rows as durations: the rest metric's arcs, one per end
-    condition and pin): Newton's method on the equality rows g(s) = lbg with the exact Jacobian,
-    from ``s0``, to :data:`NEWTON_TOL`; the multipliers from stationarity, weights + J^T mu = 0,
-    zero on the inequality rows, which must hold (within :data:`NEWTON_TOL`). Returns (s,
-    multipliers, iterations); NotStructured when it does not converge or a row is violated."""
-    both = ca.Function("g", [s], [g, ca.jacobian(g, s)])
+    condition and pin): Newton's method on the equality rows g(s) = lbg with the exact Jacobian
+    (``roll``: s -> (rows, Jacobian), :meth:`_Rollout.rows`) from ``s0`` to :data:`NEWTON_TOL`;
+    the multipliers from stationarity, weights + J^T mu = 0, zero on the inequality rows, which
+    must hold (within :data:`NEWTON_TOL`). Returns (s, multipliers, iterations); NotStructured
+    when it does not converge or a row is violated."""
     x = np.array(s0, dtype=float)
     it = 0
     for it in range(NEWTON_ITER):  # noqa: B007  (the count is returned)
-        gk, jk = (np.asarray(v) for v in both(x))
-        gk = gk.ravel()
+        gk, jk = roll(x)
         r = gk[equal] - lbg[equal]
         if np.max(np.abs(r)) <= NEWTON_TOL:
             break
@@ -500,24 +607,13 @@ def _multiple_shooting(model, structure: Structure, x_guess, settings: Settings)
     return traj
 
 
-def _adjoint(model, phases, phase_of, commanded, x, u, h, nu) -> np.ndarray:
+def _adjoint(jac: np.ndarray, nu: np.ndarray) -> np.ndarray:
     """The costates at the right node of each interval by the discrete adjoint of the RK4
-    roll-out: lambda_{N-1} = nu_N, lambda_{k-1} = (dF_k/dx)^T lambda_k + nu_k; and nu at node 0
-    set to -(dF_0/dx)^T lambda_0 (the initial state's multiplier)."""
-    n = len(u)
-    jac = np.zeros((n, model.nx, model.nx))
-    xs, d, hs = ca.SX.sym("x", model.nx), ca.SX.sym("d"), ca.SX.sym("h")
-    for key in sorted(
-        {(phases[p].substeps, bool(c)) for p, c in zip(phase_of, commanded, strict=True)}
-    ):
-        idx = np.flatnonzero(
-            [(phases[p].substeps, bool(c)) == key for p, c in zip(phase_of, commanded, strict=True)]
-        )
-        F = model.rk4(*key)
-        J = ca.Function("J", [xs, d, hs], [ca.jacobian(F(xs, d, hs), xs)]).map(len(idx))
-        block = np.asarray(J(x[:, idx], u[idx], h[idx]))  # (nx, nx * len(idx))
-        jac[idx] = block.reshape(model.nx, len(idx), model.nx).transpose(1, 0, 2)
-    lam = np.zeros((model.nx, n))
+    roll-out (``jac``: dF/dx of every interval): lambda_{N-1} = nu_N, lambda_{k-1} = (dF_k/dx)^T
+    lambda_k + nu_k; and nu at node 0 set to -(dF_0/dx)^T lambda_0 (the initial state's
+    multiplier)."""
+    n = jac.shape[0]
+    lam = np.zeros((nu.shape[0], n))
     lam[:, n - 1] = nu[:, n]
     for k in range(n - 1, 0, -1):
         lam[:, k - 1] = jac[k].T @ lam[:, k] + nu[:, k]
