@@ -183,3 +183,20 @@ def test_the_mixed_constraints_multipliers_are_checked_on_free_intervals(lagged_
     wrong = dataclasses.replace(traj, mu=traj.mu + 1e-3 * float(np.max(np.abs(traj.mu)) + 1.0))
     bad = mixed_constraint_multipliers(Evaluated(model, wrong))["mixed_constraint_multiplier"]
     assert not bad.ok
+
+
+@pytest.mark.slow
+def test_a_duration_across_a_step_boundary_is_solved_with_the_direct_methods_substeps():
+    # WL-3 3 V rest, 50 -> 60 deg: the first arc is guessed 13.05 s and solved 15.57 s, across
+    # 100 intervals of T/5 = 0.139 s (1 substep, then 2): the re-solve takes the solution's count,
+    # the one the direct method's refinement uses
+    def wl3(step):
+        return model_from_scenario(Scenario(plant="wl3", step_deg=step, volt=3.0))
+
+    start = solve_optimum(wl3(50.0), "rest")
+    model = wl3(60.0)
+    opt = st.solve_structured(model, "rest", st.from_optimum(model, "rest", start))
+    direct = solve_optimum(model, "rest")
+    assert [p.substeps for p in opt.refined.phases] == [p.substeps for p in direct.refined.phases]
+    assert opt.refined.phases[0].substeps == 2
+    assert rel(opt.tf, direct.tf) <= 1e-7 and opt.ok

@@ -76,9 +76,8 @@ rudder reaches delta_max only asymptotically):
 - ``mixed_constraint_sign`` (with a rate limit): the same sign on the ramps, where the mixed
   constraint is the active one. Must be 1.
 - ``mixed_constraint_multiplier`` (with a rate limit and free intervals: the band phases, interior
-  arcs): the NLP's multipliers of the mixed constraint on the free intervals, zero where the
-  command is off +-delta_max and of the bound's sign where it is on it
-  (:func:`mixed_constraint_multipliers`). Tolerance :data:`MIXED_TOL`.
+  arcs): complementarity of the NLP's multipliers of the mixed constraint on the free
+  intervals (:func:`mixed_constraint_multipliers`). Tolerance :data:`MIXED_TOL`.
 
 - ``integration``: max over states of |x(RK4 at 10x the substeps) - x| / scale at the end of
   the counted phases: the transcription's integration error on the solution's own rudder over
@@ -401,35 +400,35 @@ def command_side(ev: Evaluated) -> dict[str, Check]:
     return out
 
 
-#: tolerance of ``mixed_constraint_multiplier``, relative to the free intervals' largest
-#: |sigma| h: IPOPT's complementarity tolerance is 1e-8 (:data:`sptoc.verify.phases.TOL_FREE`)
+#: tolerance of ``mixed_constraint_multiplier``: IPOPT stops with each complementarity product
+#: below its tol (1e-8, :data:`sptoc.verify.phases.TOL_FREE`, times max(1, mean |multiplier| /
+#: 100); a product is the same in the rows' scaling and in the model's), here with 100x margin
 MIXED_TOL = 1e-6
 
 
 def mixed_constraint_multipliers(ev: Evaluated) -> dict[str, Check]:
     """``mixed_constraint_multiplier`` of a lagged, rate-limited model with free intervals: the
-    NLP's multipliers mu of the mixed constraint |delta + w| <= delta_max at each free
-    interval's right node (:attr:`sptoc.verify.phases.Trajectory.mu`, > 0 at +delta_max) obey
-    complementarity with the right sign: where the command delta + w sits at s delta_max (within
-    1e-6 relative) s mu >= 0, elsewhere mu = 0. The value is the largest violation (|mu| off the
-    bound, max(0, -s mu) on it) over the free intervals' largest |sigma| h (the scale of a
-    multiplier lumped over an interval, sigma the switching function); tolerance
-    :data:`MIXED_TOL`. Empty when the model has no free intervals."""
+    NLP's multipliers mu of the mixed constraint -1 <= (delta + w) / delta_max <= 1 at each free
+    interval's right node (:attr:`sptoc.verify.phases.Trajectory.mu`, > 0 on the upper bound)
+    obey complementarity: the multiplier times the slack to the bound its sign names, |mu|
+    delta_max (1 - sign(mu) (delta + w) / delta_max), vanishes (a multiplier on the wrong side,
+    or away from the bound, is a violation). The value is the largest product; tolerance
+    :data:`MIXED_TOL`. Empty when the model has no free intervals. (A threshold on the command
+    alone does not tell active from inactive: where the command approaches -delta_max within a
+    few 1e-6 relative the multiplier is already ~1e-3: WL-3 30 deg, 3 V, 30 deg/s, T_s 0.05 s,
+    adjusting.)"""
     traj, model = ev.traj, ev.model
     k = np.flatnonzero(~ev.fixed)
     if not k.size:
         return {}
-    command = traj.x[model.rudder, k + 1] + traj.u[k]
-    side = np.sign(command)
-    on = np.abs(command) >= (1.0 - 1e-6) * model.delta_max
-    violation = np.where(on, np.maximum(0.0, -side * traj.mu), np.abs(traj.mu))
-    scale = max(float(np.max(np.abs(ev.sigma[k]) * traj.h[k])), 1e-300)
+    command = (traj.x[model.rudder, k + 1] + traj.u[k]) / model.delta_max
+    product = np.abs(traj.mu) * model.delta_max * (1.0 - np.sign(traj.mu) * command)
     return {
         "mixed_constraint_multiplier": _at_most(
-            float(np.max(violation)) / scale,
+            float(np.max(product)),
             MIXED_TOL,
-            "free intervals: the multiplier of |delta_c| <= delta_max (the mixed constraint) "
-            "zero off the bound, of the bound's sign on it; largest violation / max |sigma| h",
+            "free intervals: complementarity of the mixed constraint |delta_c| <= delta_max, "
+            "max |mu| delta_max (1 - sign(mu) delta_c / delta_max)",
         )
     }
 
