@@ -13,7 +13,12 @@ What is expected and why:
   residuals, each ~1e-9 and rounding-limited).
 - WL-3, adjusting (the gap map's cells, steps and voltages as verify/gapmap.py poses them),
   each cell started from its certified neighbour's optimum: the optimal time equals the
-  direct method's to 1e-7 relative and the optimum is certified (slow: a few cells).
+  direct method's to 1e-7 relative and the optimum is certified (slow: a few cells); chained
+  along steps (3 V, 30 -> 45 -> 60 deg) where the arc sequence changes (a reversal before the
+  band at 30 deg, none at 45 and 60 deg: the baseline map's switch times) the certificate
+  refuses the old arcs and the direct method runs, and the next step is structured again.
+- A duration that moves across the substep rule's boundary is re-solved with the solution's
+  substeps, the direct method's (WL-3 3 V rest, 50 -> 60 deg).
 - The mixed constraint's multipliers on a lagged, rate-limited rudder's free intervals (the check
   ``mixed_constraint_multiplier`` added to verify/certificate.py): they hold on an optimum and
   fail when a multiplier is put where the command is off its bound (complementarity).
@@ -131,6 +136,23 @@ def test_wl3_adjusting_cells_chained_agree_with_the_direct_method(step):
         prev = opt
 
 
+@pytest.mark.slow
+def test_wl3_adjusting_chained_along_steps_falls_back_where_the_structure_changes():
+    # 3 V, 30 -> 45 -> 60 deg (the map's steps): 30 deg reverses the rudder before the band, 45
+    # and 60 deg do not (the baseline's switch times: one, none, none). From 30 deg the arcs do
+    # not carry the 45 deg optimum: the certificate refuses it and the direct method runs; from
+    # 45 deg the 60 deg optimum is structured and agrees with the direct method
+    models = {s: model_from_scenario(Case("wl3", 3.0, s).scenario()) for s in (30.0, 45.0, 60.0)}
+    prev = solve_optimum(models[30.0], "adjusting", settings=SETTINGS)
+    at45 = st.solve(models[45.0], "adjusting", "auto", prev, settings=SETTINGS)
+    assert at45.method == "direct" and "switching_sign" in at45.reason
+    assert at45.optimum.ok and at45.optimum.switch_times == []
+    at60 = st.solve(models[60.0], "adjusting", "auto", at45.optimum, settings=SETTINGS)
+    direct = solve_optimum(models[60.0], "adjusting", settings=SETTINGS)
+    assert at60.method == "structured" and at60.reason is None and at60.optimum.ok
+    assert rel(at60.optimum.tf, direct.tf) <= 1e-7
+
+
 @pytest.mark.parametrize(
     "argv,needle",
     [
@@ -140,6 +162,7 @@ def test_wl3_adjusting_cells_chained_agree_with_the_direct_method(step):
             "needs an arc sequence",
         ),
         (["verify", "--map", "--method", "fast", "--out", "MAP"], "unknown --method 'fast'"),
+        (["verify", "--quick", "--method", "auto"], "give it with --map"),
     ],
 )
 def test_the_cli_refuses_a_bad_method_with_exit_2(capsys, tmp_path, argv, needle):

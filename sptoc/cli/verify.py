@@ -29,6 +29,7 @@ import time
 
 from sptoc.cli.common import add_json_arg, ranged, write_json
 from sptoc.cli.gapmap import add_map_arguments, run_map
+from sptoc.errors import InputError
 
 
 def add_arguments(p):
@@ -48,6 +49,8 @@ def add_arguments(p):
 def run(args) -> int:
     if args.map:
         return run_map(args)
+    if args.method != "direct":
+        raise InputError("--method is for the gap map's optima: give it with --map")
     from sptoc.verify.gap import PAPER_CASES, QUICK_CASES, SWEEP_CASES, stderr_progress
     from sptoc.verify.suite import verify
 
