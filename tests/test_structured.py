@@ -22,6 +22,8 @@ What is expected and why:
 - The mixed constraint's multipliers on a lagged, rate-limited rudder's free intervals (the check
   ``mixed_constraint_multiplier`` added to verify/certificate.py): they hold on an optimum and
   fail when a multiplier is put where the command is off its bound (complementarity).
+- A servo lag without a rate limit (rest, Nomoto): the closed-form-in-arcs shooting
+  ``verify.adjusting.lagged_rest`` to 1e-8 and the direct method to 1e-7.
 - Bad input: an unknown method, ``structured`` with no arc sequence: InputError, before work.
 """
 
@@ -39,7 +41,7 @@ from sptoc.ops import FLOAT
 from sptoc.scenarios import Scenario
 from sptoc.units import rad
 from sptoc.verify import structured as st
-from sptoc.verify.adjusting import rate_limited_rest
+from sptoc.verify.adjusting import lagged_rest, rate_limited_rest
 from sptoc.verify.certificate import MIXED_TOL, Evaluated, mixed_constraint_multipliers
 from sptoc.verify.gap import Case
 from sptoc.verify.gapmap import SETTINGS, solve_cell
@@ -104,6 +106,23 @@ def test_a_structure_that_does_not_hold_falls_back_to_the_direct_method():
     assert solved.method == "direct"
     assert solved.reason.startswith("structured solve fell back")
     assert solved.optimum.tf == solve_optimum(fast, "rest").tf
+
+
+@pytest.mark.slow
+def test_a_servo_lag_without_a_rate_limit_from_a_neighbour_is_the_closed_form_shooting():
+    # Nomoto 3 V rest with T_s = 0.05 s, 30 -> 40 deg: the command bang-bang, every arc on the
+    # lag's step; against the closed-form-in-arcs shooting verify.adjusting.lagged_rest (1e-8,
+    # the direct method's closed_form_tf bound for rest) and the direct method (1e-7)
+    def lagged(step):
+        scenario = Scenario(plant="nomoto", step_deg=step, volt=3.0, servo_lag_s=0.05)
+        return model_from_scenario(scenario)
+
+    start = solve_optimum(lagged(30.0), "rest")
+    model = lagged(40.0)
+    opt = st.solve_structured(model, "rest", st.from_optimum(model, "rest", start))
+    assert opt.ok and "command_side" in opt.certificate
+    assert rel(opt.tf, lagged_rest(model)[1]) <= 1e-8
+    assert rel(opt.tf, solve_optimum(model, "rest").tf) <= 1e-7
 
 
 @pytest.mark.parametrize("method", ["fast", "", "Direct"])

@@ -32,7 +32,9 @@ plant has |.|, with ``smoothing_shift`` and, on the Nomoto plant, ``closed_form_
 ``direct_vs_refined`` has no direct solution to compare and is absent.
 
 The structure is taken as given; when it does not hold (IPOPT fails, a duration collapses to
-zero, a certificate check fails, the model is one this solver does not pose: a servo lag) the
+zero, a certificate check fails, the model is one this solver does not pose: a servo lag with a
+rate limit, whose command arcs and mixed constraint it does not pose; a lag without one is posed,
+its command the control, every arc on the lag's step :attr:`HeadingModel.lag_step`) the
 solve raises :class:`NotStructured` with the reason, and :func:`solve` falls back to the direct
 method and says so (:class:`Solved`).
 """
@@ -136,8 +138,10 @@ class Structure:
 
 def _substeps(model: HeadingModel, duration: float, phase: Phase) -> int:
     """The refinement's substep rule (:func:`sptoc.verify.multiphase.refine`): steps of at most
-    T/5 (the lag's step where the rudder follows a held command)."""
-    follows = phase.hold is not None and model.servo_lag is not None
+    T/5 (the lag's step where the rudder follows a held command: a lag's command arcs, and
+    every arc of a lag without a rate limit)."""
+    lag = model.servo_lag is not None
+    follows = lag and (phase.hold is not None or model.rudder_rate is None)
     h_max = model.lag_step if follows else model.max_step
     return max(1, math.ceil(duration / phase.intervals / h_max))
 
@@ -249,9 +253,9 @@ def solve_structured(
     """The optimum of ``metric`` on ``model`` with the arc sequence of ``structure``, certified
     (module docstring); ``n`` is recorded as the optimum's N, ``settings`` builds the NLPs that
     keep free controls. Raises :class:`NotStructured` (the reason) when the structure does not
-    carry a certified optimum or the model has a servo lag (not posed here)."""
-    if model.servo_lag is not None:
-        raise NotStructured("a servo lag is not posed by the switching-time solver")
+    carry a certified optimum or the model has a rate-limited servo lag (not posed here)."""
+    if model.servo_lag is not None and model.rudder_rate is not None:
+        raise NotStructured("a rate-limited servo lag is not posed by the switching-time solver")
     start = time.perf_counter()
     refined = shoot(model, structure, settings)
     for _ in range(RESUBSTEP):
