@@ -33,7 +33,16 @@ from sptoc.verify.scenario import model_from_scenario
 
 VERIFY = Path(__file__).resolve().parents[1] / "verify"
 #: the modules that ask the rudder object (and must not test which rudder it is)
-ASKING = ("phases", "ocp", "multiphase", "certificate", "optimum", "guesses", "replay")
+ASKING = (
+    "phases",
+    "ocp",
+    "multiphase",
+    "certificate",
+    "optimum",
+    "guesses",
+    "replay",
+    "structured",
+)
 #: the old variant flags, a type test, a rudder class named
 FLAGS = (
     r"\bmodel\.(rudder_rate|servo_lag|f_command|ramp_time|command_entry)\b",

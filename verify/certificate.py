@@ -38,7 +38,8 @@ Each check is a number with a tolerance and a verdict:
 - the rudder model's own checks (its ``checks``, :mod:`sptoc.verify.rudders`): the state
   constraint's multiplier on the holds of a rate-limited rudder (``state_constraint_sign``,
   ``state_constraint_multiplier``), the command's side on a lag's arcs (``command_side``,
-  ``command_at_bound``, ``mixed_constraint_sign`` with a rate limit).
+  ``command_at_bound``, ``mixed_constraint_sign`` and ``mixed_constraint_multiplier`` with a
+  rate limit).
 - ``integration``: max over states of |x(RK4 at 10x the substeps) - x| / scale at the end of
   the counted phases: the transcription's integration error on the solution's own rudder over
   the time that is the cost (:func:`integration_error`). Tolerance 1e-6.

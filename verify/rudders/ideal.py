@@ -17,6 +17,10 @@ from sptoc.verify.guesses import bang_bang
 from sptoc.verify.multiphase import switches
 from sptoc.verify.rudders.base import Rudder
 
+#: the share of the braking arc that each further arc of :meth:`Ideal.rest_arcs` takes (WL-3:
+#: the third arc the sway's end condition needs)
+GUESS_ARC = 0.1
+
 
 @dataclass(frozen=True)
 class Ideal(Rudder):
@@ -29,6 +33,19 @@ class Ideal(Rudder):
 
     def starts(self, model) -> tuple:
         return (lambda: bang_bang(model),)
+
+    def rest_arcs(self, model) -> list[tuple[float, None, float]]:
+        """The one-switch bang-bang manoeuvre's two arcs and one arc per further end condition
+        (psi_e, r and the other rest states: Feldbaum's n - 1 switches), each of the extra ones
+        :data:`GUESS_ARC` of the braking arc before it, cut from its end, of the other sign."""
+        bb = bang_bang(model)
+        s = bb.sign * model.delta_max
+        spans = [(s, None, bb.t_s), (-s, None, bb.t_f - bb.t_s)]
+        for _ in range(len(model.rest) + 1 - len(spans)):
+            cut = GUESS_ARC * spans[-1][2]
+            spans[-1] = (spans[-1][0], None, spans[-1][2] - cut)
+            spans.append((-spans[-1][0], None, cut))
+        return spans
 
     def switch_times(self, found) -> list[float]:
         return switches(found)

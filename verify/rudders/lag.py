@@ -33,6 +33,9 @@ rudder do not apply (the rudder reaches delta_max only asymptotically):
   bounds by 1e-8 relative).
 - ``mixed_constraint_sign`` (with a rate limit): the same sign on the ramps, where the mixed
   constraint is the active one; must be 1.
+- ``mixed_constraint_multiplier`` (with a rate limit and free intervals: the band phases,
+  interior arcs): complementarity of the NLP's multipliers of the mixed constraint on the free
+  intervals (:func:`mixed_constraint_multipliers`). Tolerance :data:`MIXED_TOL`.
 """
 
 from __future__ import annotations
@@ -43,7 +46,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from sptoc.errors import SolverFailed
+from sptoc.errors import InputError, SolverFailed
 from sptoc.ops import FLOAT, NUMPY, casadi_ops
 from sptoc.units import deg
 from sptoc.verify import adjusting as closed
@@ -132,6 +135,10 @@ class _Servo:
     def checks(self, ev) -> dict:
         return command_side(ev, self)
 
+    def rest_arcs(self, model) -> list:
+        """InputError: the switching-time solver poses a lag only from a neighbour's arcs."""
+        raise InputError("--method structured does not pose a servo lag (use direct or auto)")
+
     def check_replay(self) -> None:
         return None
 
@@ -211,6 +218,7 @@ class RateLimitedLag(_Servo, RateLimited):
     command's offset from the rudder, w = delta_c - delta."""
 
     lag: float
+    switching_time_refusal = "a rate-limited servo lag is not posed by the switching-time solver"
     f_command: ca.Function | None = field(default=None, compare=False, repr=False)
 
     def attach(self, model):
@@ -331,6 +339,7 @@ class RateLimitedLag(_Servo, RateLimited):
             "fraction of the ramps' intervals (the rate bound |delta_c - delta| <= R T_s "
             "active) with its multiplier -side lambda_delta / T_s > 0",
         )
+        out.update(mixed_constraint_multipliers(ev))
         return out
 
     def describe(self, signs: str) -> str:
@@ -418,3 +427,36 @@ def command_side(ev, rudder) -> dict[str, Check]:
         "/ delta_max at the nodes of the arcs (IPOPT's bound relaxation 1e-8 relative)",
     )
     return out
+
+
+#: tolerance of ``mixed_constraint_multiplier``: IPOPT stops with each complementarity product
+#: below its tol (1e-8, :data:`sptoc.verify.phases.TOL_FREE`, times max(1, mean |multiplier| /
+#: 100); a product is the same in the rows' scaling and in the model's), here with 100x margin
+MIXED_TOL = 1e-6
+
+
+def mixed_constraint_multipliers(ev) -> dict[str, Check]:
+    """``mixed_constraint_multiplier`` of a lagged, rate-limited model with free intervals: the
+    NLP's multipliers mu of the mixed constraint -1 <= (delta + w) / delta_max <= 1 at each free
+    interval's right node (:attr:`sptoc.verify.phases.Trajectory.mu`, > 0 on the upper bound)
+    obey complementarity: the multiplier times the slack to the bound its sign names, |mu|
+    delta_max (1 - sign(mu) (delta + w) / delta_max), vanishes (a multiplier on the wrong side,
+    or away from the bound, is a violation). The value is the largest product; tolerance
+    :data:`MIXED_TOL`. Empty when the model has no free intervals. (A threshold on the command
+    alone does not tell active from inactive: where the command approaches -delta_max within a
+    few 1e-6 relative the multiplier is already ~1e-3: WL-3 30 deg, 3 V, 30 deg/s, T_s 0.05 s,
+    adjusting.)"""
+    traj, model = ev.traj, ev.model
+    k = np.flatnonzero(~ev.fixed)
+    if not k.size:
+        return {}
+    command = (traj.x[model.rudder, k + 1] + traj.u[k]) / model.delta_max
+    product = np.abs(traj.mu) * model.delta_max * (1.0 - np.sign(traj.mu) * command)
+    return {
+        "mixed_constraint_multiplier": at_most(
+            float(np.max(product)),
+            MIXED_TOL,
+            "free intervals: complementarity of the mixed constraint |delta_c| <= delta_max, "
+            "max |mu| delta_max (1 - sign(mu) delta_c / delta_max)",
+        )
+    }

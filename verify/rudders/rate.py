@@ -144,6 +144,26 @@ class RateLimited(Rudder):
         :func:`sptoc.verify.guesses.ramped_bang_bang`)."""
         return (lambda: ramped_bang_bang(model), lambda: ramped_bang_bang(model, crossing=True))
 
+    def rest_arcs(self, model) -> list[tuple[float, float | None, float]]:
+        """The trapezoid that always reverses (``ramped_bang_bang(model, crossing=True)``) as
+        ramps (+-R) and holds (delta_dot = 0 at +-delta_max); a ramp through amidships is one
+        arc, corners of zero duration are dropped."""
+        times, rudder = ramped_bang_bang(model, crossing=True).corners
+        spans = []
+        for k, dur in enumerate(np.diff(times)):
+            slope = rudder[k + 1] - rudder[k]
+            if slope == 0.0:
+                arc = (0.0, math.copysign(model.delta_max, rudder[k]))
+            else:
+                arc = (math.copysign(self.u_max(model), slope), None)
+            if dur <= 0.0:
+                continue
+            if spans and spans[-1][:2] == arc:  # a ramp through amidships: one arc
+                spans[-1] = (*arc, spans[-1][2] + float(dur))
+            else:
+                spans.append((*arc, float(dur)))
+        return spans
+
     def sweep_time(self, model) -> float:
         return 2.0 * model.delta_max / self.rate
 
