@@ -29,7 +29,15 @@ mixed_constraint_sign. A lag the simulator refuses (beyond 10 T, or shorter than
 step) exits 2. A vehicle file's own rudder ([rudder] rate_max, servo_lag) is the default of
 --rudder-rate-max and --servo-lag (--ideal-rudder: none); the JSON's ``rudder`` says which rudder
 ran and where each number came from. A solve that does not converge, or an optimum whose
-certificate fails, exits 3 (IPOPT's status, the failed checks named)."""
+certificate fails, exits 3 (IPOPT's status, the failed checks named).
+
+--method: direct (the default; the above), structured (the switching-time solver of
+sptoc.verify.structured: the arc durations of the guess's manoeuvre as the unknowns, rest metric
+only; exit 2 for the others, which have no arc sequence to start from) or auto (here, with no
+certified neighbour, the direct method). JSON: also solve_method (direct or structured) and
+fallback_reason (why the direct method ran where a structured solve was tried, else null); a
+structured optimum has no direct solution (direct_tf_s null, no solves.direct, no check
+direct_vs_refined)."""
 
 from __future__ import annotations
 
@@ -37,6 +45,7 @@ import sys
 
 from sptoc.cli import outputs
 from sptoc.cli.common import add_json_arg, add_vehicle_arg, ranged, write_json
+from sptoc.cli.gapmap import add_method_argument
 from sptoc.cli.simulate import add_heading_args, say_turn
 
 
@@ -94,6 +103,7 @@ def add_arguments(p):
         action="store_true",
         help="also solve the direct method at N = 25, 50, 100, 200, 400",
     )
+    add_method_argument(p)
     add_json_arg(p)
     outputs.add_argument(
         p,
@@ -108,17 +118,19 @@ def run(args) -> int:
     from sptoc.cli.simulate import scenario_and_rudder
     from sptoc.errors import SOLVE_FAILED
     from sptoc.units import deg
-    from sptoc.verify.optimum import solve_optimum
+    from sptoc.verify import structured
     from sptoc.verify.scenario import model_from_scenario
     from sptoc.verify.studies import convergence
 
+    structured.check_method(args.method)
     scenario, rudder = scenario_and_rudder(args)
     model = model_from_scenario(scenario)
     say_turn(
         "sptoc optimum", scenario.name, scenario.step_deg, deg(model.step), "step_deg in the JSON"
     )
-    opt = solve_optimum(model, args.metric, args.n)
-    out = {"scenario": scenario.name, **opt.as_json(), "rudder": rudder}
+    solved = structured.solve(model, args.metric, args.method, None, args.n)
+    opt = solved.optimum
+    out = {"scenario": scenario.name, **opt.as_json(), **solved.as_json(), "rudder": rudder}
     if args.convergence:
         out["convergence"] = convergence(model, metric=args.metric)
     if args.plot:

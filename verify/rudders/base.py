@@ -45,6 +45,9 @@ class Rudder:
     #: on a model with command arcs: the dynamics under the command itself, f_command(x,
     #: delta_c), integrated on the intervals :meth:`commanded` marks; else None
     f_command: ca.Function | None = None
+    #: why the switching-time solver (:mod:`sptoc.verify.structured`) does not pose this
+    #: rudder's arcs, or None where it does
+    switching_time_refusal: str | None = None
 
     # -- the model ----------------------------------------------------------------------------
 
@@ -68,6 +71,12 @@ class Rudder:
         """The initial guesses of the direct method, as callables returning a guess (a
         :class:`~sptoc.verify.guesses.BangBang` or :class:`~sptoc.verify.guesses.RampedBangBang`),
         in order: the next is tried when the solve from one raises SolverFailed."""
+        raise NotImplementedError
+
+    def rest_arcs(self, model: HeadingModel) -> list[tuple[float, float | None, float]]:
+        """The arcs of the first of :meth:`starts` for the rest metric, as the switching-time
+        solver's structure (:func:`sptoc.verify.structured.from_guess`): (control, hold or None,
+        duration in s) per arc. InputError where the solver does not pose the guess."""
         raise NotImplementedError
 
     def sweep_time(self, model: HeadingModel) -> float:
