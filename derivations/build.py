@@ -31,6 +31,7 @@ MODULES = (
     "fuzzy",
     "rudder_rate",
     "sytoc",
+    "ratetoc",
 )
 
 DOC = "docs/derivations.md"

@@ -121,8 +121,18 @@ PEERS: dict[str, Entry] = _entries(
         "minimum-time NMPC: the adjusting-time OCP on (3) re-solved online (reference path)",
     ),
 )
+#: controllers on trial: on the compiled path, named by a scenario, a map's --controllers or the
+#: export, but not in the loops over :data:`CONTROLLERS` (the defaults) until they are measured
+TRIALS: dict[str, Entry] = _entries(
+    (
+        "ratetoc",
+        "sptoc.controllers.ratetoc",
+        "RATETOC",
+        "beyond the paper: SYTOC braking on the braking curve of the rate-limited rudder it has",
+    ),
+)
 #: every name a scenario may give as its controller
-ALL_CONTROLLERS: dict[str, Entry] = {**CONTROLLERS, **PEERS}
+ALL_CONTROLLERS: dict[str, Entry] = {**CONTROLLERS, **TRIALS, **PEERS}
 
 
 def controller_entry(name: str) -> Entry:

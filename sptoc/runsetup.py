@@ -86,6 +86,8 @@ def build(scenario: Scenario) -> Setup:
         self_tuning=sc.self_tuning,
         readings=sc.readings,
         vehicle=vehicle,
+        rudder_rate=rate,
+        servo_lag=sc.servo_lag_s if sc.servo_lag_s > 0.0 else None,
     )
     controller = make_controller(sc.controller, design)
     n = int(round(sc.duration / sc.ts))

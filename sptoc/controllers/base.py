@@ -35,7 +35,8 @@ class Design:
     on a wrong model, the plant is not touched). ``self_tuning`` schedules b~, T~, kp, kd (29),
     r_max (36) and TOC's K, T (6) on the measured surge speed; without it they stay at u0.
     ``vehicle`` is the vehicle the plant is built from, for a controller whose model is (3)
-    itself (its coefficients); the paper's controllers use K0, T0 only.
+    itself (its coefficients); the paper's controllers use K0, T0 only. ``rudder_rate`` and
+    ``servo_lag`` are the rudder's, for a controller that brakes on the rudder it has.
     """
 
     K0: float
@@ -46,6 +47,10 @@ class Design:
     self_tuning: bool = False
     readings: Readings = PAPER
     vehicle: Vehicle | None = None
+    #: the rudder the controller is designed for: its rate limit (rad/s; None: an instant
+    #: rudder) and its servo lag T_s (s; None: none); the paper's controllers ignore it
+    rudder_rate: float | None = None
+    servo_lag: float | None = None
 
     def __post_init__(self):
         validate(self.readings)
