@@ -29,10 +29,12 @@ lag is not in the curve (with a rate limit it costs O(T_s^2): ``lag_rate_order``
 ``derivations/rudder_rate.py``); it is in delta^.
 
 State: SYTOC's, then ``delta_hat``; phase ACCEL, BRAKE, RETURN (the ramp back) or HOLD.
-Design numbers: SYTOC's, :data:`NEWTON_STEPS` and :data:`RAMP_STEPS`.
+Design numbers: SYTOC's, :data:`NEWTON_STEPS`, :data:`RAMP_H`, :data:`RAMP_MIN`.
 """
 
 from __future__ import annotations
+
+import math
 
 from sptoc.controllers.base import Design
 from sptoc.controllers.sytoc import ACCEL, AIM_MISMATCH, BRAKE, BRAKING_STEPS, HOLD, SYTOC
@@ -46,8 +48,12 @@ from sptoc.units import wrap
 
 #: Newton steps on the triangle's lowest rudder delta_1 (from -delta_max; clipped to the arc).
 NEWTON_STEPS = 6
-#: RK4 steps in time of the ramp back on model (3)
-RAMP_STEPS = 4
+#: a ramp on model (3) is integrated by RK4 steps of at most RAMP_H seconds over the longest
+#: ramp, 2 delta_max / R (at least RAMP_MIN steps): the WL-3's fastest pole at 5 V is -2.94 rad/s
+#: (h lambda = 0.73, well inside RK4's stability interval 2.78); 4 steps of a 4.8 s ramp (10
+#: deg/s) diverge there
+RAMP_H = 0.25
+RAMP_MIN = 4
 #: the ramp back: the rudder moves back to amidships at R
 RETURN = 3.0
 
@@ -63,6 +69,8 @@ class RATETOC(SYTOC):
         self.rate = 0.0 if self.instant else float(design.rudder_rate)
         self.servo_t = self.ts if design.servo_lag is None else float(design.servo_lag)
         self.nomoto = (float(design.K0), float(design.T0), float(design.u0))
+        longest = 0.0 if self.instant else 2.0 * self.dm / self.rate
+        self.ramp_steps = max(RAMP_MIN, math.ceil(longest / RAMP_H))
 
     def initial_state(self, psi0: float) -> tuple[float, ...]:
         return (*super().initial_state(psi0), 0.0)
@@ -88,15 +96,15 @@ class RATETOC(SYTOC):
     def ramp(self, ops, u, x, rate, duration):
         """(psi turned, v, r, delta) of model (3) (SYTOC's model,
         :func:`sptoc.laws.sytoc.model_parts`) after ``duration`` of the rudder rate ``rate``
-        from x = (psi, v, r, delta): RAMP_STEPS RK4 steps in time."""
+        from x = (psi, v, r, delta): ``self.ramp_steps`` RK4 steps in time."""
         th, tb = self.theta
 
         def f(ops, y, held):
             a_v, a_r, g_v, g_r = self.model(ops, u, y[1], y[2], th, tb)
             return (y[2], a_v + g_v * y[3], a_r + g_r * y[3], rate)
 
-        h = duration * (1.0 / RAMP_STEPS)
-        for _ in range(RAMP_STEPS):
+        h = duration * (1.0 / self.ramp_steps)
+        for _ in range(self.ramp_steps):
             x = rk4(ops, f, x, None, h)
         return x
 
