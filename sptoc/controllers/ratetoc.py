@@ -113,11 +113,12 @@ class RATETOC(SYTOC):
         has ramped back to amidships at R (:meth:`ramp` over |delta|/R)."""
         return self.ramp(ops, u, (0.0, v, r, delta), s * self.rate, ops.fabs(delta) / self.rate)[2]
 
-    def braking_distance_model(self, ops, u, v, r, d, K, T):
+    def braking_distance_model(self, ops, u, v, r, d, K, T, trapezoid):
         """D on model (3), in the step's direction (v, r, d already times s): :meth:`ramp` down
         to -delta_max, the hold at -delta_max integrated in r (SYTOC's braking integral from r to
         the ramp back's yaw rate, which the Nomoto ramp back ``triangle_end`` gives: affine in
-        the yaw rate), :meth:`ramp` back. Used where the Nomoto braking is a trapezoid."""
+        the yaw rate; no hold unless ``trapezoid``), :meth:`ramp` back. Used where the Nomoto
+        braking is a trapezoid."""
         R, dm = self.rate, self.dm
         th, tb = self.theta
         x = self.ramp(ops, u, (0.0, v, r, d), -R, (d + dm) / R)
@@ -130,7 +131,9 @@ class RATETOC(SYTOC):
             return (dpsi, dv, 1.0)
 
         y = (x[0], x[1], x[2])
-        hr = (r_back - x[2]) * (1.0 / BRAKING_STEPS)
+        # no hold where the curve is a triangle (or the ramp down ends below the ramp back's
+        # rate): the integral in r is then not evaluated across rdot = 0 (float overflow)
+        hr = ops.if_else(trapezoid, ops.fmin(r_back - x[2], 0.0), 0.0) * (1.0 / BRAKING_STEPS)
         for _ in range(BRAKING_STEPS):
             y = rk4(ops, f, y, None, hr)
         return self.ramp(ops, u, (*y, -dm), R, dm / R)[0]
@@ -156,7 +159,7 @@ class RATETOC(SYTOC):
         e, rho, d = s * psi_e, s * r_h, s * dl_h
         _, trapezoid, d1 = self.braking_distance_rate(ops, ops.fmax(rho, 0.0), d, K, T)
         x = (0.0, s * v_h, ops.fmax(rho, 0.0), d)
-        D_trap = self.braking_distance_model(ops, u, *x[1:], K, T)
+        D_trap = self.braking_distance_model(ops, u, *x[1:], K, T, trapezoid)
         down = self.ramp(ops, u, x, -R, (d - d1) / R)
         D_tri = self.ramp(ops, u, down, R, -d1 / R)[0]
         D = ops.if_else(trapezoid, D_trap, D_tri)
