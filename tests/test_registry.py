@@ -13,13 +13,14 @@ import pytest
 from sptoc.controllers import Controller
 from sptoc.errors import InputError
 from sptoc.plants import Plant
-from sptoc.registry import ALL_CONTROLLERS, CONTROLLERS, PEERS, PLANTS, lookup, title
+from sptoc.registry import ALL_CONTROLLERS, CONTROLLERS, PEERS, PLANTS, TRIALS, lookup, title
 from sptoc.scenarios import SCENARIOS, Scenario
 from sptoc.verify import gap
 
-#: the controllers the suite has: the paper's four, SYTOC beyond it (the compiled path), and the
-#: NMPC peer (the reference path); the order is that of --list and of every "choose one of"
-NAMES = ["toc", "rtoc", "mc-adrc", "sptoc", "sytoc", "nmpc"]
+#: the controllers the suite has: the paper's four, SYTOC beyond it (the compiled path), RATETOC
+#: on trial (the compiled path, not in the default loops) and the NMPC peer (the reference path);
+#: the order is that of --list and of every "choose one of"
+NAMES = ["toc", "rtoc", "mc-adrc", "sptoc", "sytoc", "ratetoc", "nmpc"]
 
 
 def test_users_read_the_registry():
@@ -37,14 +38,15 @@ def test_users_read_the_registry():
 
 def test_every_entry_names_its_class():
     """Each (module, class) entry loads a class of the entry's name; the compiled-path
-    controllers are traceable and of the simulation layer, the peers are neither."""
+    controllers (and those on trial) are traceable and of the simulation layer, the peers are
+    neither."""
     assert list(ALL_CONTROLLERS) == NAMES and set(PEERS) == {"nmpc"}
     for name, entry in PLANTS.items():
         assert issubclass(entry.cls, Plant) and entry.cls.name == name
     for name, entry in ALL_CONTROLLERS.items():
         assert issubclass(entry.cls, Controller) and entry.cls.name == name
-        assert entry.cls.traceable == (name in CONTROLLERS)
-    for entry in (*PLANTS.values(), *CONTROLLERS.values()):
+        assert entry.cls.traceable == (name not in PEERS)
+    for entry in (*PLANTS.values(), *CONTROLLERS.values(), *TRIALS.values()):
         assert not entry.module.startswith(("sptoc.verify", "sptoc.reproduction", "sptoc.cli"))
 
 
