@@ -53,6 +53,11 @@ class Design:
         The readings of the paper's open points (:mod:`sptoc.readings`).
     vehicle : Vehicle, optional
         The plant's vehicle.
+    rudder_rate : float, optional
+        The rudder's rate limit (rad/s), for a controller that brakes on the rudder it has
+        (None: an instant rudder).
+    servo_lag : float, optional
+        The rudder servo's lag T_s (s), for the same (None: no lag).
     """
 
     K0: float
@@ -63,6 +68,10 @@ class Design:
     self_tuning: bool = False
     readings: Readings = PAPER
     vehicle: Vehicle | None = None
+    #: the rudder the controller is designed for: its rate limit (rad/s; None: an instant
+    #: rudder) and its servo lag T_s (s; None: none); the paper's controllers ignore it
+    rudder_rate: float | None = None
+    servo_lag: float | None = None
 
     def __post_init__(self):
         validate(self.readings)
