@@ -27,7 +27,7 @@ from sptoc.controllers import Controller
 from sptoc.errors import InputError
 from sptoc.export.c import c_sources, prefix_of
 from sptoc.export.step import TracedStep, trace_step
-from sptoc.registry import CONTROLLERS, PEERS
+from sptoc.registry import ALL_CONTROLLERS, PEERS
 from sptoc.runsetup import build
 from sptoc.scenarios import Scenario
 from sptoc.units import deg
@@ -69,7 +69,8 @@ def design_controller(
     if name in PEERS:
         raise InputError(
             f"controller {name!r} runs on the reference path only (an optimiser called from "
-            f"Python): it has no step to export; choose one of: {', '.join(CONTROLLERS)}"
+            f"Python): it has no step to export; choose one of: "
+            + ", ".join(n for n in ALL_CONTROLLERS if n not in PEERS)
         )
     veh = load_vehicle(vehicle)
     sc = Scenario(
