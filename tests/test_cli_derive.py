@@ -60,10 +60,12 @@ def fast_build(monkeypatch, cached_sections):
     monkeypatch.setattr(build, "sections", lambda: cached_sections)
 
 
+@pytest.mark.slow
 def test_check_passes_on_the_committed_files(fast_build, capsys):
     assert main(["derive", "--check"]) == 0
 
 
+@pytest.mark.slow
 def test_check_fails_after_an_edit_to_a_generated_file(fast_build, monkeypatch, tmp_path, capsys):
     for rel in build.outputs():
         (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
@@ -76,12 +78,14 @@ def test_check_fails_after_an_edit_to_a_generated_file(fast_build, monkeypatch, 
     assert "committed/sptoc/laws/toc.py" in err and "stale" in err
 
 
+@pytest.mark.slow
 def test_regeneration_is_byte_stable(cached_sections):
     # the same derivations printed twice give the same bytes (cse order='canonical', repr floats)
     assert build.outputs(cached_sections) == build.outputs(cached_sections)
     assert build.check(build.outputs(cached_sections)) == ""
 
 
+@pytest.mark.slow
 def test_json_record_has_every_equation(fast_build, tmp_path):
     out = tmp_path / "derive.json"
     assert main(["derive", "--check", "--json", str(out)]) == 0

@@ -15,10 +15,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from sptoc import ops as O
-from sptoc.derivations import fuzzy as d_fuzzy
-from sptoc.derivations import observer as d_observer
 from sptoc.derivations import rtoc as d_rtoc
-from sptoc.derivations import scaling as d_scaling
 from sptoc.derivations import toc as d_toc
 from sptoc.laws import fuzzy, observer, rtoc, scaling, toc
 from sptoc.paper import paper
@@ -33,9 +30,13 @@ OBS_GAINS = tuple(
 )
 T0_PAPER, B0_PAPER = paper().nomoto38.T0, paper().nomoto38.b0
 
-SECTIONS = {
-    m.__name__.split(".")[-1]: m.build() for m in (d_toc, d_rtoc, d_observer, d_scaling, d_fuzzy)
-}
+
+@pytest.fixture(scope="module")
+def built(sections):
+    """The Sections of these derivations, from the session's build (tests/conftest.py: the full
+    SymPy build, so the tests that read it are slow), by module name."""
+    return {s.module: s for s in sections}
+
 
 EXPECTED_VERDICTS = {
     "toc": {
@@ -65,11 +66,12 @@ EXPECTED_VERDICTS = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("module", sorted(EXPECTED_VERDICTS))
-def test_verdicts(module):
-    got = {e.number: e.verdict for e in SECTIONS[module].equations}
+def test_verdicts(built, module):
+    got = {e.number: e.verdict for e in built[module].equations}
     assert got == EXPECTED_VERDICTS[module]
-    for e in SECTIONS[module].equations:
+    for e in built[module].equations:
         if e.verdict == "erratum":
             assert e.corrected is not None and e.note.strip()
         if e.verdict == "ambiguous":
@@ -170,7 +172,8 @@ def test_toc_times_equal_from_state_at_rest_and_mirror(a):
     assert toc.toc_times_from_state(F, -a, 0.0, K0, T0, DMAX) == pytest.approx(rest, rel=1e-12)
 
 
-def test_section_iv_a_numbers_against_paper():
+@pytest.mark.slow
+def test_section_iv_a_numbers_against_paper(built):
     # paper, Sec. IV-A: reversal at 6.927 s at (0.997 deg, 4.654 deg/s), adjusting time 7.026 s.
     # Tolerances of the reproduction: 0.01 s and 0.02 deg (0.01 deg/s for the rate).
     a = math.radians(30.0)
@@ -188,7 +191,7 @@ def test_section_iv_a_numbers_against_paper():
     band.terminal = True
     arc2 = solve_ivp(_rhs(K0, T0, -DMAX), (0, 10), x_s, events=band, **_TOL)
     assert t1 + arc2.t_events[0][0] == pytest.approx(7.026, abs=0.01)
-    assert f"| {t1:.4f} |" in SECTIONS["toc"].extra_md  # the table prints the same closed form
+    assert f"| {t1:.4f} |" in built["toc"].extra_md  # the table prints the same closed form
 
 
 def test_unrounded_nomoto_values_match_the_nomoto_derivation():
@@ -267,16 +270,17 @@ def _two_step_33(psi_e, r_hat, f_hat, b, T, d, gamma):
     return u_rt, np.clip(u_rt - f_hat / b, -d, d)
 
 
-def _law_points(n, seed):
-    law = next(law for law in SECTIONS["rtoc"].laws if law.name == "robust_rtoc")
+def _law_points(built, n, seed):
+    law = next(law for law in built["rtoc"].laws if law.name == "robust_rtoc")
     rng = np.random.default_rng(seed)
     return law, [rng.uniform(lo, hi, n) for lo, hi in law.sample_box()]
 
 
-def test_robust_rtoc_matches_the_paper_and_the_composed_sympy_expression():
+@pytest.mark.slow
+def test_robust_rtoc_matches_the_paper_and_the_composed_sympy_expression(built):
     # independent: the two lines of (33) typed in NumPy, and lambdify of the composition
     # (30) o (23) as SymPy expressions (steps substituted, no CSE, no custom printer)
-    law, pts = _law_points(20000, 33)
+    law, pts = _law_points(built, 20000, 33)
     got = rtoc.robust_rtoc(O.NUMPY, *pts)
     ref = law.lambdify_reference()(*pts)
     for g, want, lam in zip(got, _two_step_33(*pts), ref, strict=True):
@@ -285,7 +289,8 @@ def test_robust_rtoc_matches_the_paper_and_the_composed_sympy_expression():
     assert np.all(np.abs(got[0]) <= pts[5]) and np.all(np.abs(got[1]) <= pts[5])
 
 
-def test_robust_rtoc_is_bit_identical_to_the_former_two_laws():
+@pytest.mark.slow
+def test_robust_rtoc_is_bit_identical_to_the_former_two_laws(built):
     # the runtime composed (33) from two generated laws: (30) at r_hat, then
     # scaling.compensated_rudder; the one law must give the same bits (the reproduction's
     # numbers stay identical). The former (30) law is regenerated here from its derivation.
@@ -301,7 +306,7 @@ def test_robust_rtoc_is_bit_identical_to_the_former_two_laws():
     space = {}
     exec(render_function(former), space)  # the generated code of the derivation
     rtoc_u = space["rtoc_u"]
-    _, pts = _law_points(20000, 7)
+    _, pts = _law_points(built, 20000, 7)
     psi_e, r_hat, f_hat, b, T, d, gamma = pts
     u_rt, delta = rtoc.robust_rtoc(O.NUMPY, *pts)
     old_u = rtoc_u(O.NUMPY, psi_e, r_hat, b, T, d, gamma)
@@ -375,7 +380,8 @@ def _mc_reso_jacobian(sign_e):
     return np.array(cols).T
 
 
-def test_mc_reso_stability_numerically():
+@pytest.mark.slow
+def test_mc_reso_stability_numerically(built):
     # independent of the symbolic result: eigenvalues of the finite-difference Jacobian.
     # The plant contributes -1/T; the observer poles must match the derivation's table.
     stable = np.sort(np.linalg.eigvals(_mc_reso_jacobian(+1)).real)
@@ -384,7 +390,7 @@ def test_mc_reso_stability_numerically():
     assert printed.max() > 20.0  # the printed (22) has a fast unstable pole (25.94 1/s)
     obs = sorted(set(np.round(stable, 3)) - {round(-1 / T0_PAPER, 3)})
     assert obs == pytest.approx([-27.761, -0.511], abs=2e-3)
-    md = SECTIONS["observer"].extra_md
+    md = built["observer"].extra_md
     assert "-27.761, -0.511" in md and "-0.547, 25.941" in md
 
 

@@ -35,6 +35,7 @@ def _verdicts(sec):
     return {(e.number, e.title): e.verdict for e in sec.equations}
 
 
+@pytest.mark.slow
 def test_verdicts(sections):
     assert _verdicts(sections["kinematics"]) == {
         ("1-2", "rotation R(psi) from {B} to {I}"): "erratum"
@@ -245,6 +246,7 @@ def test_speed_scaling_6_and_19():
     assert NL.control_gain(FLOAT, 0.194, 0.695, 1.04, 2.08) == pytest.approx(4 * 0.194 / 0.695)
 
 
+@pytest.mark.slow
 def test_sway_yaw_domain_keeps_the_poles_real(sections):
     law = next(law for law in sections["nomoto"].laws if law.name == "nomoto_sway_yaw")
     rng = np.random.default_rng(11)

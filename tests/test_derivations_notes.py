@@ -41,6 +41,7 @@ def test_missing_or_extra_values_and_unknown_sections_fail(notes):
         notes("c")
 
 
+@pytest.mark.slow
 def test_every_note_is_read_by_the_build(sections):
     # `sections`: the session's full build.sections() ran in this process (tests/conftest.py)
     assert [s.module for s in sections] == list(build.MODULES)

@@ -3,19 +3,43 @@
 The expected values come from an independent evaluation: ``sympy.lambdify`` of the derivation's
 own expression (no CSE, no custom printer). Tolerance 1e-12 relative (the codegen's contract),
 at >= 1000 random points drawn from each law's declared domain.
+
+The laws are named at collection by the generated files themselves (their ``__all__``), so that
+collecting this module costs no SymPy build; each test takes its law from the session's build
+(the ``sections`` fixture, tests/conftest.py), and one test holds the two lists equal.
 """
 
 import importlib
+from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import derivation_sections
 
 from sptoc import ops as O
+from sptoc.derivations import build
 
-SECTIONS = derivation_sections()  # the session's build (tests/conftest.py)
-LAWS = [(s.module, law) for s in SECTIONS for law in s.laws]
+# every test here takes the session's full SymPy build (about 20 s): the full suite's
+pytestmark = pytest.mark.slow
+
+GENERATED = Path(build.REPO, "sptoc", "laws")
+#: (module, law name) of every generated law, in the derivations' order
+LAWS = [
+    (module, name)
+    for module in build.MODULES
+    if (GENERATED / f"{module}.py").is_file()
+    for name in importlib.import_module(f"sptoc.laws.{module}").__all__
+]
 N = 1000
+
+
+def _law(sections, module, name):
+    """The derivation's Law ``name`` of ``module`` in the session's build."""
+    sec = next(s for s in sections if s.module == module)
+    return next(law for law in sec.laws if law.name == name)
+
+
+def test_every_law_of_the_build_is_generated_and_no_other(sections):
+    assert [(s.module, law.name) for s in sections for law in s.laws] == LAWS
 
 
 def _points(law, seed):
@@ -27,8 +51,9 @@ def _as_list(v):
     return list(v) if isinstance(v, tuple) else [v]
 
 
-@pytest.mark.parametrize("module,law", LAWS, ids=[f"{m}.{law.name}" for m, law in LAWS])
-def test_generated_matches_sympy(module, law):
+@pytest.mark.parametrize("module,name", LAWS, ids=[f"{m}.{n}" for m, n in LAWS])
+def test_generated_matches_sympy(sections, module, name):
+    law = _law(sections, module, name)
     gen = getattr(importlib.import_module(f"sptoc.laws.{module}"), law.name)
     ref = law.lambdify_reference()
     pts = _points(law, seed=len(law.name) * 7919)
@@ -52,8 +77,9 @@ def test_generated_matches_sympy(module, law):
             )
 
 
-@pytest.mark.parametrize("module,law", LAWS, ids=[f"{m}.{law.name}" for m, law in LAWS])
-def test_generated_runs_on_casadi(module, law):
+@pytest.mark.parametrize("module,name", LAWS, ids=[f"{m}.{n}" for m, n in LAWS])
+def test_generated_runs_on_casadi(sections, module, name):
+    law = _law(sections, module, name)
     ca = pytest.importorskip("casadi")
     gen = getattr(importlib.import_module(f"sptoc.laws.{module}"), law.name)
     syms = [ca.SX.sym(a.name) for a in law.args]
