@@ -8,10 +8,12 @@
 # direct method's optimum at its first step. Printed per chain: the median over the chain's
 # structured solves of the NLP's time (build and solve; wall, and CPU of a repeat), of the
 # whole solve with the certificate (wall and CPU), and the largest relative difference in t_f
-# against the direct method at the same step. Run: `python examples/06_structured_solves.py`.
+# against the direct method at the same step. Run: `python examples/06_structured_solves.py`
+# (steps in deg as arguments for a shorter chain: the tests run `... 10 20 30`).
 
 # %%
 import statistics
+import sys
 import time
 
 from sptoc.scenarios import Scenario
@@ -19,7 +21,7 @@ from sptoc.verify import structured
 from sptoc.verify.optimum import solve_optimum
 from sptoc.verify.scenario import model_from_scenario
 
-STEPS = (10.0, 20.0, 30.0, 40.0, 50.0, 60.0)
+STEPS = tuple(map(float, sys.argv[1:])) or (10.0, 20.0, 30.0, 40.0, 50.0, 60.0)
 
 for rate in (None, 10.0):
     models = [
