@@ -71,14 +71,24 @@ def _alive(pid: int) -> bool:
     return st is not None and st[0] != "Z"
 
 
+def _exe(pid: int) -> str | None:
+    try:
+        return os.readlink(f"/proc/{pid}/exe")
+    except OSError:
+        return None
+
+
 def _workers(pid: int) -> set[int]:
-    """The live sptoc worker processes whose parent is ``pid``."""
-    out = set()
+    """The live sptoc worker processes whose parent is ``pid``: its children running its own
+    program (Python), not a C compiler it runs to build a program (gcc's command line names the
+    sptoc cache too, and a fresh cache compiles during the run)."""
+    out, program = set(), _exe(pid)
     for d in Path("/proc").iterdir():
         if d.name.isdigit():
             st = _state(int(d.name))
             if st is not None and st[1] == pid and st[0] != "Z" and "sptoc" in st[2]:
-                out.add(int(d.name))
+                if _exe(int(d.name)) == program:
+                    out.add(int(d.name))
     return out
 
 

@@ -232,16 +232,20 @@ def atomic(path: Path) -> Iterator[Path]:
     """A temporary path beside ``path`` (same extension) that replaces it on success; removed on
     any error or interrupt, leaving the old file untouched (a Ctrl-C while it is being made
     waits until it is owned: :func:`_sigint_held`)."""
-    with _sigint_held():
-        fd, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}-", suffix=path.suffix)
-        os.close(fd)
-        tmp = Path(name)
+    tmp = None
     try:
+        with _sigint_held():  # a Ctrl-C held here is raised at the block's end, inside the try
+            fd, name = tempfile.mkstemp(
+                dir=path.parent, prefix=f".{path.stem}-", suffix=path.suffix
+            )
+            os.close(fd)
+            tmp = Path(name)
         yield tmp
         os.chmod(tmp, _mode(path))
         os.replace(tmp, path)
     except BaseException:
-        tmp.unlink(missing_ok=True)
+        if tmp is not None:
+            tmp.unlink(missing_ok=True)
         raise
 
 
