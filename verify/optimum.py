@@ -178,6 +178,23 @@ def closed_form(model: HeadingModel, metric: str) -> tuple[list[float], float] |
     return model.steering.closed_form(model, metric)
 
 
+def closed_form_check(
+    refined: Trajectory, tf: float, cf: tuple[list[float], float], metric: str, model
+) -> Check:
+    """The check ``closed_form_tf`` of an optimum of ``tf`` against the closed form ``cf``
+    (switch times, t_f): relative 1e-8 for ``rest``, for ``adjusting`` the O(h_2^2) of phase 2's
+    grid, h_2^2 / T / t_a (T the plant's Nomoto time constant). Used by
+    :func:`solve_optimum` and the structured solves alike."""
+    err = abs(tf - cf[1]) / cf[1]
+    if metric == "rest":
+        tol = 1e-8
+    else:
+        p = next(i for i, ph in enumerate(refined.phases) if not ph.counted)
+        h2 = float(refined.durations[p]) / refined.phases[p].intervals
+        tol = max(1e-8, h2 * h2 / model.nomoto_KT[1] / cf[1])
+    return Check(err, tol, err <= tol, "|t_f - closed form| / closed form")
+
+
 def solve_optimum(
     model: HeadingModel,
     metric: str = "rest",
@@ -247,14 +264,7 @@ def solve_optimum(
         )
     cf = closed_form(model, metric)
     if cf is not None:
-        err = abs(tf - cf[1]) / cf[1]
-        if metric == "rest":
-            tol = 1e-8
-        else:
-            p = next(i for i, ph in enumerate(refined.phases) if not ph.counted)
-            h2 = float(refined.durations[p]) / refined.phases[p].intervals
-            tol = max(1e-8, h2 * h2 / T / cf[1])
-        checks["closed_form_tf"] = Check(err, tol, err <= tol, "|t_f - closed form| / closed form")
+        checks["closed_form_tf"] = closed_form_check(refined, tf, cf, metric, model)
     return Optimum(
         model, metric, n, direct, refined, certified, checks, cf, time.perf_counter() - start
     )

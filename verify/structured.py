@@ -59,6 +59,7 @@ from sptoc.verify.optimum import (
     Optimum,
     arc_label,
     closed_form,
+    closed_form_check,
     solve_optimum,
 )
 from sptoc.verify.phases import (
@@ -271,21 +272,6 @@ def resubstepped(model: HeadingModel, structure: Structure, refined: Trajectory)
         return None
     free = np.array([refined.phases[p].control is None for p in refined.phase_of])
     return Structure(phases, refined.durations, refined.u[free], structure.hit_target)
-
-
-def closed_form_check(
-    refined: Trajectory, tf: float, cf: tuple[list[float], float], metric: str, model
-) -> Check:
-    """``closed_form_tf`` as :func:`sptoc.verify.optimum.solve_optimum` states it: relative
-    1e-8 for ``rest``, for ``adjusting`` the O(h_2^2) of phase 2's grid, h_2^2 / T / t_a."""
-    err = abs(tf - cf[1]) / cf[1]
-    if metric == "rest":
-        tol = 1e-8
-    else:
-        p = next(i for i, ph in enumerate(refined.phases) if not ph.counted)
-        h2 = float(refined.durations[p]) / refined.phases[p].intervals
-        tol = max(1e-8, h2 * h2 / model.nomoto_KT[1] / cf[1])
-    return Check(err, tol, err <= tol, "|t_f - closed form| / closed form")
 
 
 def _certificate(
